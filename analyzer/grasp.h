@@ -1,0 +1,33 @@
+// A parallel-jaw grasp and grasp sets (graspscore.grasps/1).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "analyzer/pose.h"
+
+namespace graspscore {
+
+struct GripperSpec;
+
+// One grasp in the object frame. G: origin at the grasp centre, +x approach, +y closing.
+struct Grasp {
+  std::string id;                 // unique within a set
+  Pose X_OG = Pose::Identity();   // gripper frame G in object frame O
+  double width_m = 0.0;           // finger opening at the grasp [m]
+  double score = 0.0;             // the proposer's quality (higher is better), unitless
+};
+
+// Reads a graspscore.grasps/1 file; checks every pose and width (against the gripper's
+// opening when a spec is given). Errors name the file, the grasp index and the field.
+std::vector<Grasp> ReadGrasps(const std::string& path, const GripperSpec* gripper = nullptr);
+
+// Checks one grasp (pose already checked on construction): width ≥ 0, finite, within opening.
+void CheckGrasp(const Grasp& g, const GripperSpec* gripper, const std::string& where,
+                const std::string& field_prefix);
+
+// Writes a graspscore.grasps/1 file (frame "object").
+void WriteGrasps(const std::string& path, const std::vector<Grasp>& grasps,
+                 const std::string& object_name);
+
+}  // namespace graspscore

@@ -1,0 +1,118 @@
+#include "analyzer/gripper.h"
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "analyzer/error.h"
+#include "analyzer/json_util.h"
+
+namespace graspscore {
+namespace {
+
+GripperBox BoxFromJson(const nlohmann::json& j, const std::string& where,
+                       const std::string& field) {
+  GripperBox b;
+  b.name = j.value("name", field);
+  b.X_GB.translation() = Vec3FromJson(Require(j, "center_m", where, field), where,
+                                      field + ".center_m");
+  b.half_extents_m = Vec3FromJson(Require(j, "half_extents_m", where, field), where,
+                                  field + ".half_extents_m");
+  for (int i = 0; i < 3; ++i)
+    if (b.half_extents_m[i] <= 0)
+      ThrowInput(where, field + ".half_extents_m[" + std::to_string(i) + "]",
+                 "must be > 0, got " + FormatNumber(b.half_extents_m[i]));
+  return b;
+}
+
+}  // namespace
+
+std::vector<GripperBox> GripperBoxesAt(const GripperSpec& spec, double width_m) {
+  std::vector<GripperBox> boxes = spec.palm_boxes;
+  GripperBox plus = spec.finger_box;
+  plus.name = spec.finger_box.name + "_+y";
+  plus.X_GB.translation().y() += 0.5 * width_m;
+  GripperBox minus = spec.finger_box;
+  minus.name = spec.finger_box.name + "_-y";
+  minus.X_GB.translation().y() = -(spec.finger_box.X_GB.translation().y() + 0.5 * width_m);
+  boxes.push_back(plus);
+  boxes.push_back(minus);
+  return boxes;
+}
+
+GripperSpec GripperSpecFromJson(const nlohmann::json& j, const std::string& where) {
+  if (!j.is_object()) ThrowInput(where, "", "expected a JSON object");
+  CheckSchema(j, "graspscore.gripper/1", where);
+  GripperSpec s;
+  s.name = j.value("name", s.name);
+  s.mjcf = j.value("mjcf", s.mjcf);
+  s.max_opening_m = PositiveNumber(j, "max_opening_m", where, s.max_opening_m);
+  s.grip_force_N = PositiveNumber(j, "grip_force_N", where, s.grip_force_N);
+  s.tau_max_Nm = Vec3FromJson(Require(j, "tau_max_Nm", where, ""), where, "tau_max_Nm");
+  for (int i = 0; i < 3; ++i)
+    if (s.tau_max_Nm[i] <= 0)
+      ThrowInput(where, "tau_max_Nm[" + std::to_string(i) + "]",
+                 "must be > 0, got " + FormatNumber(s.tau_max_Nm[i]));
+  s.tau_max_source = j.value("tau_max_source", s.tau_max_source);
+  if (j.contains("clustering")) {
+    const auto& c = j["clustering"];
+    s.clustering.position_threshold_m =
+        PositiveNumber(c, "position_threshold_m", where + ": clustering",
+                       s.clustering.position_threshold_m);
+    s.clustering.angle_threshold_rad = PositiveNumber(
+        c, "angle_threshold_rad", where + ": clustering", s.clustering.angle_threshold_rad);
+  }
+  if (j.contains("ranking")) {
+    const auto& r = j["ranking"];
+    s.ranking.margin_threshold =
+        PositiveNumber(r, "margin_threshold", where + ": ranking", s.ranking.margin_threshold);
+    s.ranking.recommended_count = static_cast<int>(PositiveNumber(
+        r, "recommended_count", where + ": ranking", s.ranking.recommended_count));
+  }
+  if (j.contains("pad")) {
+    const auto& p = j["pad"];
+    s.pad_length_m = PositiveNumber(p, "length_m", where + ": pad", s.pad_length_m);
+    s.pad_height_m = PositiveNumber(p, "height_m", where + ": pad", s.pad_height_m);
+    s.pad_center_x_m = p.value("center_x_m", s.pad_center_x_m);
+  }
+  if (j.contains("palm_boxes")) {
+    const auto& pb = j["palm_boxes"];
+    if (!pb.is_array()) ThrowInput(where, "palm_boxes", "expected an array");
+    for (size_t i = 0; i < pb.size(); ++i)
+      s.palm_boxes.push_back(BoxFromJson(pb[i], where, "palm_boxes[" + std::to_string(i) + "]"));
+  }
+  s.finger_box = BoxFromJson(Require(j, "finger_box", where, ""), where, "finger_box");
+  return s;
+}
+
+GripperSpec ReadGripperSpec(const std::string& path) {
+  return GripperSpecFromJson(ReadJsonFile(path), path);
+}
+
+std::string DataDir() {
+  if (const char* env = std::getenv("GRASPSCORE_DATA_DIR"); env != nullptr && *env != '\0')
+    return env;
+  return GRASPSCORE_SOURCE_DIR;
+}
+
+GripperSpec DefaultGripperSpec() {
+  return ReadGripperSpec((std::filesystem::path(DataDir()) / "mjcf" / "fetch_gripper.json").string());
+}
+
+void ApplyLimits(const std::string& path, GripperSpec& spec) {
+  const nlohmann::json j = ReadJsonFile(path);
+  CheckSchema(j, "graspscore.limits/1", path);
+  spec.tau_max_Nm = Vec3FromJson(Require(j, "tau_max_Nm", path, ""), path, "tau_max_Nm");
+  for (int i = 0; i < 3; ++i)
+    if (spec.tau_max_Nm[i] <= 0)
+      ThrowInput(path, "tau_max_Nm[" + std::to_string(i) + "]",
+                 "must be > 0, got " + FormatNumber(spec.tau_max_Nm[i]));
+  spec.tau_max_source = "limits file " + path;
+  if (j.contains("margin_threshold"))
+    spec.ranking.margin_threshold =
+        PositiveNumber(j, "margin_threshold", path, spec.ranking.margin_threshold);
+}
+
+}  // namespace graspscore

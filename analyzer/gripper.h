@@ -1,0 +1,67 @@
+// The gripper specification (graspscore.gripper/1): opening, grip force, per-axis torque
+// limits and the clustering/ranking parameters used to recommend grasps.
+#pragma once
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "analyzer/pose.h"
+
+namespace graspscore {
+
+// An oriented box in the gripper frame G, used for collision checks.
+struct GripperBox {
+  std::string name;
+  Pose X_GB = Pose::Identity();             // box centre and axes in G
+  Eigen::Vector3d half_extents_m{0, 0, 0};  // [m]
+};
+
+// Greedy clustering of grasps by pose distance.
+struct ClusteringParams {
+  double position_threshold_m = 0.02;  // same cluster if grasp centres are closer [m]
+  double angle_threshold_rad = 0.5236; // ... and orientations closer (π-flip about x aside) [rad]
+};
+
+// Ranking of cluster representatives by margin.
+struct RankingParams {
+  double margin_threshold = 1.0;  // recommended only if margin ≤ this (unitless)
+  int recommended_count = 5;      // at most this many recommended per test
+};
+
+struct GripperSpec {
+  std::string name = "fetch";
+  double max_opening_m = 0.10;              // widest finger opening [m]
+  double grip_force_N = 100.0;              // squeeze force on the object [N]
+  Eigen::Vector3d tau_max_Nm{1, 1, 1};      // max static torque about G's x, y, z [N·m]
+  std::string tau_max_source = "default";   // how tau_max was obtained
+  ClusteringParams clustering;
+  RankingParams ranking;
+  std::string mjcf;                         // MJCF file of this gripper (relative to the spec)
+  std::vector<GripperBox> palm_boxes;       // fixed in G
+  GripperBox finger_box;                    // +y finger at zero opening (inner face on y = 0)
+  double pad_length_m = 0.060;              // pad extent along x [m]
+  double pad_height_m = 0.0264;             // pad extent along z [m]
+  double pad_center_x_m = 0.001;            // pad centre along x in G [m]
+};
+
+// Collision boxes of the gripper in G at a given opening (palm boxes, then the +y and −y
+// fingers, each moved out by width/2).
+std::vector<GripperBox> GripperBoxesAt(const GripperSpec& spec, double width_m);
+
+// Reads a graspscore.gripper/1 file. Errors name the file and field.
+GripperSpec ReadGripperSpec(const std::string& path);
+
+// Parses a graspscore.gripper/1 document (`where` names it in errors).
+GripperSpec GripperSpecFromJson(const nlohmann::json& j, const std::string& where);
+
+// The shipped Fetch spec, mjcf/fetch_gripper.json.
+GripperSpec DefaultGripperSpec();
+
+// Applies a graspscore.limits/1 file (tau_max and ranking thresholds) to a spec.
+void ApplyLimits(const std::string& path, GripperSpec& spec);
+
+// Root of the built-in data (GRASPSCORE_DATA_DIR, else the source tree).
+std::string DataDir();
+
+}  // namespace graspscore

@@ -1,0 +1,74 @@
+#include "analyzer/json_util.h"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "analyzer/error.h"
+
+namespace graspscore {
+
+nlohmann::json ReadJsonFile(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) ThrowInput(path, "", "cannot open file");
+  try {
+    return nlohmann::json::parse(in);
+  } catch (const nlohmann::json::parse_error& e) {
+    ThrowInput(path, "", std::string("malformed JSON: ") + e.what());
+  }
+}
+
+void WriteJsonFile(const std::string& path, const nlohmann::json& j) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp);
+    if (!out) ThrowInput(path, "", "cannot write file");
+    out << j.dump(1) << '\n';
+    if (!out) ThrowInput(path, "", "write failed");
+  }
+  std::filesystem::rename(tmp, path);
+}
+
+void CheckSchema(const nlohmann::json& j, const std::string& expected, const std::string& where) {
+  if (!j.is_object()) ThrowInput(where, "", "expected a JSON object");
+  if (!j.contains("schema")) ThrowInput(where, "schema", "missing (expected \"" + expected + "\")");
+  if (j["schema"] != expected)
+    ThrowInput(where, "schema", "expected \"" + expected + "\", got " + j["schema"].dump());
+}
+
+const nlohmann::json& Require(const nlohmann::json& j, const std::string& key,
+                              const std::string& where, const std::string& prefix) {
+  const std::string field = prefix.empty() ? key : prefix + "." + key;
+  if (!j.is_object()) ThrowInput(where, prefix, "expected a JSON object, got " + j.dump());
+  auto it = j.find(key);
+  if (it == j.end()) ThrowInput(where, field, "missing");
+  return *it;
+}
+
+double Number(const nlohmann::json& j, const std::string& key, const std::string& where,
+              double fallback) {
+  if (!j.is_object()) ThrowInput(where, "", "expected a JSON object, got " + j.dump());
+  auto it = j.find(key);
+  if (it == j.end()) return fallback;
+  if (!it->is_number()) ThrowInput(where, key, "expected a number, got " + it->dump());
+  const double v = it->get<double>();
+  if (!std::isfinite(v)) ThrowInput(where, key, "must be finite, got " + FormatNumber(v));
+  return v;
+}
+
+double PositiveNumber(const nlohmann::json& j, const std::string& key, const std::string& where,
+                      double fallback) {
+  const double v = Number(j, key, where, fallback);
+  if (!(v > 0)) ThrowInput(where, key, "must be > 0, got " + FormatNumber(v));
+  return v;
+}
+
+std::string FormatNumber(double v) {
+  std::ostringstream s;
+  s.precision(10);
+  s << v;
+  return s.str();
+}
+
+}  // namespace graspscore

@@ -1,0 +1,33 @@
+// Small checked accessors for reading graspscore's JSON files.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+
+namespace graspscore {
+
+// Parses a JSON file; throws InputError naming the file for a missing file or bad JSON.
+nlohmann::json ReadJsonFile(const std::string& path);
+
+// Writes JSON to a file (pretty, indent 1) atomically (temp file + rename).
+void WriteJsonFile(const std::string& path, const nlohmann::json& j);
+
+// Checks j["schema"] == expected.
+void CheckSchema(const nlohmann::json& j, const std::string& expected, const std::string& where);
+
+// j[key], or InputError "<where>: <prefix.key>: missing".
+const nlohmann::json& Require(const nlohmann::json& j, const std::string& key,
+                              const std::string& where, const std::string& prefix);
+
+// A finite number at j[key]; `fallback` when absent.
+double Number(const nlohmann::json& j, const std::string& key, const std::string& where,
+              double fallback);
+
+// A finite number > 0 at j[key]; `fallback` when absent.
+double PositiveNumber(const nlohmann::json& j, const std::string& key, const std::string& where,
+                      double fallback);
+
+// A number printed for messages (10 significant digits).
+std::string FormatNumber(double v);
+
+}  // namespace graspscore

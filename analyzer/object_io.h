@@ -1,0 +1,30 @@
+// Loading object models: built-in names, graspscore.object/1 JSON, and mesh files (assimp).
+#pragma once
+
+#include <nlohmann/json_fwd.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "analyzer/object.h"
+
+namespace graspscore {
+
+// Names of the built-in objects in mjcf/objects/ (hammer, pan, ...).
+std::vector<std::string> BuiltinObjectNames();
+
+// Loads an object from a built-in name, a graspscore.object/1 file, or a mesh file
+// (OBJ, STL, PLY, glTF, ... through assimp; each mesh in the file becomes a part) with
+// mass_kg required for a mesh. Computes mass properties and the resting pose.
+// URDF files are handled by the mjcf library (urdfdom). Throws InputError on bad input.
+ObjectModel LoadObject(const std::string& spec, std::optional<double> mass_kg);
+
+// Parses a graspscore.object/1 document; `where` names it in errors; mesh paths are
+// resolved relative to base_dir.
+ObjectModel ObjectFromJson(const nlohmann::json& j, const std::string& where,
+                           const std::string& base_dir);
+
+// Reads every mesh of a mesh file as triangle meshes (one per mesh in the file).
+std::vector<TriangleMesh> ReadMeshFile(const std::string& path);
+
+}  // namespace graspscore

@@ -1,0 +1,39 @@
+# Helpers that keep every folder's CMakeLists.txt a few lines long.
+
+set(GRASPSCORE_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+
+# graspscore_library(<folder> SOURCES ... [DEPS ...] [PRIVATE_DEPS ...])
+# Declares the library graspscore_<folder> with the alias graspscore::<folder>.
+function(graspscore_library name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;PRIVATE_DEPS" ${ARGN})
+  add_library(graspscore_${name} STATIC ${ARG_SOURCES})
+  add_library(graspscore::${name} ALIAS graspscore_${name})
+  target_include_directories(graspscore_${name} PUBLIC ${PROJECT_SOURCE_DIR})
+  target_link_libraries(graspscore_${name} PUBLIC ${ARG_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
+  target_compile_options(graspscore_${name} PRIVATE ${GRASPSCORE_WARNINGS})
+  target_compile_definitions(graspscore_${name}
+    PRIVATE GRASPSCORE_SOURCE_DIR="${GRASPSCORE_SOURCE_DIR}")
+endfunction()
+
+# graspscore_test(<name> SOURCES ... DEPS ...)
+# Declares a GoogleTest executable and registers its tests with CTest.
+function(graspscore_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gtest_main)
+  target_compile_options(${name} PRIVATE ${GRASPSCORE_WARNINGS})
+  target_compile_definitions(${name}
+    PRIVATE GRASPSCORE_SOURCE_DIR="${GRASPSCORE_SOURCE_DIR}"
+            GRASPSCORE_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+# graspscore_benchmark(<name> SOURCES ... DEPS ...)
+function(graspscore_benchmark name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  find_package(benchmark REQUIRED)
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_DEPS} benchmark::benchmark)
+  target_compile_options(${name} PRIVATE ${GRASPSCORE_WARNINGS})
+  target_compile_definitions(${name} PRIVATE GRASPSCORE_SOURCE_DIR="${GRASPSCORE_SOURCE_DIR}")
+endfunction()

@@ -1,0 +1,20 @@
+#!/usr/bin/env bash
+# Installs the Debian packages graspscore builds against, when any is missing.
+set -euo pipefail
+packages=(
+  cmake g++ make ninja-build pkg-config
+  libmujoco-dev libeigen3-dev libassimp-dev liburdfdom-dev libosmesa6-dev
+  nlohmann-json3-dev libcli11-dev libspdlog-dev libpng-dev libhdf5-dev libtbb-dev
+  libbullet-extras-dev libgtest-dev libbenchmark-dev
+)
+if [[ "${GRASPSCORE_WITH_CHROMIUM:-0}" == 1 ]]; then packages+=(chromium); fi
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if ((${#missing[@]} == 0)); then exit 0; fi
+echo "graspscore setup: installing ${missing[*]}" >&2
+sudo_cmd=()
+if [[ $(id -u) -ne 0 ]]; then sudo_cmd=(sudo); fi
+"${sudo_cmd[@]}" apt-get update -qq
+DEBIAN_FRONTEND=noninteractive "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"

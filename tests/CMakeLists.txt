@@ -1,0 +1,11 @@
+# One test executable per source folder; tests/<folder>/*_test.cc mirror <folder>/*.cc.
+foreach(folder analyzer mjcf validator renders cli experiments)
+  file(GLOB folder_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*_test.cc)
+  if(folder_tests AND TARGET graspscore_${folder})
+    graspscore_test(${folder}_tests SOURCES ${folder_tests} DEPS graspscore::${folder})
+  elseif(folder_tests AND folder STREQUAL "cli")
+    graspscore_test(cli_tests SOURCES ${folder_tests} DEPS graspscore::analyzer)
+    add_dependencies(cli_tests graspscore)
+    target_compile_definitions(cli_tests PRIVATE GRASPSCORE_EXE="$<TARGET_FILE:graspscore>")
+  endif()
+endforeach()
