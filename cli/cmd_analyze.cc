@@ -1,0 +1,76 @@
+// graspscore analyze: the torque analysis of a grasp set.
+#include <iostream>
+#include <optional>
+
+#include "analyzer/analysis.h"
+#include "analyzer/error.h"
+#include "analyzer/json_util.h"
+#include "cli/command.h"
+#include "cli/common.h"
+
+namespace graspscore::cli {
+namespace {
+
+struct AnalyzeArgs {
+  std::string object;
+  std::optional<double> mass_kg;
+  std::string grasps;
+  std::string gripper;
+  std::string limits;
+  double table_friction = 0.5;
+  int slide_directions = 16;
+  bool per_direction = false;
+  std::string out;
+};
+
+int RunAnalyze(const AnalyzeArgs& args) {
+  const GripperSpec gripper = LoadGripperArg(args.gripper, args.limits);
+  const ObjectModel object = LoadObjectArg(args.object, args.mass_kg);
+  const std::vector<Grasp> grasps = ReadGrasps(args.grasps, &gripper);
+  AnalysisOptions options;
+  options.table_friction = args.table_friction;
+  options.slide_directions = args.slide_directions;
+  options.per_direction = args.per_direction;
+  const Analysis analysis = AnalyzeGrasps(object, gripper, grasps, options);
+  WriteJsonFile(args.out, AnalysisToJson(analysis));
+  int lift = 0, slide = 0, both = 0;
+  for (const auto& g : analysis.grasps) {
+    lift += g.lift.stable;
+    slide += g.slide.stable;
+    both += g.lift.stable && g.slide.stable;
+  }
+  std::cout << "analyzed " << analysis.grasps.size() << " grasps on " << object.name << " ("
+            << object.props_O.mass_kg << " kg): " << lift << " stable for lifting, " << slide
+            << " for sliding, " << both << " for both; tau_max = ["
+            << gripper.tau_max_Nm.transpose() << "] N·m (" << gripper.tau_max_source
+            << "); wrote " << args.out << '\n';
+  return 0;
+}
+
+void AddAnalyze(CLI::App& app, Runner& run) {
+  auto args = std::make_shared<AnalyzeArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "analyze", "Torque analysis of a grasp set: lift and slide stability, clusters, ranks");
+  cmd->add_option("--object", args->object, ObjectHelp())->required();
+  cmd->add_option("--mass", args->mass_kg, "object mass [kg] (required for a bare mesh)");
+  cmd->add_option("--grasps", args->grasps, "graspscore.grasps/1 file (poses in the object frame)")
+      ->required();
+  cmd->add_option("--gripper", args->gripper, "graspscore.gripper/1 spec (default: shipped Fetch)");
+  cmd->add_option("--limits", args->limits, "graspscore.limits/1 file from `graspscore calibrate`");
+  cmd->add_option("--table-friction", args->table_friction,
+                  "friction coefficient between object and table (default 0.5)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--slide-directions", args->slide_directions,
+                  "number K of slide directions 2πk/K (default 16)")
+      ->check(CLI::Range(1, 3600));
+  cmd->add_flag("--per-direction", args->per_direction, "write τ_G of every slide direction");
+  cmd->add_option("--out", args->out, "analysis file to write (graspscore.analysis/1)")
+      ->required();
+  cmd->callback([args, &run] { run = [args] { return RunAnalyze(*args); }; });
+}
+
+}  // namespace
+
+GRASPSCORE_COMMAND("analyze", AddAnalyze);
+
+}  // namespace graspscore::cli
