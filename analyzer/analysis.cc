@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 #include <numbers>
 #include <numeric>
+#include <unordered_map>
 
 #include "analyzer/error.h"
 #include "analyzer/json_util.h"
@@ -17,23 +18,42 @@ double GraspAngleDistance(const Eigen::Matrix3d& R_OA, const Eigen::Matrix3d& R_
 }
 
 std::vector<int> ClusterGrasps(const std::vector<Grasp>& grasps, const ClusteringParams& params) {
-  std::vector<int> cluster(grasps.size(), -1);
+  // Leaders are hashed into a grid of cells one position threshold wide, so that a grasp
+  // only looks at leaders in the 27 cells around it; it joins the lowest-numbered cluster
+  // among the leaders within both thresholds (the same result as scanning all leaders).
+  const double cell = params.position_threshold_m;
+  auto key = [](long long x, long long y, long long z) {
+    return (x * 73856093LL) ^ (y * 19349663LL) ^ (z * 83492791LL);
+  };
+  std::unordered_map<long long, std::vector<int>> grid;
   std::vector<size_t> leaders;
+  std::vector<int> cluster(grasps.size(), -1);
   for (size_t i = 0; i < grasps.size(); ++i) {
-    for (size_t c = 0; c < leaders.size(); ++c) {
-      const Grasp& leader = grasps[leaders[c]];
-      if ((grasps[i].X_OG.translation() - leader.X_OG.translation()).norm() <=
-              params.position_threshold_m &&
-          GraspAngleDistance(leader.X_OG.linear(), grasps[i].X_OG.linear()) <=
-              params.angle_threshold_rad) {
-        cluster[i] = static_cast<int>(c);
-        break;
-      }
-    }
-    if (cluster[i] < 0) {
-      cluster[i] = static_cast<int>(leaders.size());
+    const Eigen::Vector3d p = grasps[i].X_OG.translation();
+    const long long cx = static_cast<long long>(std::floor(p.x() / cell));
+    const long long cy = static_cast<long long>(std::floor(p.y() / cell));
+    const long long cz = static_cast<long long>(std::floor(p.z() / cell));
+    int best = -1;
+    for (long long dx = -1; dx <= 1; ++dx)
+      for (long long dy = -1; dy <= 1; ++dy)
+        for (long long dz = -1; dz <= 1; ++dz) {
+          auto it = grid.find(key(cx + dx, cy + dy, cz + dz));
+          if (it == grid.end()) continue;
+          for (int c : it->second) {
+            if (best >= 0 && c >= best) continue;
+            const Grasp& leader = grasps[leaders[static_cast<size_t>(c)]];
+            if ((p - leader.X_OG.translation()).norm() <= params.position_threshold_m &&
+                GraspAngleDistance(leader.X_OG.linear(), grasps[i].X_OG.linear()) <=
+                    params.angle_threshold_rad)
+              best = c;
+          }
+        }
+    if (best < 0) {
+      best = static_cast<int>(leaders.size());
       leaders.push_back(i);
+      grid[key(cx, cy, cz)].push_back(best);
     }
+    cluster[i] = best;
   }
   return cluster;
 }

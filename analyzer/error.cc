@@ -5,8 +5,12 @@ namespace graspscore {
 std::string InputMessage(const std::string& where, const std::string& field,
                          const std::string& what) {
   std::string msg = where;
-  if (!field.empty()) msg += (msg.empty() ? "" : ": ") + field;
-  msg += ": " + what;
+  if (!field.empty()) {
+    if (!msg.empty()) msg.append(": ");
+    msg.append(field);
+  }
+  msg.append(": ");
+  msg.append(what);
   return msg;
 }
 

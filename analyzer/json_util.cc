@@ -14,7 +14,7 @@ nlohmann::json ReadJsonFile(const std::string& path) {
   if (!in) ThrowInput(path, "", "cannot open file");
   try {
     return nlohmann::json::parse(in);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {
     ThrowInput(path, "", std::string("malformed JSON: ") + e.what());
   }
 }

@@ -2,8 +2,24 @@
 
 #include <cmath>
 #include <numbers>
+#include <utility>
 
 namespace graspscore {
+namespace {
+
+// (cos θ_k, sin θ_k) for θ_k = 2πk/K, computed once per K and thread.
+const std::vector<std::pair<double, double>>& DirectionTable(int K) {
+  thread_local int cached_K = -1;
+  thread_local std::vector<std::pair<double, double>> table;
+  if (K != cached_K) {
+    table.clear();
+    for (double theta : SlideDirections(K)) table.emplace_back(std::cos(theta), std::sin(theta));
+    cached_K = K;
+  }
+  return table;
+}
+
+}  // namespace
 
 Eigen::Vector3d LiftTorque_G(const Pose& X_WG, const Eigen::Vector3d& p_WC, double mass_kg) {
   const Eigen::Vector3d F_W(0, 0, -mass_kg * kGravity);
@@ -55,9 +71,10 @@ SlideResult AnalyzeSlide(const TorqueScene& scene, const Pose& X_OG,
   r.margin = -1.0;
   const int K = scene.slide_directions;
   if (per_direction_tau_G != nullptr) per_direction_tau_G->resize(static_cast<size_t>(K));
+  const auto& directions = DirectionTable(K);
   for (int k = 0; k < K; ++k) {
-    const double theta = 2.0 * std::numbers::pi * k / K;
-    const Eigen::Vector3d tau = std::cos(theta) * a_G + std::sin(theta) * b_G;
+    const auto [c, s] = directions[static_cast<size_t>(k)];
+    const Eigen::Vector3d tau = c * a_G + s * b_G;
     const double m = tau.cwiseAbs().cwiseProduct(inv_max).maxCoeff();
     if (per_direction_tau_G != nullptr) (*per_direction_tau_G)[static_cast<size_t>(k)] = tau;
     if (m > r.margin) {
