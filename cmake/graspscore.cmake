@@ -1,6 +1,8 @@
 # Helpers that keep every folder's CMakeLists.txt a few lines long.
 
-set(GRASPSCORE_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+# -Wno-restrict: GCC 12 reports a false -Wrestrict inside libstdc++ for `"literal" + std::string`
+# at -O2 (GCC bug 105329); it points at no project code.
+set(GRASPSCORE_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion -Wno-restrict)
 
 # graspscore_library(<folder> SOURCES ... [DEPS ...] [PRIVATE_DEPS ...])
 # Declares the library graspscore_<folder> with the alias graspscore::<folder>.
