@@ -17,11 +17,26 @@ double GraspAngleDistance(const Eigen::Matrix3d& R_OA, const Eigen::Matrix3d& R_
   return std::min(RotationAngle(R_OA, R_OB), RotationAngle(R_OA, R_OB * flip));
 }
 
+namespace {
+
+// GraspAngleDistance(R_OA, R_OB) ≤ a, decided from traces: trace(R_OAᵀ R_OB) = Σ col dots,
+// and the finger-swapped R_OB·Rx(π) negates the y and z column dots.
+bool WithinAngle(const Eigen::Matrix3d& R_OA, const Eigen::Matrix3d& R_OB, double min_trace) {
+  const double dx = R_OA.col(0).dot(R_OB.col(0));
+  const double dyz = R_OA.col(1).dot(R_OB.col(1)) + R_OA.col(2).dot(R_OB.col(2));
+  return dx + dyz >= min_trace || dx - dyz >= min_trace;
+}
+
+}  // namespace
+
 std::vector<int> ClusterGrasps(const std::vector<Grasp>& grasps, const ClusteringParams& params) {
   // Leaders are hashed into a grid of cells one position threshold wide, so that a grasp
   // only looks at leaders in the 27 cells around it; it joins the lowest-numbered cluster
   // among the leaders within both thresholds (the same result as scanning all leaders).
   const double cell = params.position_threshold_m;
+  const double r2 = cell * cell;
+  // angle(R) ≤ a  ⟺  trace(R) ≥ 1 + 2 cos a.
+  const double min_trace = 1.0 + 2.0 * std::cos(params.angle_threshold_rad);
   auto key = [](long long x, long long y, long long z) {
     return (x * 73856093LL) ^ (y * 19349663LL) ^ (z * 83492791LL);
   };
@@ -42,9 +57,8 @@ std::vector<int> ClusterGrasps(const std::vector<Grasp>& grasps, const Clusterin
           for (int c : it->second) {
             if (best >= 0 && c >= best) continue;
             const Grasp& leader = grasps[leaders[static_cast<size_t>(c)]];
-            if ((p - leader.X_OG.translation()).norm() <= params.position_threshold_m &&
-                GraspAngleDistance(leader.X_OG.linear(), grasps[i].X_OG.linear()) <=
-                    params.angle_threshold_rad)
+            if ((p - leader.X_OG.translation()).squaredNorm() <= r2 &&
+                WithinAngle(leader.X_OG.linear(), grasps[i].X_OG.linear(), min_trace))
               best = c;
           }
         }
