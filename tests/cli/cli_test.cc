@@ -1,0 +1,120 @@
+// End-to-end tests of the graspscore command: exit codes and messages on bad input, and
+// the analysis file it writes.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+namespace {
+
+struct Result {
+  int code;
+  std::string output;  // stdout and stderr together
+};
+
+Result Run(const std::string& args) {
+  const std::string cmd = std::string(GRASPSCORE_EXE) + " " + args + " 2>&1";
+  FILE* pipe = popen(cmd.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf{};
+  while (pipe != nullptr && fgets(buf.data(), buf.size(), pipe) != nullptr) out += buf.data();
+  const int status = pipe != nullptr ? pclose(pipe) : -1;
+  return {WEXITSTATUS(status), out};
+}
+
+std::filesystem::path Dir(const std::string& name) {
+  auto d = std::filesystem::temp_directory_path() / ("graspscore_cli_" + name);
+  std::filesystem::remove_all(d);
+  std::filesystem::create_directories(d);
+  return d;
+}
+
+std::string Write(const std::filesystem::path& p, const std::string& text) {
+  std::ofstream(p) << text;
+  return p.string();
+}
+
+const char* kGrasps = R"({"schema":"graspscore.grasps/1","frame":"object","grasps":[
+  {"id":"a","X_OG":[[1,0,0,0],[0,1,0,0],[0,0,1,0.02],[0,0,0,1]],"width":0.04,"score":1},
+  {"id":"b","X_OG":[[1,0,0,0.05],[0,1,0,0],[0,0,1,0.02],[0,0,0,1]],"width":0.04,"score":1}]})";
+
+TEST(Cli, HelpListsSubcommandsAndExitsZero) {
+  const Result r = Run("--help");
+  EXPECT_EQ(r.code, 0);
+  EXPECT_NE(r.output.find("analyze"), std::string::npos);
+  const Result a = Run("analyze --help");
+  EXPECT_EQ(a.code, 0);
+  EXPECT_NE(a.output.find("--table-friction"), std::string::npos);
+}
+
+TEST(Cli, BadUsageExitsTwo) {
+  EXPECT_EQ(Run("").code, 2);
+  EXPECT_EQ(Run("analyze --object hammer").code, 2);          // --grasps and --out missing
+  EXPECT_EQ(Run("no-such-command").code, 2);
+}
+
+TEST(Cli, AnalyzeWritesAnAnalysisOfABuiltInObject) {
+  const auto d = Dir("analyze_ok");
+  const std::string grasps = Write(d / "g.json", kGrasps);
+  const std::string out = (d / "a.json").string();
+  const Result r = Run("analyze --object hammer --grasps " + grasps + " --out " + out +
+                       " --per-direction --slide-directions 8");
+  ASSERT_EQ(r.code, 0) << r.output;
+  std::ifstream in(out);
+  const nlohmann::json j = nlohmann::json::parse(in);
+  EXPECT_EQ(j["schema"], "graspscore.analysis/1");
+  EXPECT_EQ(j["object"]["name"], "hammer");
+  EXPECT_NEAR(j["object"]["mass"].get<double>(), 0.10, 1e-12);
+  ASSERT_EQ(j["grasps"].size(), 2u);
+  EXPECT_EQ(j["grasps"][0]["slide"]["per_direction"].size(), 8u);
+  EXPECT_EQ(j["slide_directions"], 8);
+}
+
+// Each bad input exits 2 and names the file, the field (with the grasp index) and the value.
+TEST(Cli, BadInputsExitTwoNamingFileFieldAndValue) {
+  const auto d = Dir("analyze_bad");
+  const std::string out = (d / "a.json").string();
+  struct Case {
+    std::string name, args;
+    std::vector<std::string> needles;
+  };
+  const std::string wide = Write(d / "wide.json", R"({"schema":"graspscore.grasps/1","grasps":[
+      {"id":"a","X_OG":[[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]],"width":0.04},
+      {"id":"b","X_OG":[[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]],"width":0.25}]})");
+  const std::string skew = Write(d / "skew.json", R"({"schema":"graspscore.grasps/1","grasps":[
+      {"id":"a","X_OG":[[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]],"width":0.04},
+      {"id":"b","X_OG":[[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]],"width":0.04},
+      {"id":"c","X_OG":[[1,0.2,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]],"width":0.04}]})");
+  const std::string broken = Write(d / "broken.json", R"({"schema":"graspscore.grasps/1","grasps":[)");
+  const std::string grasps = Write(d / "g.json", kGrasps);
+  const std::string negmass = Write(d / "neg.json", R"({"schema":"graspscore.object/1","name":"neg",
+      "parts":[{"name":"a","type":"box","size":[0.02,0.02,0.02],"density":500},
+               {"name":"b","type":"box","size":[0.02,0.02,0.02],"mass":-1}]})");
+  const std::vector<Case> cases = {
+      {"missing grasps file", "analyze --object hammer --grasps " + (d / "nope.json").string() + " --out " + out,
+       {"nope.json", "cannot open"}},
+      {"malformed grasps", "analyze --object hammer --grasps " + broken + " --out " + out,
+       {"broken.json", "malformed JSON"}},
+      {"width beyond opening", "analyze --object hammer --grasps " + wide + " --out " + out,
+       {"wide.json", "grasps[1].width", "0.25"}},
+      {"non-orthonormal", "analyze --object hammer --grasps " + skew + " --out " + out,
+       {"skew.json", "grasps[2].X_OG", "orthonormal"}},
+      {"unknown object", "analyze --object anvil --grasps " + grasps + " --out " + out, {"anvil"}},
+      {"negative part mass", "analyze --object " + negmass + " --grasps " + grasps + " --out " + out,
+       {"neg.json", "parts[1].mass", "-1"}},
+      {"negative --mass", "analyze --object hammer --mass -2 --grasps " + grasps + " --out " + out,
+       {"--mass", "-2"}},
+  };
+  for (const Case& c : cases) {
+    const Result r = Run(c.args);
+    EXPECT_EQ(r.code, 2) << c.name << ": " << r.output;
+    for (const auto& n : c.needles)
+      EXPECT_NE(r.output.find(n), std::string::npos) << c.name << ": '" << n << "' not in: " << r.output;
+  }
+}
+
+}  // namespace
