@@ -137,12 +137,18 @@ long long Score(const FitData& d, const Eigen::Vector3d& t) {
   return tp * d.N - fp * d.P;
 }
 
+// The best cut on one axis with the other two held.
+struct AxisCut {
+  double threshold = 0.0;
+  long long score = 0;  // Score() with this threshold
+};
+
 // The best threshold on `axis` with the other two held at t (see the header comment).
-double BestAxisThreshold(const FitData& d, const Eigen::Vector3d& t, int axis, double prior) {
+AxisCut BestAxisCut(const FitData& d, const Eigen::Vector3d& t, int axis, double prior) {
   std::vector<std::pair<double, char>> v;
   for (size_t i = 0; i < d.stable.size(); ++i)
     if (Passes(d, i, t, axis)) v.emplace_back(d.abs_tau[i][axis], d.stable[i]);
-  if (v.empty()) return t[axis];  // the axis decides nothing here
+  if (v.empty()) return {t[axis], 0};  // the axis decides nothing here
   std::sort(v.begin(), v.end());
   // Distinct values and the counts admitted by the cut after each group.
   std::vector<double> values;
@@ -163,35 +169,53 @@ double BestAxisThreshold(const FitData& d, const Eigen::Vector3d& t, int axis, d
   for (size_t c = first; c <= G; ++c)
     if (score[c] == best) tied.push_back(c);
   const size_t c = tied[(tied.size() - 1) / 2];
-  if (c == G) return prior >= values[G - 1] ? prior : values[G - 1];
-  if (c == 0) return prior < values[0] ? prior : 0.5 * values[0];
-  return GapMidpoint(values[c - 1], values[c]);
+  if (c == G) return {prior >= values[G - 1] ? prior : values[G - 1], best};
+  if (c == 0) return {prior < values[0] ? prior : 0.5 * values[0], best};
+  return {GapMidpoint(values[c - 1], values[c]), best};
 }
 
 struct DescentResult {
   Eigen::Vector3d t;
   long long score = 0;
-  int sweeps = 0;
+  int steps = 0;
   bool converged = false;
 };
 
+// Greedy coordinate ascent: each step moves the one axis whose best cut raises the score
+// most; at a local optimum every axis is centred among its tied cuts, and the ascent goes
+// on if that opened a better cut.
 DescentResult CoordinateDescent(const FitData& d, const Eigen::Vector3d& start,
-                                const Eigen::Vector3d& prior, int max_sweeps) {
+                                const Eigen::Vector3d& prior, int max_steps) {
   DescentResult r;
   r.t = start;
-  for (int sweep = 1; sweep <= max_sweeps && !r.converged; ++sweep) {
-    bool changed = false;
+  long long score = Score(d, r.t);
+  for (int step = 1; step <= max_steps; ++step) {
+    r.steps = step;
+    std::array<AxisCut, 3> cuts;
+    int best = -1;
     for (int a = 0; a < 3; ++a) {
-      const double next = BestAxisThreshold(d, r.t, a, prior[a]);
-      if (next != r.t[a]) {
-        r.t[a] = next;
-        changed = true;
-      }
+      cuts[static_cast<size_t>(a)] = BestAxisCut(d, r.t, a, prior[a]);
+      const long long s = cuts[static_cast<size_t>(a)].score;
+      if (s > score && (best < 0 || s > cuts[static_cast<size_t>(best)].score)) best = a;
     }
-    r.sweeps = sweep;
-    r.converged = !changed;
+    if (best >= 0) {
+      r.t[best] = cuts[static_cast<size_t>(best)].threshold;
+      score = cuts[static_cast<size_t>(best)].score;
+      continue;
+    }
+    bool moved = false;
+    for (int a = 0; a < 3; ++a) {
+      const double centred = BestAxisCut(d, r.t, a, prior[a]).threshold;
+      moved |= centred != r.t[a];
+      r.t[a] = centred;
+    }
+    if (!moved) {
+      r.converged = true;
+      break;
+    }
+    score = Score(d, r.t);
   }
-  r.score = Score(d, r.t);
+  r.score = score;
   return r;
 }
 
@@ -267,15 +291,15 @@ FitResult FitLimits(const std::vector<LabelledExample>& examples, const Limits& 
   for (const auto& a : d.abs_tau) open = open.cwiseMax(a);
   for (int a = 0; a < 3; ++a)
     if (!(open[a] > 0)) open[a] = prior.tau_max_Nm[a];
-  const int sweeps = std::max(1, params.max_sweeps);
-  const DescentResult from_prior = CoordinateDescent(d, prior.tau_max_Nm, prior.tau_max_Nm, sweeps);
-  const DescentResult from_open = CoordinateDescent(d, open, prior.tau_max_Nm, sweeps);
+  const int steps = std::max(1, params.max_steps);
+  const DescentResult from_prior = CoordinateDescent(d, prior.tau_max_Nm, prior.tau_max_Nm, steps);
+  const DescentResult from_open = CoordinateDescent(d, open, prior.tau_max_Nm, steps);
   const DescentResult& best = from_open.score > from_prior.score ? from_open : from_prior;
   if (!best.converged)
-    r.warnings.push_back("coordinate descent did not settle within " + std::to_string(sweeps) +
-                         " sweeps");
+    r.warnings.push_back("coordinate ascent did not settle within " + std::to_string(steps) +
+                         " steps");
   r.limits.tau_max_Nm = best.t;
-  r.sweeps = best.sweeps;
+  r.steps = best.steps;
   r.axes = DescribeAxes(d, best.t, prior.tau_max_Nm);
   r.balanced_accuracy = BalancedAccuracy(Agreement(examples, best.t).all);
   r.limits.margin_threshold =
@@ -441,9 +465,9 @@ nlohmann::json CalibrationToJson(const Calibration& c) {
       {"objective",
        "tau_max: maximise balanced accuracy 1/2 (TP/(TP+FN) + TN/(TN+FP)) over the pooled "
        "training examples, stable = positive, predicted stable iff |tau_G,i| <= tau_max_i for "
-       "every axis; coordinate descent over the axes with thresholds at geometric midpoints "
-       "of neighbouring sorted |tau_G,i|, ties to the median cut, starts at the prior and at "
-       "all-open limits"},
+       "every axis; greedy coordinate ascent (each step moves the axis whose best cut gains "
+       "most) over thresholds at geometric midpoints of neighbouring sorted |tau_G,i|, ties "
+       "to the median cut, from the prior and from all-open limits (the better kept)"},
       {"margin_objective",
        "margin_threshold: maximise the precision of recommended (max_i |tau_G,i|/tau_max_i <= "
        "m, fitted tau_max) subject to recall of stable examples >= recall_floor; ties to the "
@@ -454,7 +478,7 @@ nlohmann::json CalibrationToJson(const Calibration& c) {
       {"prior", LimitsJson(c.prior)},
       {"training",
        {{"balanced_accuracy", Ratio(c.fit.balanced_accuracy)},
-        {"sweeps", c.fit.sweeps},
+        {"steps", c.fit.steps},
         {"axes", std::move(axes)}}},
       {"folds", cv.folds},
       {"fold_objects", std::move(fold_objects)},

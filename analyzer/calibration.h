@@ -8,16 +8,18 @@
 // Objective for τmax: maximise the balanced accuracy
 //   BA = ½ (TP / (TP + FN) + TN / (TN + FP))
 // over the pooled training examples (all tests together: one gripper, one τmax). It is
-// maximised by coordinate descent over the three axes: for one axis, with the other two
-// held, the examples that pass the other axes are sorted by |τ_i| and every cut between
-// neighbouring distinct values is scored exactly (in integers, TP·N − FP·P); the best cut
-// wins, ties going to the median of the tied cuts, and the threshold is placed at the
-// geometric midpoint of the gap around the cut (the most central value, the largest
-// relative margin to both neighbours). Sweeps repeat until a sweep changes nothing. Two
-// starts are run, the prior τmax and "every axis open" (each τmax_i at the largest |τ_i|),
-// and the better (the prior on a tie) is kept. Where the best cut lies above every value
-// (or below every value) the data bound τmax_i only from one side: the prior is kept when
-// it lies on that side, else the bounding value is used.
+// maximised by greedy coordinate ascent over the three axes: for one axis, with the other
+// two held, the examples that pass the other axes are sorted by |τ_i| and every cut between
+// neighbouring distinct values is scored exactly (in integers, TP·N − FP·P); each step
+// moves the axis whose best cut gains most (a fixed x, y, z order gets stuck when the first
+// axis grabs what another axis explains). The best cut of an axis is the median of its tied
+// best cuts, and the threshold sits at the geometric midpoint of the gap around the cut
+// (the most central value, the largest relative margin to both neighbours). At a local
+// optimum every axis is centred so among its ties. Two starts are run, the prior τmax and
+// "every axis open" (each τmax_i at the largest |τ_i|), and the better (the prior on a
+// tie) is kept. Where the best cut lies above every value (or below every value) the data
+// bound τmax_i from one side only: the prior is kept when it lies on that side, else the
+// bounding value is used.
 //
 // Objective for the margin threshold m (recommended iff max_i |τ_i| / τmax_i ≤ m, with the
 // fitted τmax): maximise the precision of "recommended" subject to its recall of the
@@ -116,7 +118,7 @@ AgreementReport AgreementRecommended(const std::vector<LabelledExample>& example
 
 struct CalibrationParams {
   int folds = 5;              // k of k-fold by object (capped at the number of objects)
-  int max_sweeps = 20;        // coordinate-descent sweeps over x, y, z per start
+  int max_steps = 100;        // coordinate-ascent steps per start
   double recall_floor = 0.5;  // margin threshold: recall of stable examples ≥ this [0, 1]
 };
 
@@ -132,7 +134,7 @@ struct FitResult {
   Limits limits;
   std::array<AxisFit, 3> axes;
   double balanced_accuracy = 0.0;  // training BA at the fitted τmax; NaN for one class
-  int sweeps = 0;                  // sweeps of the winning start
+  int steps = 0;                   // coordinate-ascent steps of the winning start
   std::vector<std::string> warnings;
 };
 

@@ -209,6 +209,21 @@ TEST(FitLimits, KeepsThePriorOnAnAxisTheDataDoNotBound) {
   EXPECT_FALSE(low.axes[1].kept_prior);
 }
 
+TEST(FitLimits, MovesTheAxisThatExplainsTheFailuresNotTheFirstAxis) {
+  // Failures come from y (|τ_y| > 0.05) and happen only where |τ_x| ≥ 0.02: a cut on x alone
+  // reaches BA 0.7, and fitting x first would leave no unstable example for y to explain.
+  std::vector<LabelledExample> ex;
+  for (int i = 0; i < 50; ++i) {
+    ex.push_back(Example("a", TestKind::kSlide, {0.001 * i, 0.001 * (i % 50), 0}, true));
+    ex.push_back(Example("b", TestKind::kSlide, {0.02 + 0.0006 * i, 0.06 + 0.001 * i, 0}, false));
+  }
+  const FitResult fit = FitLimits(ex, Limits{Eigen::Vector3d(0.5, 0.1, 1), 1.0}, CalibrationParams{});
+  EXPECT_DOUBLE_EQ(fit.balanced_accuracy, 1.0);
+  EXPECT_NEAR(fit.limits.tau_max_Nm.y(), std::sqrt(0.049 * 0.06), 1e-12);
+  EXPECT_EQ(fit.limits.tau_max_Nm.x(), 0.5);  // the data do not bound x
+  EXPECT_TRUE(fit.axes[0].kept_prior);
+}
+
 TEST(FitMarginThreshold, MaximisesPrecisionSubjectToTheRecallFloor) {
   // τmax = 1 on x: margins are |τ_x|. Stable 0.1 0.2 0.3 0.6 0.8, unstable 0.5 0.7 0.9.
   std::vector<LabelledExample> ex;
