@@ -482,6 +482,13 @@ double Gjk(const ConvexShape& a, const ConvexShape& b, bool early_exit) {
   return v.norm();
 }
 
+// True when the line o + t·d (d unit) passes farther than the bound's radius from its
+// centre (with a little slack for rounding).
+bool LineMissesSphere(const Eigen::Vector3d& o, const Eigen::Vector3d& d, const PartBound& b) {
+  const Eigen::Vector3d oc = b.center_O - o;
+  return (oc - oc.dot(d) * d).squaredNorm() > b.radius_m * b.radius_m * (1 + 1e-9) + 1e-18;
+}
+
 }  // namespace
 
 double Uniform01(std::mt19937_64& rng) {
@@ -567,10 +574,15 @@ bool PointInsidePart(const Part& part, const Eigen::Vector3d& p_O, double depth_
   return false;
 }
 
-bool OnOuterSurface(const ObjectModel& object, const SurfacePoint& point, double depth_m) {
-  for (size_t i = 0; i < object.parts.size(); ++i)
-    if (static_cast<int>(i) != point.part && PointInsidePart(object.parts[i], point.p_O, depth_m))
-      return false;
+bool OnOuterSurface(const ObjectModel& object, const SurfacePoint& point, double depth_m,
+                    const std::vector<PartBound>* bounds) {
+  for (size_t i = 0; i < object.parts.size(); ++i) {
+    if (static_cast<int>(i) == point.part) continue;
+    if (bounds != nullptr &&
+        ((*bounds)[i].center_O - point.p_O).norm() > (*bounds)[i].radius_m + 1e-12)
+      continue;
+    if (PointInsidePart(object.parts[i], point.p_O, depth_m)) return false;
+  }
   return true;
 }
 
@@ -591,9 +603,11 @@ std::optional<RaySpan> RaySpanOfPart(const Part& part, int part_index,
 }
 
 std::optional<RayHit> RayCast(const ObjectModel& object, const Eigen::Vector3d& o_O,
-                              const Eigen::Vector3d& d_O, double t_max_m) {
+                              const Eigen::Vector3d& d_O, double t_max_m,
+                              const std::vector<PartBound>* bounds) {
   std::optional<RayHit> best;
   for (size_t i = 0; i < object.parts.size(); ++i) {
+    if (bounds != nullptr && LineMissesSphere(o_O, d_O, (*bounds)[i])) continue;
     const auto span = RaySpanOfPart(object.parts[i], static_cast<int>(i), o_O, d_O);
     if (!span || span->t_out < 0 || span->t_in > t_max_m) continue;
     RayHit hit;
@@ -615,11 +629,14 @@ std::optional<RayHit> RayCast(const ObjectModel& object, const Eigen::Vector3d& 
 }
 
 std::optional<RayHit> RayExit(const ObjectModel& object, const Eigen::Vector3d& p_O,
-                              const Eigen::Vector3d& d_O, double join_m) {
+                              const Eigen::Vector3d& d_O, double join_m,
+                              const std::vector<PartBound>* bounds) {
   std::vector<RaySpan> spans;
-  for (size_t i = 0; i < object.parts.size(); ++i)
+  for (size_t i = 0; i < object.parts.size(); ++i) {
+    if (bounds != nullptr && LineMissesSphere(p_O, d_O, (*bounds)[i])) continue;
     if (auto span = RaySpanOfPart(object.parts[i], static_cast<int>(i), p_O, d_O))
       spans.push_back(*span);
+  }
   std::sort(spans.begin(), spans.end(), [](const RaySpan& a, const RaySpan& b) {
     return a.t_in < b.t_in || (a.t_in == b.t_in && a.part < b.part);
   });
@@ -727,19 +744,23 @@ std::vector<PartBound> PartBounds(const ObjectModel& object) {
   bounds.reserve(object.parts.size());
   for (const Part& part : object.parts) {
     const Eigen::Vector3d& s = part.size_m;
-    Eigen::Vector3d c_P = Eigen::Vector3d::Zero();
+    Eigen::Vector3d c_P = Eigen::Vector3d::Zero(), half = Eigen::Vector3d::Zero();
     double r = 0.0;
     switch (part.shape) {
       case Shape::kBox:
+        half = s;
         r = s.norm();
         break;
       case Shape::kSphere:
+        half = Eigen::Vector3d::Constant(s.x());
         r = s.x();
         break;
       case Shape::kCylinder:
+        half = {s.x(), s.x(), s.y()};
         r = std::hypot(s.x(), s.y());
         break;
       case Shape::kCapsule:
+        half = {s.x(), s.x(), s.x() + s.y()};
         r = s.x() + s.y();
         break;
       case Shape::kMesh: {
@@ -750,13 +771,42 @@ std::vector<PartBound> PartBounds(const ObjectModel& object) {
           hi = hi.cwiseMax(v);
         }
         c_P = 0.5 * (lo + hi);
+        half = 0.5 * (hi - lo);
         for (const Eigen::Vector3d& v : part.mesh.vertices) r = std::max(r, (v - c_P).norm());
         break;
       }
     }
-    bounds.push_back({part.X_OP * c_P, r});
+    PartBound b;
+    b.center_O = part.X_OP * c_P;
+    b.radius_m = r;
+    b.box_O.X_AB = part.X_OP;
+    b.box_O.X_AB.translation() = b.center_O;
+    b.box_O.half_extents_m = half;
+    bounds.push_back(b);
   }
   return bounds;
+}
+
+bool BoxesOverlap(const OrientedBox& a, const OrientedBox& b) {
+  const Eigen::Matrix3d& Ra = a.X_AB.linear();
+  const Eigen::Matrix3d& Rb = b.X_AB.linear();
+  const Eigen::Vector3d t = b.X_AB.translation() - a.X_AB.translation();
+  auto separates = [&](const Eigen::Vector3d& axis) {
+    const double len2 = axis.squaredNorm();
+    if (len2 < 1e-18) return false;  // parallel edges: covered by the face axes
+    double ra = 0, rb = 0;
+    for (int i = 0; i < 3; ++i) {
+      ra += a.half_extents_m[i] * std::abs(Ra.col(i).dot(axis));
+      rb += b.half_extents_m[i] * std::abs(Rb.col(i).dot(axis));
+    }
+    return std::abs(t.dot(axis)) > (ra + rb) * (1 + 1e-12);
+  };
+  for (int i = 0; i < 3; ++i)
+    if (separates(Ra.col(i)) || separates(Rb.col(i))) return false;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+      if (separates(Ra.col(i).cross(Rb.col(j)))) return false;
+  return true;
 }
 
 int BoxPenetratesObject(const OrientedBox& box_O, const ObjectModel& object,
@@ -765,6 +815,7 @@ int BoxPenetratesObject(const OrientedBox& box_O, const ObjectModel& object,
   for (size_t i = 0; i < object.parts.size(); ++i) {
     if ((bounds[i].center_O - box_O.X_AB.translation()).norm() > box_r + bounds[i].radius_m)
       continue;
+    if (!BoxesOverlap(box_O, bounds[i].box_O)) continue;
     if (BoxPenetratesPart(box_O, object.parts[i], tolerance_m)) return static_cast<int>(i);
   }
   return -1;

@@ -42,9 +42,13 @@ std::vector<SurfacePoint> SampleSurface(const ObjectModel& object, int count,
 // face planes, i.e. its hull when it is convex).
 bool PointInsidePart(const Part& part, const Eigen::Vector3d& p_O, double depth_m);
 
+struct PartBound;
+
 // True when a point of part `point.part`'s surface is not inside any other part by more
-// than depth_m, i.e. it lies on the surface of the object as a whole.
-bool OnOuterSurface(const ObjectModel& object, const SurfacePoint& point, double depth_m);
+// than depth_m, i.e. it lies on the surface of the object as a whole. `bounds`
+// (PartBounds(object)), when given, let it skip parts far from the point.
+bool OnOuterSurface(const ObjectModel& object, const SurfacePoint& point, double depth_m,
+                    const std::vector<PartBound>* bounds = nullptr);
 
 // The stretch of a line o + t·d inside one part: entry and exit parameters [m for unit d]
 // and the outward unit normals there (in the frame of o and d).
@@ -71,16 +75,20 @@ struct RayHit {
 };
 
 // First point of the ray o_O + t·d_O, t ∈ [0, t_max_m], inside any part of the object.
+// `bounds`, when given, let the ray skip parts it cannot meet.
 std::optional<RayHit> RayCast(const ObjectModel& object, const Eigen::Vector3d& o_O,
-                              const Eigen::Vector3d& d_O, double t_max_m);
+                              const Eigen::Vector3d& d_O, double t_max_m,
+                              const std::vector<PartBound>* bounds = nullptr);
 
 // Casts from a surface point p_O into the object along d_O and returns where the ray
 // leaves it, possibly through other parts: the inside stretch starts with the spans
 // whose entry is within join_m of p_O (t_in ≤ join_m < t_out) and grows with every span
 // that begins within join_m of its current end. Returns nothing when the ray does not
 // enter the object at p_O.
+// `bounds` as for RayCast.
 std::optional<RayHit> RayExit(const ObjectModel& object, const Eigen::Vector3d& p_O,
-                              const Eigen::Vector3d& d_O, double join_m = 1e-6);
+                              const Eigen::Vector3d& d_O, double join_m = 1e-6,
+                              const std::vector<PartBound>* bounds = nullptr);
 
 // An oriented box: centre and axes X_AB in some frame A, and half extents.
 struct OrientedBox {
@@ -120,14 +128,18 @@ bool GjkIntersect(const ConvexShape& a, const ConvexShape& b);
 // is at least tolerance_m deep, and every one deeper than √3·tolerance_m is reported.
 bool BoxPenetratesPart(const OrientedBox& box_O, const Part& part, double tolerance_m);
 
-// A sphere that bounds a part, in O.
+// A sphere and an oriented box that bound a part, in O.
 struct PartBound {
-  Eigen::Vector3d center_O = Eigen::Vector3d::Zero();  // [m]
-  double radius_m = 0.0;
+  Eigen::Vector3d center_O = Eigen::Vector3d::Zero();  // sphere centre [m]
+  double radius_m = 0.0;                               // sphere radius [m]
+  OrientedBox box_O;                                   // box around the part (in P's axes)
 };
 
-// Bounding spheres of every part, in O (for quick rejection).
+// Bounds of every part, in O (for quick rejection).
 std::vector<PartBound> PartBounds(const ObjectModel& object);
+
+// True when two oriented boxes in one frame overlap (separating axis test, 15 axes).
+bool BoxesOverlap(const OrientedBox& a, const OrientedBox& b);
 
 // Index of the first part the box (in O) penetrates as BoxPenetratesPart says, or −1.
 // `bounds` are PartBounds(object).

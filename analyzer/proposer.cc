@@ -98,8 +98,8 @@ Collision CheckGripper(const ObjectModel& object, const std::vector<PartBound>& 
 
 // q_support: share of a 5 × 3 grid over both pad faces with the object's surface within
 // `reach` of the pad face along the closing axis.
-double PadSupport(const ObjectModel& object, const GripperSpec& gripper, const Pose& X_OG,
-                  double width_m, double reach_m) {
+double PadSupport(const ObjectModel& object, const std::vector<PartBound>& bounds,
+                  const GripperSpec& gripper, const Pose& X_OG, double width_m, double reach_m) {
   constexpr std::array<double, 5> kAlong{-0.45, -0.225, 0.0, 0.225, 0.45};
   constexpr std::array<double, 3> kAcross{-0.45, 0.0, 0.45};
   int supported = 0, total = 0;
@@ -109,7 +109,7 @@ double PadSupport(const ObjectModel& object, const GripperSpec& gripper, const P
       for (const double sz : kAcross) {
         const Eigen::Vector3d o_G(gripper.pad_center_x_m + sx * gripper.pad_length_m,
                                   side * 0.5 * width_m, sz * gripper.pad_height_m);
-        supported += RayCast(object, X_OG * o_G, d_O, reach_m).has_value();
+        supported += RayCast(object, X_OG * o_G, d_O, reach_m, &bounds).has_value();
         ++total;
       }
   }
@@ -141,7 +141,7 @@ std::vector<int> Deduplicate(const std::vector<GraspCandidate>& sorted, double d
 // Farthest-point selection of `count` of `items` (indices into sorted), starting at the
 // first (best score); ties go to the earlier (better) item. Returns selection order.
 std::vector<int> FarthestPoints(const std::vector<GraspCandidate>& sorted,
-                                const std::vector<int>& items, int count,
+                                std::vector<int> items, int count,
                                 const ProposerParams& params) {
   if (static_cast<int>(items.size()) <= count) return items;
   auto distance = [&](int a, int b) {
@@ -150,7 +150,9 @@ std::vector<int> FarthestPoints(const std::vector<GraspCandidate>& sorted,
     return (X.translation() - Y.translation()).norm() / params.coverage_position_scale_m +
            GraspAngleDistance(X.linear(), Y.linear()) / params.coverage_angle_scale_rad;
   };
-  std::vector<int> chosen{items[0]};
+  std::vector<int> chosen;
+  chosen.reserve(count);
+  chosen.push_back(items[0]);
   std::vector<double> nearest(items.size(), std::numeric_limits<double>::infinity());
   std::vector<bool> taken(items.size(), false);
   taken[0] = true;
@@ -171,6 +173,13 @@ std::vector<int> FarthestPoints(const std::vector<GraspCandidate>& sorted,
     last = best;
   }
   return chosen;
+}
+
+// A length or coefficient for messages, 4 significant digits.
+std::string Short(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%.4g", v);
+  return buf;
 }
 
 std::string GraspId(size_t index) {
@@ -206,12 +215,12 @@ Proposal ProposeGrasps(const ObjectModel& object, const GripperSpec& gripper,
     for (const SurfacePoint& sp : points) {
       if (static_cast<long long>(pool.size()) >= pool_target) break;
       ++st.surface_samples;
-      if (!OnOuterSurface(object, sp, params.outer_surface_depth_m)) {
+      if (!OnOuterSurface(object, sp, params.outer_surface_depth_m, &bounds)) {
         ++st.inner_samples;
         continue;
       }
       const Eigen::Vector3d u = -sp.n_O;
-      const std::optional<RayHit> exit = RayExit(object, sp.p_O, u);
+      const std::optional<RayHit> exit = RayExit(object, sp.p_O, u, 1e-6, &bounds);
       if (!exit) {
         ++st.no_exit;
         continue;
@@ -275,7 +284,7 @@ Proposal ProposeGrasps(const ObjectModel& object, const GripperSpec& gripper,
         c.part_plus = exit->part;
         c.contact_x_m = x_c;
         c.alignment_quality = q_align;
-        c.support_quality = PadSupport(object, gripper, X_OG, width,
+        c.support_quality = PadSupport(object, bounds, gripper, X_OG, width,
                                        0.5 * params.clearance_m + params.pad_support_depth_m);
         c.centring_quality = std::max(
             0.0, 1.0 - std::abs(x_c - gripper.pad_center_x_m) / (0.5 * gripper.pad_length_m));
@@ -291,10 +300,9 @@ Proposal ProposeGrasps(const ObjectModel& object, const GripperSpec& gripper,
   std::stable_sort(pool.begin(), pool.end(), [](const GraspCandidate& l, const GraspCandidate& r) {
     return l.grasp.score > r.grasp.score;
   });
-  const std::vector<int> distinct =
-      Deduplicate(pool, params.dedup_position_m, params.dedup_angle_rad);
+  std::vector<int> distinct = Deduplicate(pool, params.dedup_position_m, params.dedup_angle_rad);
   st.distinct = static_cast<int>(distinct.size());
-  std::vector<int> chosen = FarthestPoints(pool, distinct, params.count, params);
+  std::vector<int> chosen = FarthestPoints(pool, std::move(distinct), params.count, params);
   // Best score first; the pool is sorted by score, so index order is score order.
   std::sort(chosen.begin(), chosen.end());
   out.candidates.reserve(chosen.size());
@@ -322,14 +330,14 @@ std::string ShortfallMessage(const Proposal& proposal, const ProposerParams& par
     << st.surface_samples << " surface samples";
   if (st.pairs == 0 && st.too_wide > 0) {
     s << ": no pair of opposite surface points fits the " << gripper.name << " gripper's "
-      << FormatNumber(gripper.max_opening_m) << " m opening (the narrowest found is "
-      << FormatNumber(st.narrowest_too_wide_m) << " m, plus " << FormatNumber(params.clearance_m)
+      << Short(gripper.max_opening_m) << " m opening (the narrowest found is "
+      << Short(st.narrowest_too_wide_m) << " m, plus " << Short(params.clearance_m)
       << " m clearance); the object is too wide for this gripper";
     return s.str();
   }
-  s << " (" << st.too_wide << " wider than the " << FormatNumber(gripper.max_opening_m)
+  s << " (" << st.too_wide << " wider than the " << Short(gripper.max_opening_m)
     << " m opening, " << st.outside_cone << " outside the friction cone of mu = "
-    << FormatNumber(params.friction) << ", " << st.pairs << " antipodal pairs; of their "
+    << Short(params.friction) << ", " << st.pairs << " antipodal pairs; of their "
     << st.poses << " poses " << st.table_collisions << " reach below the table, "
     << st.object_collisions << " collide with the object, "
     << (st.collision_free - st.distinct) << " duplicate others)";

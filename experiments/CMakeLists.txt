@@ -1,1 +1,2 @@
 graspscore_benchmark(bench_analyzer SOURCES bench_analyzer.cc DEPS graspscore::analyzer)
+graspscore_benchmark(bench_proposer SOURCES bench_proposer.cc DEPS graspscore::analyzer)

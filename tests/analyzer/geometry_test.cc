@@ -400,6 +400,7 @@ TEST(Gjk, RandomBoxPairsAgreeWithSat) {
     overlapping += sat;
     EXPECT_EQ(GjkIntersect(BoxShape(a), BoxShape(b)), sat) << "pair " << k;
     EXPECT_EQ(GjkDistance(BoxShape(a), BoxShape(b)) == 0.0, sat) << "pair " << k;
+    EXPECT_EQ(BoxesOverlap(a, b), sat) << "pair " << k;
   }
   EXPECT_GT(overlapping, 300);
   EXPECT_LT(overlapping, 1700);
@@ -442,8 +443,39 @@ TEST(PartBounds, ContainEverySurfacePoint) {
                                      CubeMesh(0.02, false, X_OP)});
   const auto bounds = PartBounds(object);
   std::mt19937_64 rng(1);
-  for (const SurfacePoint& sp : SampleSurface(object, 2000, rng))
-    EXPECT_LE((sp.p_O - bounds[sp.part].center_O).norm(), bounds[sp.part].radius_m + 1e-12);
+  for (const SurfacePoint& sp : SampleSurface(object, 2000, rng)) {
+    const PartBound& b = bounds[sp.part];
+    EXPECT_LE((sp.p_O - b.center_O).norm(), b.radius_m + 1e-12);
+    const Eigen::Vector3d q = b.box_O.X_AB.inverse() * sp.p_O;
+    EXPECT_LE((q.cwiseAbs() - b.box_O.half_extents_m).maxCoeff(), 1e-12);
+  }
+}
+
+TEST(RayCast, BoundsOnlySkipWork) {
+  const Pose X_OP = MakePose({0.02, 0.0, 0.01}, Eigen::AngleAxisd(0.5, Eigen::Vector3d::UnitX()));
+  const ObjectModel object = Object({Primitive(Shape::kBox, {0.03, 0.02, 0.01}),
+                                     Primitive(Shape::kCylinder, {0.02, 0.05, 0}, X_OP),
+                                     Primitive(Shape::kSphere, {0.02, 0, 0}, MakePose({0.05, 0, 0})),
+                                     CubeMesh(0.02, false, MakePose({-0.04, 0.01, 0}))});
+  const auto bounds = PartBounds(object);
+  std::mt19937_64 rng(4);
+  int hits = 0;
+  for (int k = 0; k < 2000; ++k) {
+    const Eigen::Vector3d o(0.2 * (Uniform01(rng) - 0.5), 0.2 * (Uniform01(rng) - 0.5), 0.2 * (Uniform01(rng) - 0.5));
+    const Eigen::Vector3d d = Eigen::Vector3d(Uniform01(rng) - 0.5, Uniform01(rng) - 0.5, Uniform01(rng) - 0.5).normalized();
+    const auto plain = RayCast(object, o, d, 0.2), bounded = RayCast(object, o, d, 0.2, &bounds);
+    ASSERT_EQ(plain.has_value(), bounded.has_value()) << k;
+    if (!plain) continue;
+    ++hits;
+    EXPECT_EQ(plain->t, bounded->t);
+    EXPECT_EQ(plain->part, bounded->part);
+    const auto exit_plain = RayExit(object, plain->p_O, d), exit_bounded = RayExit(object, plain->p_O, d, 1e-6, &bounds);
+    ASSERT_EQ(exit_plain.has_value(), exit_bounded.has_value()) << k;
+    if (exit_plain) {
+      EXPECT_EQ(exit_plain->t, exit_bounded->t);
+    }
+  }
+  EXPECT_GT(hits, 200);
 }
 
 TEST(BoxBelowTable, LowestCorner) {
