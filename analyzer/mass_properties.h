@@ -28,7 +28,9 @@ MassProperties Transformed(const MassProperties& mp_P, const Pose& X_OP);
 MassProperties Combined(const std::vector<MassProperties>& parts);
 
 // Fills every part's props_O and the object's total props_O from each part's density or
-// mass; when total_mass_kg is given, scales all parts so the total matches it.
+// mass; when total_mass_kg is given, scales all parts so the total matches it (props_O then
+// holds the scaled masses; density_kgm3 / mass_kg stay as given). Inside-out meshes are
+// turned outward. Throws InputError naming the source and part for bad parts.
 void ComputeMassProperties(ObjectModel& object, std::optional<double> total_mass_kg);
 
 // Lowest z [m] of the object's geometry when placed at X_WO.

@@ -19,12 +19,14 @@ std::vector<std::string> BuiltinObjectNames();
 // URDF files are handled by the mjcf library (urdfdom). Throws InputError on bad input.
 ObjectModel LoadObject(const std::string& spec, std::optional<double> mass_kg);
 
-// Parses a graspscore.object/1 document; `where` names it in errors; mesh paths are
-// resolved relative to base_dir.
+// Parses a graspscore.object/1 document and computes its mass properties and resting pose;
+// `where` names it in errors; mesh paths are resolved relative to base_dir.
 ObjectModel ObjectFromJson(const nlohmann::json& j, const std::string& where,
                            const std::string& base_dir);
 
-// Reads every mesh of a mesh file as triangle meshes (one per mesh in the file).
+// Reads every mesh of a mesh file as triangle meshes (one per mesh in the file), placed by
+// the file's node transforms; meshes sharing a name (assimp splits a mesh by material) are
+// merged, and vertices at equal positions are shared. Throws InputError naming the file.
 std::vector<TriangleMesh> ReadMeshFile(const std::string& path);
 
 }  // namespace graspscore
