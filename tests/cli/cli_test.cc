@@ -16,7 +16,7 @@ struct Result {
   std::string output;  // stdout and stderr together
 };
 
-Result Run(const std::string& args) {
+Result RunCli(const std::string& args) {
   const std::string cmd = std::string(GRASPSCORE_EXE) + " " + args + " 2>&1";
   FILE* pipe = popen(cmd.c_str(), "r");
   std::string out;
@@ -43,25 +43,25 @@ const char* kGrasps = R"({"schema":"graspscore.grasps/1","frame":"object","grasp
   {"id":"b","X_OG":[[1,0,0,0.05],[0,1,0,0],[0,0,1,0.02],[0,0,0,1]],"width":0.04,"score":1}]})";
 
 TEST(Cli, HelpListsSubcommandsAndExitsZero) {
-  const Result r = Run("--help");
+  const Result r = RunCli("--help");
   EXPECT_EQ(r.code, 0);
   EXPECT_NE(r.output.find("analyze"), std::string::npos);
-  const Result a = Run("analyze --help");
+  const Result a = RunCli("analyze --help");
   EXPECT_EQ(a.code, 0);
   EXPECT_NE(a.output.find("--table-friction"), std::string::npos);
 }
 
 TEST(Cli, BadUsageExitsTwo) {
-  EXPECT_EQ(Run("").code, 2);
-  EXPECT_EQ(Run("analyze --object hammer").code, 2);          // --grasps and --out missing
-  EXPECT_EQ(Run("no-such-command").code, 2);
+  EXPECT_EQ(RunCli("").code, 2);
+  EXPECT_EQ(RunCli("analyze --object hammer").code, 2);          // --grasps and --out missing
+  EXPECT_EQ(RunCli("no-such-command").code, 2);
 }
 
 TEST(Cli, AnalyzeWritesAnAnalysisOfABuiltInObject) {
   const auto d = Dir("analyze_ok");
   const std::string grasps = Write(d / "g.json", kGrasps);
   const std::string out = (d / "a.json").string();
-  const Result r = Run("analyze --object hammer --grasps " + grasps + " --out " + out +
+  const Result r = RunCli("analyze --object hammer --grasps " + grasps + " --out " + out +
                        " --per-direction --slide-directions 8");
   ASSERT_EQ(r.code, 0) << r.output;
   std::ifstream in(out);
@@ -110,7 +110,7 @@ TEST(Cli, BadInputsExitTwoNamingFileFieldAndValue) {
        {"--mass", "-2"}},
   };
   for (const Case& c : cases) {
-    const Result r = Run(c.args);
+    const Result r = RunCli(c.args);
     EXPECT_EQ(r.code, 2) << c.name << ": " << r.output;
     for (const auto& n : c.needles)
       EXPECT_NE(r.output.find(n), std::string::npos) << c.name << ": '" << n << "' not in: " << r.output;
