@@ -56,7 +56,7 @@ void AddPropose(CLI::App& app, Runner& run) {
   cmd->add_option("--friction", args->params.friction,
                   "pad-object friction coefficient mu; contact normals must lie within atan(mu) "
                   "of the closing line (default 0.5)")
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::Range(0.001, 100.0));
   cmd->add_option("--max-samples", args->params.max_surface_samples,
                   "surface points drawn at most (default 20000)")
       ->check(CLI::Range(1, 100000000));

@@ -11,6 +11,7 @@
 
 #include "analyzer/error.h"
 #include "analyzer/gripper.h"
+#include "analyzer/object_io.h"
 #include "tests/analyzer/test_util.h"
 
 namespace graspscore {
@@ -349,6 +350,64 @@ TEST_F(ProposerTest, CoversHandleAndHead) {
   }
   EXPECT_GE(handle, 10);
   EXPECT_GE(head, 10);
+}
+
+// Number of candidates with both contacts on parts whose names start with `prefix`.
+int OnPart(const ObjectModel& o, const Proposal& p, const std::string& prefix) {
+  int n = 0;
+  for (const GraspCandidate& c : p.candidates)
+    n += o.parts[c.part_minus].name.starts_with(prefix) && o.parts[c.part_plus].name.starts_with(prefix);
+  return n;
+}
+
+TEST_F(ProposerTest, BuiltinHammerGivesHandleAndHeadGrasps) {
+  const ObjectModel hammer = LoadObject("hammer", std::nullopt);
+  ProposerParams params;
+  params.count = 200;
+  params.seed = 1;
+  const Proposal p = ProposeGrasps(hammer, gripper, params);
+  EXPECT_GE(p.candidates.size(), 150u) << ShortfallMessage(p, params, gripper);
+  ExpectWellFormed(p, gripper, params);
+  // Every contact pair is on the handle or on the head's parts (head, face, claw).
+  const int handle = OnPart(hammer, p, "handle");
+  const int head = static_cast<int>(p.candidates.size()) - handle;
+  EXPECT_GE(handle, 20);
+  EXPECT_GE(head, 20);
+  // Independent check on the box and cylinder parts (all but the claw): no point of a
+  // gripper box inside them, none below the table.
+  ObjectModel primitives = hammer;
+  std::erase_if(primitives.parts, [](const Part& part) { return part.shape == Shape::kMesh; });
+  for (const GraspCandidate& c : p.candidates)
+    ExpectCollisionFree(primitives, gripper, c.grasp, params.penetration_tolerance_m);
+  // Reproducible.
+  const Proposal again = ProposeGrasps(hammer, gripper, params);
+  ASSERT_EQ(again.candidates.size(), p.candidates.size());
+  for (size_t i = 0; i < p.candidates.size(); ++i) {
+    EXPECT_EQ(again.candidates[i].grasp.X_OG.matrix(), p.candidates[i].grasp.X_OG.matrix());
+    EXPECT_EQ(again.candidates[i].grasp.score, p.candidates[i].grasp.score);
+  }
+}
+
+TEST_F(ProposerTest, BuiltinPanGivesRimAndHandleGrasps) {
+  const ObjectModel pan = LoadObject("pan", std::nullopt);
+  ProposerParams params;
+  params.count = 100;
+  const Proposal p = ProposeGrasps(pan, gripper, params);
+  EXPECT_EQ(p.candidates.size(), 100u) << ShortfallMessage(p, params, gripper);
+  EXPECT_GE(OnPart(pan, p, "handle"), 10);
+  EXPECT_GE(OnPart(pan, p, "wall"), 10);
+}
+
+TEST_F(ProposerTest, EveryBuiltinObjectYieldsCandidates) {
+  ProposerParams params;
+  params.count = 20;
+  for (const std::string& name : BuiltinObjectNames()) {
+    SCOPED_TRACE(name);
+    const ObjectModel object = LoadObject(name, std::nullopt);
+    const Proposal p = ProposeGrasps(object, gripper, params);
+    EXPECT_GE(p.candidates.size(), 10u) << ShortfallMessage(p, params, gripper);
+    ExpectWellFormed(p, gripper, params);
+  }
 }
 
 TEST_F(ProposerTest, BadParametersAreInputErrors) {
