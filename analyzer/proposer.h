@@ -10,11 +10,12 @@
 //  3. G: +y = u (p1 under the −y pad, p2 under the +y pad), +x the approach, rotated about
 //     y through rotations_per_pair evenly spaced angles (one random offset per pair)
 //     starting from the direction closest to straight down in W; the contacts sit at
-//     G = (x_c, ∓d/2, 0), on the pads' faces. x_c = 0 first: G's origin at the midpoint,
-//     the pads centred on the contacts. When the gripper collides there, it backs off
-//     along −x so that the contacts move towards the fingertips, x_c = f · x_tip for f in
-//     contact_offsets (x_tip = pad_center_x + pad_length/2): this is what lets the
-//     gripper take an object lower than its fingers are long from the table;
+//     G = (x_c, ∓d/2, 0), on the pads' faces, with x_c = f · x_tip for f in
+//     contact_offsets tried in order, the first collision-free one kept
+//     (x_tip = pad_center_x + pad_length/2). The default starts at f = 0: G's origin at
+//     the midpoint, the pads centred on the contacts; when the gripper collides there it
+//     backs off along −x so that the contacts move towards the fingertips, which is what
+//     lets it take an object lower than its fingers are long from the table;
 //  4. a pose collides when any gripper box at the opening width = d + clearance (palm
 //     and both fingers, GripperBoxesAt) penetrates a part by more than
 //     penetration_tolerance_m, or reaches below the table top z = 0 at X_WO;
