@@ -1,0 +1,149 @@
+// graspscore validate: MuJoCo rollouts (lift, hold, slide) of a grasp set on the Fetch gripper.
+#ifdef GRASPSCORE_HAVE_VALIDATOR
+
+#include <array>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <sstream>
+#include <thread>
+
+#include "analyzer/error.h"
+#include "analyzer/json_util.h"
+#include "cli/command.h"
+#include "cli/common.h"
+#include "mjcf/scene.h"
+#include "validator/batch.h"
+
+namespace graspscore::cli {
+namespace {
+
+struct ValidateArgs {
+  std::string object;
+  std::optional<double> mass_kg;
+  std::string grasps;
+  std::string gripper;
+  std::string tests = "lift,hold,slide";
+  int slide_directions = 8;
+  int threads = 0;
+  std::uint64_t seed = 0;
+  bool resume = false;
+  std::string params;
+  std::string scene;
+  std::string pad_model;
+  std::optional<double> table_friction;
+  std::string out;
+};
+
+std::vector<TestSpec> ParseTests(const std::string& list, int directions) {
+  bool lift = false, hold = false, slide = false;
+  std::stringstream s(list);
+  std::string name;
+  while (std::getline(s, name, ',')) {
+    if (name == "lift") lift = true;
+    else if (name == "hold") hold = true;
+    else if (name == "slide") slide = true;
+    else ThrowInput("--tests", "", "expected a comma-separated list of lift, hold, slide; got \"" + name + "\"");
+  }
+  if (!lift && !hold && !slide) ThrowInput("--tests", "", "names no test");
+  return MakeTests(lift, hold, slide, directions);
+}
+
+int RunValidate(const ValidateArgs& args) {
+  const GripperSpec gripper = LoadGripperArg(args.gripper, "");
+  const ObjectModel object = LoadObjectArg(args.object, args.mass_kg);
+  const std::vector<Grasp> grasps = ReadGrasps(args.grasps, &gripper);
+  const std::vector<TestSpec> tests = ParseTests(args.tests, args.slide_directions);
+  const ValidatorParams params =
+      args.params.empty() ? ValidatorParams{} : ValidatorParamsFromJson(ReadJsonFile(args.params), args.params);
+  SceneOptions scene_options =
+      args.scene.empty() ? SceneOptions{} : SceneOptionsFromJson(ReadJsonFile(args.scene), args.scene);
+  if (!args.pad_model.empty())
+    scene_options.pad.model = PadModelFromName(args.pad_model, "--pad-model", "");
+  if (args.table_friction) scene_options.table_friction = *args.table_friction;
+
+  BatchOptions options;
+  options.threads = args.threads > 0 ? args.threads
+                                     : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  options.seed = args.seed;
+  options.tests = tests;
+  if (args.resume) options.skip = ReadDoneKeys(args.out);
+  const bool terminal = StderrIsTerminal();
+  if (terminal)
+    options.progress = [](const BatchProgress& p) {
+      std::cerr << "\rvalidate: " << p.grasps_done << "/" << p.grasps_total << " grasps, "
+                << p.rollouts_done << "/" << p.rollouts_total << " rollouts, "
+                << static_cast<int>(p.elapsed_s) << " s" << std::flush;
+    };
+
+  const Scene scene = BuildScene(object, gripper, scene_options);
+  RolloutWriter writer(args.out, args.resume);
+  const RecordContext context{object.name, PadModelName(scene_options.pad.model), args.seed};
+  std::array<std::array<int, kNumOutcomes>, kNumTestKinds> counts{};
+  const BatchSummary summary = RunBatch(scene, params, grasps, options, [&](const RolloutResult& r) {
+    writer.Write(RolloutToJson(r, context));
+    ++counts[static_cast<size_t>(r.test.kind)][static_cast<size_t>(r.outcome)];
+  });
+  if (terminal) std::cerr << '\n';
+
+  std::cout << "validated " << grasps.size() << " grasps on " << object.name << " ("
+            << object.props_O.mass_kg << " kg, pad model " << PadModelName(scene_options.pad.model)
+            << "): " << summary.rollouts << " rollouts";
+  if (summary.skipped > 0) std::cout << " (" << summary.skipped << " already in " << args.out << ")";
+  std::cout << " in " << summary.wall_s << " s on " << options.threads << " thread(s); wrote "
+            << args.out << '\n';
+  for (int t = 0; t < kNumTestKinds; ++t) {
+    int sum = 0;
+    for (int o = 0; o < kNumOutcomes; ++o) sum += counts[t][o];
+    if (sum == 0) continue;
+    std::cout << "  " << TestKindName(static_cast<TestKind>(t)) << ":";
+    for (int o = 0; o < kNumOutcomes; ++o)
+      if (counts[t][o] > 0) std::cout << ' ' << OutcomeName(static_cast<Outcome>(o)) << ' ' << counts[t][o];
+    std::cout << '\n';
+  }
+  return 0;
+}
+
+void AddValidate(CLI::App& app, Runner& run) {
+  auto args = std::make_shared<ValidateArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "validate",
+      "MuJoCo rollouts of a grasp set on the Fetch gripper (lift, hold, slide), one JSON line "
+      "per rollout (graspscore.rollout/1)");
+  cmd->add_option("--object", args->object, ObjectHelp())->required();
+  cmd->add_option("--mass", args->mass_kg, "object mass [kg] (required for a bare mesh)");
+  cmd->add_option("--grasps", args->grasps, "graspscore.grasps/1 file (poses in the object frame)")
+      ->required();
+  cmd->add_option("--gripper", args->gripper, "graspscore.gripper/1 spec (default: shipped Fetch)");
+  cmd->add_option("--tests", args->tests, "comma-separated tests: lift, hold, slide (default: all)");
+  cmd->add_option("--slide-directions", args->slide_directions,
+                  "number K of slide directions θ_k = 2πk/K in the world frame (default 8)")
+      ->check(CLI::Range(1, 3600));
+  cmd->add_option("--threads", args->threads,
+                  "worker threads (default: all cores); results do not depend on it")
+      ->check(CLI::Range(1, 1024));
+  cmd->add_option("--seed", args->seed,
+                  "seed of the optional grasp pose noise (pose_noise_m/rad in --params; default 0)");
+  cmd->add_flag("--resume", args->resume,
+                "keep the records already in --out and run only the missing (grasp, test, direction)");
+  cmd->add_option("--params", args->params,
+                  "validator parameters JSON (durations, speeds, thresholds; see validator/README.md)");
+  cmd->add_option("--scene", args->scene,
+                  "scene options JSON (pad contact model, table friction, time step; see mjcf/README.md)");
+  cmd->add_option("--pad-model", args->pad_model, "pad contact model: dome (default), box or grid")
+      ->check(CLI::IsMember({"dome", "box", "grid"}));
+  cmd->add_option("--table-friction", args->table_friction,
+                  "friction coefficient between object and table (default 0.5)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--out", args->out, "rollouts file to write (graspscore.rollout/1 JSON lines)")
+      ->required();
+  cmd->callback([args, &run] { run = [args] { return RunValidate(*args); }; });
+}
+
+}  // namespace
+
+GRASPSCORE_COMMAND("validate", AddValidate);
+
+}  // namespace graspscore::cli
+
+#endif  // GRASPSCORE_HAVE_VALIDATOR

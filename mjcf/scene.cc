@@ -1,0 +1,521 @@
+#include "mjcf/scene.h"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+
+#include "analyzer/error.h"
+#include "analyzer/json_util.h"
+
+namespace graspscore {
+namespace {
+
+constexpr int kGridCells = 15;  // pad_<side>_grid00 .. 14 in fetch_gripper.xml
+
+std::string Num(double v) {
+  std::ostringstream s;
+  s.imbue(std::locale::classic());
+  s.precision(17);
+  s << v;
+  return s.str();
+}
+
+std::string Nums(std::initializer_list<double> vs) {
+  std::string s;
+  for (double v : vs) s += (s.empty() ? "" : " ") + Num(v);
+  return s;
+}
+
+// Letters, digits and '_' only, so that names need no XML escaping.
+std::string SafeName(const std::string& s) {
+  std::string out;
+  for (char c : s) out += std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
+  return out.substr(0, 40);
+}
+
+std::string ReadTextFile(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) ThrowInput(path.string(), "", "cannot open file");
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// Binary STL of a triangle mesh (faces flipped when the mesh is inside out, so that MuJoCo
+// sees a positive volume).
+std::string BinaryStl(const TriangleMesh& mesh, bool flip) {
+  std::string out(80, '\0');
+  const auto put_u32 = [&out](std::uint32_t v) {
+    char b[4];
+    std::memcpy(b, &v, 4);
+    out.append(b, 4);
+  };
+  const auto put_f32 = [&out](double v) {
+    const float f = static_cast<float>(v);
+    char b[4];
+    std::memcpy(b, &f, 4);
+    out.append(b, 4);
+  };
+  put_u32(static_cast<std::uint32_t>(mesh.faces.size()));
+  for (const Eigen::Vector3i& f : mesh.faces) {
+    const Eigen::Vector3d& a = mesh.vertices[f[0]];
+    const Eigen::Vector3d& b = mesh.vertices[f[flip ? 2 : 1]];
+    const Eigen::Vector3d& c = mesh.vertices[f[flip ? 1 : 2]];
+    Eigen::Vector3d n = (b - a).cross(c - a);
+    if (n.norm() > 0) n.normalize();
+    for (int i = 0; i < 3; ++i) put_f32(n[i]);
+    for (const Eigen::Vector3d* v : {&a, &b, &c})
+      for (int i = 0; i < 3; ++i) put_f32((*v)[i]);
+    out.append(2, '\0');
+  }
+  return out;
+}
+
+double SignedVolume(const TriangleMesh& mesh) {
+  double v = 0;
+  for (const Eigen::Vector3i& f : mesh.faces)
+    v += mesh.vertices[f[0]].dot(mesh.vertices[f[1]].cross(mesh.vertices[f[2]])) / 6.0;
+  return v;
+}
+
+// Checks what MuJoCo would otherwise reject with a less specific message, or read wrongly.
+void CheckMeshPart(const Part& p, const std::string& where, const std::string& field) {
+  const TriangleMesh& m = p.mesh;
+  if (m.vertices.size() < 4)
+    ThrowInput(where, field + ".mesh",
+               "needs at least 4 vertices for a solid, got " + std::to_string(m.vertices.size()));
+  if (m.faces.size() < 4)
+    ThrowInput(where, field + ".mesh",
+               "needs at least 4 faces for a closed mesh, got " + std::to_string(m.faces.size()));
+  for (size_t i = 0; i < m.vertices.size(); ++i)
+    if (!m.vertices[i].allFinite())
+      ThrowInput(where, field + ".mesh.vertices[" + std::to_string(i) + "]", "must be finite");
+  const int n = static_cast<int>(m.vertices.size());
+  for (size_t i = 0; i < m.faces.size(); ++i)
+    for (int k = 0; k < 3; ++k)
+      if (m.faces[i][k] < 0 || m.faces[i][k] >= n)
+        ThrowInput(where, field + ".mesh.faces[" + std::to_string(i) + "]",
+                   "vertex index " + std::to_string(m.faces[i][k]) + " out of range [0, " +
+                       std::to_string(n) + ")");
+}
+
+std::string GeomXml(const Part& p, const std::string& name, const ObjectModel& object) {
+  double pos[3], quat[4];
+  PoseToPosQuat(p.X_OP, pos, quat);
+  std::string s = "      <geom name=\"" + name + "\" pos=\"" + Nums({pos[0], pos[1], pos[2]}) +
+                  "\" quat=\"" + Nums({quat[0], quat[1], quat[2], quat[3]}) + "\"";
+  const Eigen::Vector3d& z = p.size_m;
+  switch (p.shape) {
+    case Shape::kBox: s += " type=\"box\" size=\"" + Nums({z[0], z[1], z[2]}) + "\""; break;
+    case Shape::kCylinder: s += " type=\"cylinder\" size=\"" + Nums({z[0], z[1]}) + "\""; break;
+    case Shape::kCapsule: s += " type=\"capsule\" size=\"" + Nums({z[0], z[1]}) + "\""; break;
+    case Shape::kSphere: s += " type=\"sphere\" size=\"" + Num(z[0]) + "\""; break;
+    case Shape::kMesh: s += " type=\"mesh\" mesh=\"" + name + "\""; break;
+  }
+  s += " contype=\"4\" conaffinity=\"3\" condim=\"3\" priority=\"0\" friction=\"" +
+       Nums({object.friction, 0.005, 0.0001}) + "\" rgba=\"" +
+       Nums({p.rgba[0], p.rgba[1], p.rgba[2], p.rgba[3]}) + "\"/>\n";
+  return s;
+}
+
+std::string InertialXml(const MassProperties& mp) {
+  const Eigen::Matrix3d& I = mp.inertia_kgm2;
+  return "      <inertial pos=\"" + Nums({mp.com_m[0], mp.com_m[1], mp.com_m[2]}) + "\" mass=\"" +
+         Num(mp.mass_kg) + "\" fullinertia=\"" +
+         Nums({I(0, 0), I(1, 1), I(2, 2), I(0, 1), I(0, 2), I(1, 2)}) + "\"/>\n";
+}
+
+std::filesystem::path GripperMjcfPath(const GripperSpec& gripper) {
+  const std::filesystem::path p(gripper.mjcf.empty() ? "fetch_gripper.xml" : gripper.mjcf);
+  if (p.is_absolute()) return p;
+  return std::filesystem::path(DataDir()) / "mjcf" / p;
+}
+
+int Id(const mjModel* m, mjtObj type, const char* name) {
+  const int id = mj_name2id(m, type, name);
+  if (id < 0)
+    throw MujocoError(std::string("scene model lacks ") + mju_type2Str(type) + " '" + name + "'");
+  return id;
+}
+
+SceneIds FindIds(const mjModel* m, PadModel pad) {
+  SceneIds ids;
+  ids.gripper_body = Id(m, mjOBJ_BODY, "gripper_link");
+  ids.finger_plus_body = Id(m, mjOBJ_BODY, "finger_plus");
+  ids.finger_minus_body = Id(m, mjOBJ_BODY, "finger_minus");
+  ids.object_body = Id(m, mjOBJ_BODY, "object");
+  ids.hand_mocap = m->body_mocapid[Id(m, mjOBJ_BODY, "hand_mocap")];
+  ids.table_mocap = m->body_mocapid[Id(m, mjOBJ_BODY, "table")];
+  ids.table_geom = Id(m, mjOBJ_GEOM, "table_top");
+  const int hand_j = Id(m, mjOBJ_JOINT, "hand_free");
+  const int obj_j = Id(m, mjOBJ_JOINT, "object_free");
+  const int fp = Id(m, mjOBJ_JOINT, "finger_plus");
+  const int fm = Id(m, mjOBJ_JOINT, "finger_minus");
+  ids.hand_qpos = m->jnt_qposadr[hand_j];
+  ids.hand_dof = m->jnt_dofadr[hand_j];
+  ids.object_qpos = m->jnt_qposadr[obj_j];
+  ids.object_dof = m->jnt_dofadr[obj_j];
+  ids.finger_plus_qpos = m->jnt_qposadr[fp];
+  ids.finger_minus_qpos = m->jnt_qposadr[fm];
+  ids.finger_plus_dof = m->jnt_dofadr[fp];
+  ids.finger_minus_dof = m->jnt_dofadr[fm];
+  ids.grip_actuator = Id(m, mjOBJ_ACTUATOR, "grip");
+  for (const char* side : {"plus", "minus"}) {
+    std::vector<int>& out = std::string(side) == "plus" ? ids.pad_plus_geoms : ids.pad_minus_geoms;
+    const std::string base = std::string("pad_") + side + "_";
+    switch (pad) {
+      case PadModel::kDome: out.push_back(Id(m, mjOBJ_GEOM, (base + "dome").c_str())); break;
+      case PadModel::kBox: out.push_back(Id(m, mjOBJ_GEOM, (base + "box").c_str())); break;
+      case PadModel::kGrid:
+        for (int k = 0; k < kGridCells; ++k) {
+          char name[32];
+          std::snprintf(name, sizeof name, "%sgrid%02d", base.c_str(), k);
+          out.push_back(Id(m, mjOBJ_GEOM, name));
+        }
+        break;
+    }
+  }
+  ids.object_geom_begin = m->body_geomadr[ids.object_body];
+  ids.object_geom_end = ids.object_geom_begin + m->body_geomnum[ids.object_body];
+  return ids;
+}
+
+bool IsGripperBody(const SceneIds& ids, int b) {
+  return b == ids.gripper_body || b == ids.finger_plus_body || b == ids.finger_minus_body;
+}
+
+// Switches the pad model and sets every parameter that depends on the object, the gripper
+// spec or the options, in the freshly compiled model.
+void Configure(mjModel* m, SceneIds& ids, const ObjectModel& object, const GripperSpec& gripper,
+               const SceneOptions& o) {
+  const std::set<int> active(ids.pad_plus_geoms.begin(), ids.pad_plus_geoms.end());
+  std::set<int> pads = active;
+  pads.insert(ids.pad_minus_geoms.begin(), ids.pad_minus_geoms.end());
+  for (int g = 0; g < m->ngeom; ++g) {
+    if (!IsGripperBody(ids, m->geom_bodyid[g])) continue;
+    const std::string name = mj_id2name(m, mjOBJ_GEOM, g) ? mj_id2name(m, mjOBJ_GEOM, g) : "";
+    const bool is_pad = name.rfind("pad_", 0) == 0;
+    mjtNum* f = m->geom_friction + 3 * g;
+    const bool finger = m->geom_bodyid[g] != ids.gripper_body;
+    if (is_pad) {
+      const bool on = pads.count(g) > 0;
+      m->geom_contype[g] = on ? 1 : 0;
+      m->geom_conaffinity[g] = on ? 6 : 0;
+      m->geom_group[g] = on ? 2 : 4;
+    }
+    // Every finger geom (pad and finger body) touches the object like the pad; the palm uses
+    // the object's sliding friction only.
+    f[0] = object.friction;
+    if (finger) {
+      m->geom_condim[g] = o.pad.condim;
+      f[1] = o.pad.torsional_friction_m;
+      f[2] = o.pad.rolling_friction_m;
+    }
+    if (m->geom_contype[g] == 0) continue;
+    ids.gripper_geoms.push_back(g);
+    if (m->geom_bodyid[g] == ids.finger_plus_body) ids.finger_plus_geoms.push_back(g);
+    if (m->geom_bodyid[g] == ids.finger_minus_body) ids.finger_minus_geoms.push_back(g);
+  }
+  m->geom_friction[3 * ids.table_geom] = o.table_friction;
+  if (o.pad.multiccd)
+    m->opt.enableflags |= mjENBL_MULTICCD;
+  else
+    m->opt.enableflags &= ~mjENBL_MULTICCD;
+  m->opt.timestep = o.timestep_s;
+
+  const double half_range = 0.5 * gripper.max_opening_m;
+  for (int j : {mj_name2id(m, mjOBJ_JOINT, "finger_plus"), mj_name2id(m, mjOBJ_JOINT, "finger_minus")}) {
+    m->jnt_range[2 * j] = 0.0;
+    m->jnt_range[2 * j + 1] = half_range;
+  }
+  const int a = ids.grip_actuator;
+  m->actuator_forcerange[2 * a] = -gripper.grip_force_N;
+  m->actuator_forcerange[2 * a + 1] = gripper.grip_force_N;
+  m->actuator_ctrlrange[2 * a + 1] = gripper.max_opening_m;
+}
+
+void CheckOptions(const SceneOptions& o) {
+  const std::string where = "scene options";
+  if (o.pad.condim != 3 && o.pad.condim != 4 && o.pad.condim != 6)
+    ThrowInput(where, "pad.condim", "must be 3, 4 or 6, got " + std::to_string(o.pad.condim));
+  if (!(o.pad.torsional_friction_m >= 0))
+    ThrowInput(where, "pad.torsional_friction_m", "must be ≥ 0");
+  if (!(o.pad.rolling_friction_m >= 0)) ThrowInput(where, "pad.rolling_friction_m", "must be ≥ 0");
+  if (!(o.table_friction >= 0)) ThrowInput(where, "table_friction", "must be ≥ 0");
+  if (!(o.timestep_s > 0 && o.timestep_s <= 0.01))
+    ThrowInput(where, "timestep_s", "must be in (0, 0.01], got " + FormatNumber(o.timestep_s));
+}
+
+// Largest distance from the object's origin to any point of its geoms [m].
+double ObjectRadius(const mjModel* m, const SceneIds& ids) {
+  double r = 0;
+  for (int g = ids.object_geom_begin; g < ids.object_geom_end; ++g)
+    r = std::max(r, mju_norm3(m->geom_pos + 3 * g) + m->geom_rbound[g]);
+  return r;
+}
+
+}  // namespace
+
+const char* PadModelName(PadModel m) {
+  switch (m) {
+    case PadModel::kDome: return "dome";
+    case PadModel::kBox: return "box";
+    case PadModel::kGrid: return "grid";
+  }
+  return "?";
+}
+
+PadModel PadModelFromName(const std::string& name, const std::string& where,
+                          const std::string& field) {
+  for (PadModel m : {PadModel::kDome, PadModel::kBox, PadModel::kGrid})
+    if (name == PadModelName(m)) return m;
+  ThrowInput(where, field, "expected \"dome\", \"box\" or \"grid\", got \"" + name + "\"");
+}
+
+SceneOptions SceneOptionsFromJson(const nlohmann::json& j, const std::string& where) {
+  SceneOptions o;
+  if (!j.is_object()) ThrowInput(where, "", "expected a JSON object, got " + j.dump());
+  static const std::set<std::string> keys = {
+      "pad",           "table_friction", "timestep_s",     "settle_max_time_s", "settle_min_time_s",
+      "rest_speed_mps", "rest_duration_s", "drop_height_m", "park_height_m"};
+  for (const auto& [k, v] : j.items())
+    if (!keys.count(k)) ThrowInput(where, k, "unknown scene option");
+  if (j.contains("pad")) {
+    const nlohmann::json& p = j["pad"];
+    const std::string pw = where + ": pad";
+    if (!p.is_object()) ThrowInput(where, "pad", "expected a JSON object, got " + p.dump());
+    static const std::set<std::string> pad_keys = {"model", "condim", "torsional_friction_m",
+                                                   "rolling_friction_m", "multiccd"};
+    for (const auto& [k, v] : p.items())
+      if (!pad_keys.count(k)) ThrowInput(where, "pad." + k, "unknown pad option");
+    if (p.contains("model")) {
+      if (!p["model"].is_string()) ThrowInput(where, "pad.model", "expected a string");
+      o.pad.model = PadModelFromName(p["model"].get<std::string>(), where, "pad.model");
+    }
+    o.pad.condim = static_cast<int>(Number(p, "condim", pw, o.pad.condim));
+    o.pad.torsional_friction_m = Number(p, "torsional_friction_m", pw, o.pad.torsional_friction_m);
+    o.pad.rolling_friction_m = Number(p, "rolling_friction_m", pw, o.pad.rolling_friction_m);
+    if (p.contains("multiccd")) {
+      if (!p["multiccd"].is_boolean()) ThrowInput(where, "pad.multiccd", "expected true or false");
+      o.pad.multiccd = p["multiccd"].get<bool>();
+    }
+  }
+  o.table_friction = Number(j, "table_friction", where, o.table_friction);
+  o.timestep_s = PositiveNumber(j, "timestep_s", where, o.timestep_s);
+  o.settle_max_time_s = PositiveNumber(j, "settle_max_time_s", where, o.settle_max_time_s);
+  o.settle_min_time_s = Number(j, "settle_min_time_s", where, o.settle_min_time_s);
+  o.rest_speed_mps = PositiveNumber(j, "rest_speed_mps", where, o.rest_speed_mps);
+  o.rest_duration_s = Number(j, "rest_duration_s", where, o.rest_duration_s);
+  o.drop_height_m = Number(j, "drop_height_m", where, o.drop_height_m);
+  o.park_height_m = PositiveNumber(j, "park_height_m", where, o.park_height_m);
+  CheckOptions(o);
+  return o;
+}
+
+nlohmann::json SceneOptionsToJson(const SceneOptions& o) {
+  return {{"pad",
+           {{"model", PadModelName(o.pad.model)},
+            {"condim", o.pad.condim},
+            {"torsional_friction_m", o.pad.torsional_friction_m},
+            {"rolling_friction_m", o.pad.rolling_friction_m},
+            {"multiccd", o.pad.multiccd}}},
+          {"table_friction", o.table_friction},
+          {"timestep_s", o.timestep_s},
+          {"settle_max_time_s", o.settle_max_time_s},
+          {"settle_min_time_s", o.settle_min_time_s},
+          {"rest_speed_mps", o.rest_speed_mps},
+          {"rest_duration_s", o.rest_duration_s},
+          {"drop_height_m", o.drop_height_m},
+          {"park_height_m", o.park_height_m}};
+}
+
+std::map<std::string, std::string> ComposeSceneFiles(const ObjectModel& object,
+                                                     const GripperSpec& gripper,
+                                                     const SceneOptions& options) {
+  CheckOptions(options);
+  const std::string where = object.source.empty() ? "object '" + object.name + "'" : object.source;
+  if (object.parts.empty()) ThrowInput(where, "parts", "the object has no parts");
+  if (!(object.props_O.mass_kg > 0))
+    ThrowInput(where, "mass", "must be > 0 kg, got " + FormatNumber(object.props_O.mass_kg));
+  if (!(object.friction >= 0))
+    ThrowInput(where, "friction", "must be ≥ 0, got " + FormatNumber(object.friction));
+
+  std::map<std::string, std::string> files;
+  const std::filesystem::path gripper_path = GripperMjcfPath(gripper);
+  const std::string gripper_file = gripper_path.filename().string();
+  files[gripper_file] = ReadTextFile(gripper_path);
+  files["table.xml"] = ReadTextFile(std::filesystem::path(DataDir()) / "mjcf" / "table.xml");
+
+  std::string assets, geoms;
+  for (size_t i = 0; i < object.parts.size(); ++i) {
+    const Part& p = object.parts[i];
+    const std::string field = "parts[" + std::to_string(i) + "]";
+    const std::string name = "p" + std::to_string(i) + (p.name.empty() ? "" : "_" + SafeName(p.name));
+    if (!p.X_OP.matrix().allFinite()) ThrowInput(where, field + ".pose", "must be finite");
+    if (p.shape == Shape::kMesh) {
+      CheckMeshPart(p, where, field);
+      const std::string file = "object_" + name + ".stl";
+      files[file] = BinaryStl(p.mesh, SignedVolume(p.mesh) < 0);
+      assets += "    <mesh name=\"" + name + "\" file=\"" + file + "\"/>\n";
+    } else {
+      const int n = p.shape == Shape::kBox ? 3 : p.shape == Shape::kSphere ? 1 : 2;
+      for (int k = 0; k < n; ++k)
+        if (!(p.size_m[k] > 0))
+          ThrowInput(where, field + ".size[" + std::to_string(k) + "]",
+                     "must be > 0 m, got " + FormatNumber(p.size_m[k]));
+    }
+    geoms += GeomXml(p, name, object);
+  }
+
+  double pos[3], quat[4];
+  Pose X_WO = object.X_WO;
+  X_WO.translation().z() += options.drop_height_m;
+  PoseToPosQuat(X_WO, pos, quat);
+  std::string xml = "<mujoco model=\"graspscore_" + SafeName(object.name) + "\">\n";
+  xml += "  <compiler balanceinertia=\"true\"/>\n";
+  xml += "  <include file=\"" + gripper_file + "\"/>\n";
+  xml += "  <include file=\"table.xml\"/>\n";
+  // Contact and constraint list sizes: the grid pads make up to ~8 contacts per cell.
+  const bool many = options.pad.model == PadModel::kGrid || options.pad.multiccd;
+  xml += many ? "  <size nconmax=\"400\" njmax=\"1600\"/>\n" : "  <size nconmax=\"150\" njmax=\"600\"/>\n";
+  if (!assets.empty()) xml += "  <asset>\n" + assets + "  </asset>\n";
+  xml += "  <worldbody>\n";
+  xml += "    <body name=\"object\" pos=\"" + Nums({pos[0], pos[1], pos[2]}) + "\" quat=\"" +
+         Nums({quat[0], quat[1], quat[2], quat[3]}) + "\">\n";
+  xml += "      <freejoint name=\"object_free\"/>\n";
+  xml += InertialXml(object.props_O);
+  xml += geoms;
+  xml += "    </body>\n  </worldbody>\n</mujoco>\n";
+  files[kSceneFileName] = xml;
+  return files;
+}
+
+Pose BodyPose(const mjData* d, int body) {
+  Pose X = Pose::Identity();
+  for (int r = 0; r < 3; ++r) {
+    X.translation()[r] = d->xpos[3 * body + r];
+    for (int c = 0; c < 3; ++c) X.linear()(r, c) = d->xmat[9 * body + 3 * r + c];
+  }
+  return X;
+}
+
+void PoseToPosQuat(const Pose& X, double pos[3], double quat[4]) {
+  Eigen::Quaterniond q(X.linear());
+  q.normalize();
+  if (q.w() < 0) q.coeffs() *= -1;
+  for (int i = 0; i < 3; ++i) pos[i] = X.translation()[i];
+  quat[0] = q.w();
+  quat[1] = q.x();
+  quat[2] = q.y();
+  quat[3] = q.z();
+}
+
+void SetHandPose(const Scene& scene, mjData* d, const Pose& X_WG) {
+  const SceneIds& ids = scene.ids;
+  double pos[3], quat[4];
+  PoseToPosQuat(X_WG, pos, quat);
+  mju_copy3(d->qpos + ids.hand_qpos, pos);
+  mju_copy4(d->qpos + ids.hand_qpos + 3, quat);
+  mju_zero(d->qvel + ids.hand_dof, 6);
+  mju_copy3(d->mocap_pos + 3 * ids.hand_mocap, pos);
+  mju_copy4(d->mocap_quat + 4 * ids.hand_mocap, quat);
+}
+
+void SetFingerOpening(const Scene& scene, mjData* d, double opening_m) {
+  const SceneIds& ids = scene.ids;
+  const double half = std::clamp(0.5 * opening_m, 0.0, 0.5 * scene.gripper.max_opening_m);
+  d->qpos[ids.finger_plus_qpos] = half;
+  d->qpos[ids.finger_minus_qpos] = half;
+  d->qvel[ids.finger_plus_dof] = 0;
+  d->qvel[ids.finger_minus_dof] = 0;
+  d->ctrl[ids.grip_actuator] = 2 * half;
+}
+
+void CompensateHandGravity(const Scene& scene, mjData* d) {
+  const mjModel* m = scene.model.get();
+  for (int b : {scene.ids.gripper_body, scene.ids.finger_plus_body, scene.ids.finger_minus_body})
+    for (int i = 0; i < 3; ++i) d->xfrc_applied[6 * b + i] = -m->body_mass[b] * m->opt.gravity[i];
+}
+
+void ResetToSettled(const Scene& scene, mjData* d) {
+  const mjModel* m = scene.model.get();
+  mj_resetData(m, d);
+  mju_copy(d->qpos, scene.qpos_settled.data(), m->nq);
+  const SceneIds& ids = scene.ids;
+  mju_copy3(d->mocap_pos + 3 * ids.hand_mocap, d->qpos + ids.hand_qpos);
+  mju_copy4(d->mocap_quat + 4 * ids.hand_mocap, d->qpos + ids.hand_qpos + 3);
+  d->ctrl[ids.grip_actuator] = scene.gripper.max_opening_m;
+  CompensateHandGravity(scene, d);
+  mj_forward(m, d);
+}
+
+Scene BuildScene(const ObjectModel& object, const GripperSpec& gripper,
+                 const SceneOptions& options) {
+  const std::map<std::string, std::string> files = ComposeSceneFiles(object, gripper, options);
+  const std::string where = object.source.empty() ? "object '" + object.name + "'" : object.source;
+  Scene scene;
+  try {
+    scene.model = CompileMjcf(files, kSceneFileName, "scene for " + where);
+  } catch (const MujocoError& e) {
+    ThrowInput(where, "", std::string("cannot build the simulation scene: ") + e.what());
+  }
+  scene.object = object;
+  scene.gripper = gripper;
+  scene.options = options;
+  scene.mjcf = files.at(kSceneFileName);
+  mjModel* m = scene.model.get();
+  scene.ids = FindIds(m, options.pad.model);
+  Configure(m, scene.ids, object, gripper, options);
+
+  // Let the object come to rest on the table with the open hand parked above it.
+  DataPtr data = MakeData(m);
+  mjData* d = data.get();
+  Pose X_park = Pose::Identity();
+  X_park.translation() = Eigen::Vector3d(object.X_WO.translation().x(),
+                                         object.X_WO.translation().y(), options.park_height_m);
+  SetHandPose(scene, d, X_park);
+  SetFingerOpening(scene, d, gripper.max_opening_m);
+  CompensateHandGravity(scene, d);
+  const double radius = ObjectRadius(m, scene.ids);
+  const int min_steps = static_cast<int>(std::ceil(options.settle_min_time_s / options.timestep_s));
+  const int max_steps = static_cast<int>(std::ceil(options.settle_max_time_s / options.timestep_s));
+  const int rest_steps = std::max(1, static_cast<int>(std::ceil(options.rest_duration_s / options.timestep_s)));
+  int at_rest = 0, step = 0;
+  try {
+    for (; step < max_steps; ++step) {
+      mj_step(m, d);
+      const mjtNum* v = d->qvel + scene.ids.object_dof;
+      const double speed = mju_norm3(v) + mju_norm3(v + 3) * radius;
+      at_rest = speed < options.rest_speed_mps ? at_rest + 1 : 0;
+      if (DataWarningCount(d) > 0) break;
+      if (step + 1 >= min_steps && at_rest >= rest_steps) {
+        scene.settled = true;
+        ++step;
+        break;
+      }
+    }
+  } catch (const MujocoError& e) {
+    throw MujocoError("settling " + where + " on the table: " + e.what());
+  }
+  if (DataWarningCount(d) > 0)
+    throw MujocoError("settling " + where + " on the table: MuJoCo warned: " +
+                      DataWarningText(d) + " (" + LastMujocoWarning() + ")");
+  for (int i = 0; i < m->nq; ++i)
+    if (!std::isfinite(d->qpos[i])) throw MujocoError("settling " + where + ": state is not finite");
+  scene.settle_time_s = step * options.timestep_s;
+  mj_forward(m, d);
+  scene.X_WO_settled = BodyPose(d, scene.ids.object_body);
+  if (scene.X_WO_settled.translation().z() < object.X_WO.translation().z() - 0.5)
+    ThrowInput(where, "", "the object falls through the table while settling");
+  scene.qpos_settled.assign(d->qpos, d->qpos + m->nq);
+  return scene;
+}
+
+}  // namespace graspscore

@@ -1,0 +1,138 @@
+// Composing the Fetch gripper, the table and one object into an mjModel (in memory, through
+// MuJoCo's VFS), once per object, with the object settled at rest on the table.
+#pragma once
+
+#include <mujoco/mujoco.h>
+
+#include <map>
+#include <nlohmann/json_fwd.hpp>
+#include <string>
+#include <vector>
+
+#include "analyzer/gripper.h"
+#include "analyzer/object.h"
+#include "analyzer/pose.h"
+#include "mjcf/mj_util.h"
+
+namespace graspscore {
+
+// How the finger pads touch the object (mjcf/README.md, "Pad contact models").
+enum class PadModel {
+  kDome,  // one shallow ellipsoid per pad: one well-placed contact, torsion from condim ≥ 4
+  kBox,   // one box per pad: box–box pairs give a patch of contacts, other pairs one contact
+  kGrid,  // 5 × 3 small boxes per pad: a sampled pressure patch for every object shape
+};
+
+// "dome", "box", "grid".
+const char* PadModelName(PadModel m);
+
+// Parses a pad model name; throws InputError naming where/field otherwise.
+PadModel PadModelFromName(const std::string& name, const std::string& where,
+                          const std::string& field);
+
+// Contact parameters of the pad–object contacts. The sliding friction is the object's.
+struct PadContact {
+  PadModel model = PadModel::kDome;
+  int condim = 4;                        // 3: sliding; 4: + torsional; 6: + rolling [-]
+  // Torsional friction [m]: the most torque about the contact normal per newton of normal
+  // force. A pressure patch of radius a with uniform pressure gives (2/3)·μ·a. With 100 N on
+  // each pad the closing-axis limit is τmax_y ≈ 2 · 100 N · this (dome model).
+  double torsional_friction_m = 0.0005;
+  double rolling_friction_m = 0.0001;    // rolling friction [m] (condim 6 only)
+  bool multiccd = false;                 // MuJoCo 2.2.2's experimental multi-point convex collision
+};
+
+// Everything that shapes a compiled scene besides the object and the gripper spec.
+struct SceneOptions {
+  PadContact pad;
+  double table_friction = 0.5;         // μ_t between object and table [-]
+  double timestep_s = 0.002;           // simulation time step [s]
+  double settle_max_time_s = 2.0;      // longest the object may take to come to rest [s]
+  double settle_min_time_s = 0.2;      // shortest settling time [s]
+  double rest_speed_mps = 1e-4;        // at rest: every point of the object slower than this [m/s]
+  double rest_duration_s = 0.1;        // ... for this long [s]
+  double drop_height_m = 0.0005;       // the object starts this far above its resting pose [m]
+  double park_height_m = 1.0;          // the open hand waits this high above the table [m]
+};
+
+// Reads SceneOptions from JSON (fields as in the struct, all optional; pad model by name).
+SceneOptions SceneOptionsFromJson(const nlohmann::json& j, const std::string& where);
+
+// SceneOptions as JSON.
+nlohmann::json SceneOptionsToJson(const SceneOptions& o);
+
+// Indices into the compiled model.
+struct SceneIds {
+  int gripper_body = -1;        // body gripper_link (its frame is G)
+  int finger_plus_body = -1;
+  int finger_minus_body = -1;
+  int object_body = -1;
+  int hand_mocap = -1;          // mocap index of hand_mocap
+  int table_mocap = -1;         // mocap index of table
+  int table_geom = -1;
+  int hand_qpos = -1, hand_dof = -1;      // free joint of the hand
+  int object_qpos = -1, object_dof = -1;  // free joint of the object
+  int finger_plus_qpos = -1, finger_minus_qpos = -1;
+  int finger_plus_dof = -1, finger_minus_dof = -1;
+  int grip_actuator = -1;       // ctrl: target opening [m]; below 0 squeezes at full force
+  std::vector<int> pad_plus_geoms, pad_minus_geoms;        // active pad geoms of each finger
+  std::vector<int> finger_plus_geoms, finger_minus_geoms;  // colliding geoms of each finger
+  std::vector<int> gripper_geoms;                          // every colliding gripper geom
+  int object_geom_begin = -1, object_geom_end = -1;  // object geoms [begin, end)
+};
+
+// A compiled scene: the model (shared read-only by every rollout thread) and what was used to
+// build it.
+struct Scene {
+  ModelPtr model;
+  SceneIds ids;
+  ObjectModel object;
+  GripperSpec gripper;
+  SceneOptions options;
+  std::vector<double> qpos_settled;  // full qpos (nq) after settling, hand parked
+  Pose X_WO_settled = Pose::Identity();  // object pose at rest on the table
+  double settle_time_s = 0.0;        // simulated time it took to come to rest [s]
+  bool settled = false;              // came to rest within settle_max_time_s
+  std::string mjcf;                  // the composed scene file (for inspection)
+};
+
+// Builds the scene for an object: composes and compiles the MJCF, applies the pad model and
+// the gripper spec (grip force, opening), and lets the object come to rest on the table.
+// Throws InputError (with MuJoCo's message) when the object cannot be compiled.
+Scene BuildScene(const ObjectModel& object, const GripperSpec& gripper,
+                 const SceneOptions& options);
+
+// The composed scene MJCF for an object and the in-memory files it refers to (name →
+// contents); BuildScene compiles exactly this.
+std::map<std::string, std::string> ComposeSceneFiles(const ObjectModel& object,
+                                                     const GripperSpec& gripper,
+                                                     const SceneOptions& options);
+
+// Name of the scene's main file in ComposeSceneFiles' map.
+inline constexpr const char* kSceneFileName = "scene.xml";
+
+// Pose of body `body` in the world from d (after mj_kinematics/mj_forward/mj_step).
+Pose BodyPose(const mjData* d, int body);
+
+// Pose as MuJoCo's (pos, quat w x y z).
+void PoseToPosQuat(const Pose& X, double pos[3], double quat[4]);
+
+// Places the hand (free joint and mocap target) at X_WG with zero velocity.
+void SetHandPose(const Scene& scene, mjData* d, const Pose& X_WG);
+
+// Sets both fingers to an opening [m] (half each) with zero velocity and holds it (ctrl).
+void SetFingerOpening(const Scene& scene, mjData* d, double opening_m);
+
+// Cancels gravity on the hand and fingers with xfrc_applied (the hand hangs from the weld only
+// for its dynamics, not its weight). Call once after every reset.
+void CompensateHandGravity(const Scene& scene, mjData* d);
+
+// Resets d to the settled scene: object at rest, hand parked open, table in place.
+void ResetToSettled(const Scene& scene, mjData* d);
+
+// True when geom g belongs to the object.
+inline bool IsObjectGeom(const SceneIds& ids, int g) {
+  return g >= ids.object_geom_begin && g < ids.object_geom_end;
+}
+
+}  // namespace graspscore

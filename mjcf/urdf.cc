@@ -1,0 +1,147 @@
+#include "mjcf/urdf.h"
+
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <urdf_parser/urdf_parser.h>
+
+#include "analyzer/error.h"
+#include "analyzer/json_util.h"
+#include "analyzer/mass_properties.h"
+#include "analyzer/object_io.h"
+
+namespace graspscore {
+namespace {
+
+Pose ToPose(const urdf::Pose& p) {
+  Pose X = Pose::Identity();
+  X.linear() = Eigen::Quaterniond(p.rotation.w, p.rotation.x, p.rotation.y, p.rotation.z)
+                   .normalized()
+                   .toRotationMatrix();
+  X.translation() = Eigen::Vector3d(p.position.x, p.position.y, p.position.z);
+  return X;
+}
+
+// Resolves a URDF mesh reference relative to the URDF's folder; package://<pkg>/rest is looked
+// up as rest, then <pkg>/rest, next to the URDF.
+std::filesystem::path ResolveMesh(const std::string& ref, const std::filesystem::path& dir) {
+  std::string s = ref;
+  if (s.rfind("file://", 0) == 0) return s.substr(7);
+  if (s.rfind("package://", 0) == 0) {
+    s = s.substr(10);
+    const auto slash = s.find('/');
+    const std::filesystem::path rest = slash == std::string::npos ? s : s.substr(slash + 1);
+    if (std::filesystem::exists(dir / rest)) return dir / rest;
+    return dir / s;
+  }
+  const std::filesystem::path p(s);
+  return p.is_absolute() ? p : dir / p;
+}
+
+std::string ReadText(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) ThrowInput(path, "", "cannot open file");
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+}  // namespace
+
+ObjectModel LoadUrdfObject(const std::string& path, std::optional<double> mass_kg) {
+  const std::string xml = ReadText(path);
+  const urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(xml);
+  if (!model) ThrowInput(path, "", "not a valid URDF (urdfdom could not parse it)");
+  if (model->links_.size() != 1)
+    ThrowInput(path, "robot", "expected exactly one link, got " + std::to_string(model->links_.size()));
+  const urdf::LinkConstSharedPtr link = model->getRoot();
+  const std::string where = path + ": link '" + link->name + "'";
+  if (link->collision_array.empty()) ThrowInput(where, "collision", "missing");
+
+  const std::filesystem::path dir = std::filesystem::path(path).parent_path();
+  ObjectModel object;
+  object.source = path;
+  object.name = model->getName();
+  if (object.name.empty() || object.name.find(".urdf") != std::string::npos)
+    object.name = std::filesystem::absolute(path).parent_path().filename().string();
+
+  // pybullet's friction extension, which urdfdom skips.
+  std::smatch match;
+  static const std::regex friction_re(R"re(<lateral_friction\s+value\s*=\s*"([^"]+)")re");
+  if (std::regex_search(xml, match, friction_re)) {
+    try {
+      object.friction = std::stod(match[1].str());
+    } catch (const std::exception&) {
+      ThrowInput(path, "contact.lateral_friction", "expected a number, got \"" + match[1].str() + "\"");
+    }
+    if (!(object.friction >= 0))
+      ThrowInput(path, "contact.lateral_friction", "must be ≥ 0, got " + match[1].str());
+  }
+
+  for (size_t c = 0; c < link->collision_array.size(); ++c) {
+    const urdf::CollisionSharedPtr& col = link->collision_array[c];
+    const std::string field = "collision[" + std::to_string(c) + "]";
+    if (!col->geometry) ThrowInput(where, field + ".geometry", "missing");
+    const Pose X_OC = ToPose(col->origin);
+    Part part;
+    part.X_OP = X_OC;
+    part.density_kgm3 = 1000.0;  // uniform; scaled to the total mass below
+    part.name = col->name.empty() ? "collision" + std::to_string(c) : col->name;
+    switch (col->geometry->type) {
+      case urdf::Geometry::BOX: {
+        const auto& b = static_cast<const urdf::Box&>(*col->geometry);
+        part.shape = Shape::kBox;
+        part.size_m = 0.5 * Eigen::Vector3d(b.dim.x, b.dim.y, b.dim.z);
+        object.parts.push_back(part);
+        break;
+      }
+      case urdf::Geometry::CYLINDER: {
+        const auto& y = static_cast<const urdf::Cylinder&>(*col->geometry);
+        part.shape = Shape::kCylinder;
+        part.size_m = Eigen::Vector3d(y.radius, 0.5 * y.length, 0);
+        object.parts.push_back(part);
+        break;
+      }
+      case urdf::Geometry::SPHERE: {
+        const auto& s = static_cast<const urdf::Sphere&>(*col->geometry);
+        part.shape = Shape::kSphere;
+        part.size_m = Eigen::Vector3d(s.radius, 0, 0);
+        object.parts.push_back(part);
+        break;
+      }
+      case urdf::Geometry::MESH: {
+        const auto& mesh = static_cast<const urdf::Mesh&>(*col->geometry);
+        const std::filesystem::path file = ResolveMesh(mesh.filename, dir);
+        if (!std::filesystem::exists(file))
+          ThrowInput(where, field + ".geometry.mesh.filename",
+                     "file not found: " + file.string() + " (from \"" + mesh.filename + "\")");
+        const Eigen::Vector3d scale(mesh.scale.x, mesh.scale.y, mesh.scale.z);
+        if (!(scale.array() > 0).all())
+          ThrowInput(where, field + ".geometry.mesh.scale", "must be > 0 on every axis");
+        std::vector<TriangleMesh> meshes = ReadMeshFile(file.string());
+        for (size_t k = 0; k < meshes.size(); ++k) {
+          Part p = part;
+          p.name = part.name + "_hull" + std::to_string(k);
+          p.shape = Shape::kMesh;
+          for (Eigen::Vector3d& v : meshes[k].vertices) v = v.cwiseProduct(scale);
+          p.mesh = std::move(meshes[k]);
+          object.parts.push_back(std::move(p));
+        }
+        break;
+      }
+    }
+  }
+
+  std::optional<double> mass = mass_kg;
+  if (!mass) {
+    if (!link->inertial || !(link->inertial->mass > 0))
+      ThrowInput(where, "inertial.mass", "missing or not > 0 (give --mass)");
+    mass = link->inertial->mass;
+  }
+  ComputeMassProperties(object, mass);
+  object.X_WO = DefaultRestingPose(object);
+  return object;
+}
+
+}  // namespace graspscore

@@ -1,0 +1,19 @@
+// Importing an object from a URDF file (urdfdom): one link, collision geometry as parts.
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include "analyzer/object.h"
+
+namespace graspscore {
+
+// Loads a one-link URDF as an object. Each collision element becomes parts: primitives as
+// they are, meshes through ReadMeshFile with every mesh of the file (every `o` group of an
+// OBJ) one convex part. The mass is the URDF's <inertial> mass unless mass_kg is given; the
+// centre of mass and inertia are computed from the collision geometry at uniform density
+// (the URDF's inertia and CoM origin are not used; mjcf/README.md says why). The friction is
+// a pybullet <contact><lateral_friction> when present. Throws InputError naming the file.
+ObjectModel LoadUrdfObject(const std::string& path, std::optional<double> mass_kg);
+
+}  // namespace graspscore

@@ -1,0 +1,4 @@
+file(GLOB validator_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
+graspscore_library(validator
+  SOURCES ${validator_sources}
+  DEPS graspscore::mjcf Threads::Threads)

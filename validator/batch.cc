@@ -1,0 +1,232 @@
+#include "validator/batch.h"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <exception>
+#include <filesystem>
+#include <fstream>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <thread>
+
+#include "analyzer/error.h"
+#include "analyzer/json_util.h"
+
+namespace graspscore {
+namespace {
+
+std::string DirectionText(std::optional<double> direction_deg) {
+  if (!direction_deg) return "";
+  std::ostringstream s;
+  s.imbue(std::locale::classic());
+  s.precision(17);
+  s << *direction_deg;
+  return s.str();
+}
+
+}  // namespace
+
+std::string RecordKey(const std::string& grasp_id, TestKind test,
+                      std::optional<double> direction_deg) {
+  return grasp_id + '\x1f' + TestKindName(test) + '\x1f' + DirectionText(direction_deg);
+}
+
+std::optional<double> DirectionDeg(const TestSpec& t) {
+  if (t.kind != TestKind::kSlide) return std::nullopt;
+  return 360.0 * t.direction_index / t.directions;
+}
+
+std::string RecordKey(const RolloutResult& r) {
+  return RecordKey(r.grasp_id, r.test.kind, DirectionDeg(r.test));
+}
+
+nlohmann::json RolloutToJson(const RolloutResult& r, const RecordContext& context) {
+  nlohmann::json j;
+  j["schema"] = "graspscore.rollout/1";
+  j["grasp_id"] = r.grasp_id;
+  j["test"] = TestKindName(r.test.kind);
+  const std::optional<double> deg = DirectionDeg(r.test);
+  j["direction_deg"] = deg ? nlohmann::json(*deg) : nlohmann::json(nullptr);
+  j["direction_index"] = deg ? nlohmann::json(r.test.direction_index) : nlohmann::json(nullptr);
+  j["directions"] = deg ? nlohmann::json(r.test.directions) : nlohmann::json(nullptr);
+  j["outcome"] = OutcomeName(r.outcome);
+  j["reason"] = r.reason;
+  j["rotation_rad"] = r.rotation_rad;
+  j["max_rotation_rad"] = r.max_rotation_rad;
+  j["slip_m"] = r.slip_m;
+  j["max_slip_m"] = r.max_slip_m;
+  j["stability"] = r.stability;
+  j["decided_at_s"] = r.decided_at_s >= 0 ? nlohmann::json(r.decided_at_s) : nlohmann::json(nullptr);
+  j["steps"] = r.steps;
+  j["pre_steps"] = r.pre_steps;
+  j["opening_m"] = r.opening_m;
+  j["contacts"] = {{"pad_plus_end", r.contacts.pad_plus_end},
+                   {"pad_minus_end", r.contacts.pad_minus_end},
+                   {"lost_pad", r.contacts.lost_pad},
+                   {"palm", r.contacts.palm},
+                   {"gripper_table", r.contacts.gripper_table}};
+  j["object"] = context.object;
+  j["pad_model"] = context.pad_model;
+  j["seed"] = context.seed;
+  j["wall_ms"] = r.wall_ms;
+  return j;
+}
+
+std::set<std::string> ReadDoneKeys(const std::string& path) {
+  std::set<std::string> keys;
+  if (!std::filesystem::exists(path)) return keys;
+  std::string text;
+  {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) ThrowInput(path, "", "cannot open file");
+    std::ostringstream s;
+    s << in.rdbuf();
+    text = s.str();
+  }
+  // A run killed while writing leaves a last line without its newline: drop it.
+  const size_t complete = text.rfind('\n') == std::string::npos ? 0 : text.rfind('\n') + 1;
+  if (complete < text.size()) {
+    std::filesystem::resize_file(path, complete);
+    text.resize(complete);
+  }
+  std::istringstream lines(text);
+  std::string line;
+  for (int n = 1; std::getline(lines, line); ++n) {
+    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+    const std::string where = path + ": line " + std::to_string(n);
+    nlohmann::json j;
+    try {
+      j = nlohmann::json::parse(line);
+    } catch (const nlohmann::json::exception& e) {
+      ThrowInput(where, "", std::string("malformed JSON: ") + e.what());
+    }
+    if (!j.is_object()) ThrowInput(where, "", "expected a JSON object");
+    if (j.contains("schema")) CheckSchema(j, "graspscore.rollout/1", where);
+    if (!j.contains("grasp_id")) continue;  // a header line
+    const nlohmann::json& id = j["grasp_id"];
+    const nlohmann::json& test = Require(j, "test", where, "");
+    if (!test.is_string()) ThrowInput(where, "test", "expected a string, got " + test.dump());
+    const auto kind = ParseTestKind(test.get<std::string>());
+    if (!kind) ThrowInput(where, "test", "expected \"lift\", \"hold\" or \"slide\", got " + test.dump());
+    std::optional<double> deg;
+    if (*kind == TestKind::kSlide) {
+      const nlohmann::json& d = Require(j, "direction_deg", where, "");
+      if (!d.is_number()) ThrowInput(where, "direction_deg", "expected a number, got " + d.dump());
+      deg = d.get<double>();
+    }
+    keys.insert(RecordKey(id.is_string() ? id.get<std::string>() : id.dump(), *kind, deg));
+  }
+  return keys;
+}
+
+RolloutWriter::RolloutWriter(const std::string& path, bool append) : path_(path) {
+  file_ = std::fopen(path.c_str(), append ? "ab" : "wb");
+  if (file_ == nullptr) ThrowInput(path, "", "cannot open for writing");
+}
+
+RolloutWriter::~RolloutWriter() {
+  if (file_ != nullptr) std::fclose(file_);
+}
+
+void RolloutWriter::Write(const nlohmann::json& record) {
+  const std::string line = record.dump() + '\n';
+  if (std::fwrite(line.data(), 1, line.size(), file_) != line.size() || std::fflush(file_) != 0)
+    ThrowInput(path_, "", "write failed");
+}
+
+BatchSummary RunBatch(const Scene& scene, const ValidatorParams& params,
+                      const std::vector<Grasp>& grasps, const BatchOptions& options,
+                      const std::function<void(const RolloutResult&)>& sink) {
+  CheckValidatorParams(params, "validator parameters");
+  const auto start = std::chrono::steady_clock::now();
+  const size_t n = grasps.size();
+
+  // Which tests of each grasp still need to run.
+  std::vector<std::vector<TestSpec>> todo(n);
+  BatchSummary summary;
+  std::int64_t total = 0;
+  for (size_t i = 0; i < n; ++i) {
+    for (const TestSpec& t : options.tests) {
+      if (options.skip.count(RecordKey(grasps[i].id, t.kind, DirectionDeg(t))))
+        ++summary.skipped;
+      else
+        todo[i].push_back(t);
+    }
+    total += static_cast<std::int64_t>(todo[i].size());
+  }
+
+  std::vector<std::vector<RolloutResult>> results(n);
+  std::vector<char> ready(n, 0);
+  std::mutex mutex;
+  std::condition_variable cv;
+  std::atomic<size_t> next{0};
+  std::atomic<bool> stop{false};
+  std::atomic<std::int64_t> steps{0};
+  std::exception_ptr error;
+
+  const auto work = [&] {
+    try {
+      RolloutRunner runner(scene, params);
+      for (size_t i = next++; i < n && !stop; i = next++) {
+        std::vector<RolloutResult> out;
+        if (!todo[i].empty()) {
+          const PreparedGrasp prepared = runner.Prepare(grasps[i], options.seed);
+          for (const TestSpec& t : todo[i]) out.push_back(runner.Run(prepared, t));
+        }
+        std::lock_guard<std::mutex> lock(mutex);
+        results[i] = std::move(out);
+        ready[i] = 1;
+        cv.notify_all();
+      }
+      steps += runner.total_steps();
+    } catch (...) {
+      std::lock_guard<std::mutex> lock(mutex);
+      if (!error) error = std::current_exception();
+      stop = true;
+      cv.notify_all();
+    }
+  };
+
+  const int threads = std::max(1, std::min<int>(options.threads, static_cast<int>(std::max<size_t>(n, 1))));
+  std::vector<std::thread> pool;
+  for (int t = 0; t < threads; ++t) pool.emplace_back(work);
+
+  // Hand results to the sink in order as they complete.
+  BatchProgress progress;
+  progress.grasps_total = static_cast<int>(n);
+  progress.rollouts_total = total;
+  std::exception_ptr sink_error;
+  for (size_t i = 0; i < n; ++i) {
+    std::vector<RolloutResult> batch;
+    {
+      std::unique_lock<std::mutex> lock(mutex);
+      cv.wait(lock, [&] { return ready[i] || stop.load(); });
+      if (!ready[i]) break;
+      batch = std::move(results[i]);
+    }
+    try {
+      for (const RolloutResult& r : batch) sink(r);
+    } catch (...) {
+      sink_error = std::current_exception();
+      stop = true;
+      break;
+    }
+    summary.rollouts += static_cast<std::int64_t>(batch.size());
+    progress.grasps_done = static_cast<int>(i + 1);
+    progress.rollouts_done = summary.rollouts;
+    progress.elapsed_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (options.progress) options.progress(progress);
+  }
+  for (std::thread& t : pool) t.join();
+  if (error) std::rethrow_exception(error);
+  if (sink_error) std::rethrow_exception(sink_error);
+  summary.steps = steps;
+  summary.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return summary;
+}
+
+}  // namespace graspscore

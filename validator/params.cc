@@ -1,0 +1,105 @@
+#include "validator/params.h"
+
+#include <nlohmann/json.hpp>
+#include <utility>
+#include <vector>
+
+#include "analyzer/error.h"
+#include "analyzer/json_util.h"
+
+namespace graspscore {
+namespace {
+
+using DoubleField = std::pair<const char*, double ValidatorParams::*>;
+
+const std::vector<DoubleField>& DoubleFields() {
+  static const std::vector<DoubleField> fields = {
+      {"approach_distance_m", &ValidatorParams::approach_distance_m},
+      {"approach_speed_mps", &ValidatorParams::approach_speed_mps},
+      {"approach_clearance_m", &ValidatorParams::approach_clearance_m},
+      {"infeasible_penetration_m", &ValidatorParams::infeasible_penetration_m},
+      {"close_speed_mps", &ValidatorParams::close_speed_mps},
+      {"close_min_time_s", &ValidatorParams::close_min_time_s},
+      {"close_max_time_s", &ValidatorParams::close_max_time_s},
+      {"close_still_speed_mps", &ValidatorParams::close_still_speed_mps},
+      {"close_still_time_s", &ValidatorParams::close_still_time_s},
+      {"settle_time_s", &ValidatorParams::settle_time_s},
+      {"ramp_time_s", &ValidatorParams::ramp_time_s},
+      {"lift_height_m", &ValidatorParams::lift_height_m},
+      {"lift_speed_mps", &ValidatorParams::lift_speed_mps},
+      {"lift_hold_s", &ValidatorParams::lift_hold_s},
+      {"hold_time_s", &ValidatorParams::hold_time_s},
+      {"table_away_m", &ValidatorParams::table_away_m},
+      {"slide_distance_m", &ValidatorParams::slide_distance_m},
+      {"slide_speed_mps", &ValidatorParams::slide_speed_mps},
+      {"slide_hold_s", &ValidatorParams::slide_hold_s},
+      {"rotated_rad", &ValidatorParams::rotated_rad},
+      {"slipped_m", &ValidatorParams::slipped_m},
+      {"dropped_slip_m", &ValidatorParams::dropped_slip_m},
+      {"dropped_no_contact_s", &ValidatorParams::dropped_no_contact_s},
+      {"min_score_rotation_rad", &ValidatorParams::min_score_rotation_rad},
+      {"pose_noise_m", &ValidatorParams::pose_noise_m},
+      {"pose_noise_rad", &ValidatorParams::pose_noise_rad},
+  };
+  return fields;
+}
+
+void Positive(double v, const std::string& where, const char* field) {
+  if (!(v > 0)) ThrowInput(where, field, "must be > 0, got " + FormatNumber(v));
+}
+
+void NonNegative(double v, const std::string& where, const char* field) {
+  if (!(v >= 0)) ThrowInput(where, field, "must be ≥ 0, got " + FormatNumber(v));
+}
+
+}  // namespace
+
+void CheckValidatorParams(const ValidatorParams& p, const std::string& where) {
+  Positive(p.approach_speed_mps, where, "approach_speed_mps");
+  Positive(p.lift_speed_mps, where, "lift_speed_mps");
+  Positive(p.slide_speed_mps, where, "slide_speed_mps");
+  Positive(p.rotated_rad, where, "rotated_rad");
+  Positive(p.slipped_m, where, "slipped_m");
+  Positive(p.dropped_slip_m, where, "dropped_slip_m");
+  Positive(p.dropped_no_contact_s, where, "dropped_no_contact_s");
+  Positive(p.close_max_time_s, where, "close_max_time_s");
+  Positive(p.close_speed_mps, where, "close_speed_mps");
+  Positive(p.min_score_rotation_rad, where, "min_score_rotation_rad");
+  Positive(p.infeasible_penetration_m, where, "infeasible_penetration_m");
+  for (const auto& [name, member] : DoubleFields()) NonNegative(p.*member, where, name);
+  if (p.approach_checks < 0)
+    ThrowInput(where, "approach_checks", "must be ≥ 0, got " + std::to_string(p.approach_checks));
+}
+
+ValidatorParams ValidatorParamsFromJson(const nlohmann::json& j, const std::string& where) {
+  if (!j.is_object()) ThrowInput(where, "", "expected a JSON object, got " + j.dump());
+  ValidatorParams p;
+  for (const auto& [key, value] : j.items()) {
+    bool known = key == "approach_checks" || key == "stop_when_decided" || key == "schema";
+    for (const auto& [name, member] : DoubleFields()) known = known || key == name;
+    if (!known) ThrowInput(where, key, "unknown validator parameter");
+  }
+  for (const auto& [name, member] : DoubleFields()) p.*member = Number(j, name, where, p.*member);
+  if (j.contains("approach_checks")) {
+    if (!j["approach_checks"].is_number_integer())
+      ThrowInput(where, "approach_checks", "expected an integer, got " + j["approach_checks"].dump());
+    p.approach_checks = j["approach_checks"].get<int>();
+  }
+  if (j.contains("stop_when_decided")) {
+    if (!j["stop_when_decided"].is_boolean())
+      ThrowInput(where, "stop_when_decided", "expected true or false");
+    p.stop_when_decided = j["stop_when_decided"].get<bool>();
+  }
+  CheckValidatorParams(p, where);
+  return p;
+}
+
+nlohmann::json ValidatorParamsToJson(const ValidatorParams& p) {
+  nlohmann::json j = nlohmann::json::object();
+  for (const auto& [name, member] : DoubleFields()) j[name] = p.*member;
+  j["approach_checks"] = p.approach_checks;
+  j["stop_when_decided"] = p.stop_when_decided;
+  return j;
+}
+
+}  // namespace graspscore

@@ -1,0 +1,71 @@
+// Every duration, speed and threshold of the rollout protocols, in one place.
+#pragma once
+
+#include <nlohmann/json_fwd.hpp>
+#include <string>
+
+namespace graspscore {
+
+inline constexpr double kDegree = 0.017453292519943295;  // [rad]
+
+// Parameters of the lift, hold and slide protocols (DESIGN.md "Rollout protocols").
+struct ValidatorParams {
+  // Approach: the open hand starts backed off along −x of the grasp and moves along +x to X_WG.
+  double approach_distance_m = 0.05;    // back-off distance [m]
+  double approach_speed_mps = 0.25;     // approach cruise speed [m/s]
+  double approach_clearance_m = 0.01;   // fingers open to the grasp width + 2 × this (≤ max) [m]
+  int approach_checks = 5;              // poses checked for collision along the approach path
+  double infeasible_penetration_m = 0.001;  // gripper deeper than this in table/object: infeasible [m]
+
+  // Close: the target opening ramps down until both pads touch the object, then the grip
+  // squeezes with its full force until the fingers stop; then things settle.
+  double close_speed_mps = 0.2;         // rate at which the target opening shrinks [m/s]
+  double close_min_time_s = 0.02;       // shortest closing phase [s]
+  double close_max_time_s = 1.0;        // longest closing phase [s]
+  double close_still_speed_mps = 0.002; // fingers count as stopped below this speed [m/s]
+  double close_still_time_s = 0.04;     // ... for this long [s]
+  double settle_time_s = 0.15;          // wait after closing; then X_GO_ref is taken [s]
+
+  // Hand motions ramp their speed up and down with a half cosine over this time [s].
+  double ramp_time_s = 0.05;
+
+  // lift: raise the hand, then hold it still.
+  double lift_height_m = 0.10;          // [m]
+  double lift_speed_mps = 0.2;          // cruise speed [m/s]
+  double lift_hold_s = 1.0;             // hold time after the lift [s]
+
+  // hold (the thesis' protocol): the table moves away, the hand holds still.
+  double hold_time_s = 5.0;             // [s]
+  double table_away_m = 10.0;           // the table drops this far [m]
+
+  // slide: move the hand horizontally along θ with the object on the table.
+  double slide_distance_m = 0.10;       // [m]
+  double slide_speed_mps = 0.1;         // cruise speed [m/s]
+  double slide_hold_s = 0.1;            // hold time after the slide [s]
+
+  // Outcomes (the first event decides; see validator/README.md).
+  double rotated_rad = 5 * kDegree;     // rotated when ΔR exceeds this [rad]
+  double slipped_m = 0.01;              // slipped when the grasp point slips farther [m]
+  double dropped_slip_m = 0.05;         // dropped when the grasp point slips farther [m]
+  double dropped_no_contact_s = 0.05;   // dropped when neither pad touches the object this long [s]
+  bool stop_when_decided = true;        // end a rollout as soon as its outcome is decided
+
+  // Stability score 1/ΔR (thesis); ΔR below this counts as this, so the score stays finite [rad].
+  double min_score_rotation_rad = 1e-3;
+
+  // Optional perturbation of every grasp pose, drawn from the run's seed (0: none).
+  double pose_noise_m = 0.0;            // standard deviation per axis of the grasp position [m]
+  double pose_noise_rad = 0.0;          // standard deviation of the grasp rotation angle [rad]
+};
+
+// Reads ValidatorParams from JSON: fields as named in the struct, all optional; unknown
+// fields and out-of-range values are InputErrors naming `where`.
+ValidatorParams ValidatorParamsFromJson(const nlohmann::json& j, const std::string& where);
+
+// ValidatorParams as JSON (every field).
+nlohmann::json ValidatorParamsToJson(const ValidatorParams& p);
+
+// Checks ranges (positive durations and speeds, ...); throws InputError naming `where`.
+void CheckValidatorParams(const ValidatorParams& p, const std::string& where);
+
+}  // namespace graspscore
