@@ -1,0 +1,286 @@
+#include "renders/render_context.h"
+
+#include <GL/osmesa.h>
+#include <GL/glext.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <set>
+#include <string>
+
+namespace graspscore {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// FNV-1a over raw bytes.
+void HashBytes(std::uint64_t& h, const void* data, size_t bytes) {
+  const auto* p = static_cast<const unsigned char*>(data);
+  for (size_t i = 0; i < bytes; ++i) h = (h ^ p[i]) * 1099511628211ULL;
+}
+
+template <typename T>
+void HashArray(std::uint64_t& h, const T* data, long count) {
+  if (data && count > 0) HashBytes(h, data, sizeof(T) * static_cast<size_t>(count));
+}
+
+// Everything mjr_makeContext uploads (meshes, textures, height fields, skins) and the view
+// settings it reads, so that a changed model is uploaded again.
+std::uint64_t AssetFingerprint(const mjModel& m) {
+  std::uint64_t h = 1469598103934665603ULL;
+  const int sizes[] = {m.ngeom, m.nmesh, m.nmeshvert, m.nmeshface, m.ntex, m.ntexdata,
+                       m.nhfield, m.nhfielddata, m.nskin, m.nskinvert, m.nmat};
+  HashBytes(h, sizes, sizeof sizes);
+  HashArray(h, m.mesh_vert, 3L * m.nmeshvert);
+  HashArray(h, m.mesh_face, 3L * m.nmeshface);
+  HashArray(h, m.mesh_vertadr, m.nmesh);
+  HashArray(h, m.tex_rgb, m.ntexdata);
+  HashArray(h, m.hfield_data, m.nhfielddata);
+  HashArray(h, m.skin_vert, 3L * m.nskinvert);
+  HashBytes(h, &m.vis.global, sizeof m.vis.global);
+  HashBytes(h, &m.vis.quality, sizeof m.vis.quality);
+  HashBytes(h, &m.vis.headlight, sizeof m.vis.headlight);
+  HashBytes(h, &m.vis.rgba, sizeof m.vis.rgba);
+  const float map[] = {m.vis.map.shadowclip, m.vis.map.shadowscale, m.vis.map.fogstart,
+                       m.vis.map.fogend, m.vis.map.haze};
+  HashBytes(h, map, sizeof map);
+  HashBytes(h, &m.stat.extent, sizeof m.stat.extent);
+  return h;
+}
+
+}  // namespace
+
+struct RenderContext::OsMesa {
+  OSMesaContext context = nullptr;
+  std::vector<unsigned char> buffer;  // the default framebuffer (unused: MuJoCo draws offscreen)
+  // The few GL entry points used directly, to read back colour with coverage (alpha).
+  PFNGLBINDFRAMEBUFFERPROC bind_framebuffer = nullptr;
+  void(APIENTRYP read_pixels)(GLint, GLint, GLsizei, GLsizei, GLenum, GLenum, void*) = nullptr;
+  void(APIENTRYP read_buffer)(GLenum) = nullptr;
+  void(APIENTRYP pixel_store)(GLenum, GLint) = nullptr;
+};
+
+namespace {
+
+template <typename F>
+F GlFunction(const char* name) {
+  auto f = reinterpret_cast<F>(OSMesaGetProcAddress(name));
+  if (!f) throw RenderError(std::string("OSMesa lacks the OpenGL function ") + name);
+  return f;
+}
+
+}  // namespace
+
+RenderContext::RenderContext(const RenderSettings& settings)
+    : settings_(settings), osmesa_(std::make_unique<OsMesa>()) {
+  if (settings.supersample < 1 || settings.supersample > 4)
+    throw RenderError("supersample must be 1..4, got " + std::to_string(settings.supersample));
+  if (settings.width_px < 16 || settings.height_px < 16 || settings.width_px > 4096 ||
+      settings.height_px > 4096)
+    throw RenderError("image size " + std::to_string(settings.width_px) + "x" +
+                      std::to_string(settings.height_px) + " is outside 16..4096 px");
+  InstallMujocoHandlers();
+  osmesa_->context = OSMesaCreateContextExt(OSMESA_RGBA, 24, 8, 0, nullptr);
+  if (!osmesa_->context)
+    throw RenderError("OSMesa could not create an RGBA context with a 24-bit depth buffer "
+                      "(is Mesa's libOSMesa installed? Debian: libosmesa6)");
+  osmesa_->buffer.resize(4 * static_cast<size_t>(settings.width_px) * settings.height_px);
+  mjr_defaultContext(&con_);
+  mjv_defaultScene(&scn_);
+  try {
+    MakeCurrent();
+    osmesa_->bind_framebuffer = GlFunction<PFNGLBINDFRAMEBUFFERPROC>("glBindFramebuffer");
+    osmesa_->read_pixels = GlFunction<decltype(osmesa_->read_pixels)>("glReadPixels");
+    osmesa_->read_buffer = GlFunction<decltype(osmesa_->read_buffer)>("glReadBuffer");
+    osmesa_->pixel_store = GlFunction<decltype(osmesa_->pixel_store)>("glPixelStorei");
+  } catch (...) {
+    OSMesaDestroyContext(osmesa_->context);
+    throw;
+  }
+}
+
+RenderContext::~RenderContext() {
+  if (osmesa_->context) {
+    OSMesaMakeCurrent(osmesa_->context, osmesa_->buffer.data(), GL_UNSIGNED_BYTE,
+                      settings_.width_px, settings_.height_px);
+    if (con_made_) mjr_freeContext(&con_);
+    mjv_freeScene(&scn_);
+    OSMesaDestroyContext(osmesa_->context);
+  } else {
+    mjv_freeScene(&scn_);
+  }
+}
+
+void RenderContext::MakeCurrent() {
+  if (!OSMesaMakeCurrent(osmesa_->context, osmesa_->buffer.data(), GL_UNSIGNED_BYTE,
+                         settings_.width_px, settings_.height_px))
+    throw RenderError("OSMesa could not make its context current");
+}
+
+void RenderContext::Bind(const mjModel& view) {
+  const std::uint64_t fingerprint = AssetFingerprint(view);
+  if (con_made_ && fingerprint == model_fingerprint_) return;
+  if (con_made_) mjr_freeContext(&con_);
+  con_made_ = false;
+  mjr_makeContext(&view, &con_, mjFONTSCALE_100);
+  con_made_ = true;
+  model_fingerprint_ = fingerprint;
+  mjr_setBuffer(mjFB_OFFSCREEN, &con_);
+  if (con_.currentBuffer != mjFB_OFFSCREEN)
+    throw RenderError("MuJoCo got no offscreen framebuffer from OSMesa");
+  if (con_.offWidth != view.vis.global.offwidth || con_.offHeight != view.vis.global.offheight)
+    throw RenderError("offscreen framebuffer is " + std::to_string(con_.offWidth) + "x" +
+                      std::to_string(con_.offHeight) + ", expected " +
+                      std::to_string(view.vis.global.offwidth) + "x" +
+                      std::to_string(view.vis.global.offheight));
+}
+
+Image RenderContext::Render(const mjModel* m, mjData* d, const FreeCamera& camera,
+                            const ViewEdits& edits) {
+  const auto start = std::chrono::steady_clock::now();
+  MakeCurrent();
+
+  // A shallow copy of the model carries the view settings; its arrays are the model's own.
+  mjModel view = *m;
+  const int ss = settings_.supersample;
+  view.vis.global.offwidth = ss * settings_.width_px;
+  view.vis.global.offheight = ss * settings_.height_px;
+  view.vis.global.fovy = static_cast<float>(settings_.fovy_deg);
+  view.vis.quality.offsamples = 0;  // antialiasing by supersampling (OSMesa has no MSAA)
+  view.vis.quality.shadowsize = settings_.shadow_map_px;
+  // Distances that MuJoCo scales by the model's extent, made absolute: depth range from the
+  // camera distance, shadows over a fixed box around the light's target.
+  const double extent = m->stat.extent > 0 ? m->stat.extent : 1.0;
+  view.vis.map.znear = static_cast<float>(0.02 * camera.distance_m / extent);
+  view.vis.map.zfar = static_cast<float>(20.0 * camera.distance_m / extent);
+  view.vis.map.shadowclip = static_cast<float>(settings_.shadow_clip_m / extent);
+  view.vis.headlight.active = 1;
+  for (int i = 0; i < 3; ++i) {
+    view.vis.headlight.ambient[i] = 0.30f;
+    view.vis.headlight.diffuse[i] = 0.35f;
+    view.vis.headlight.specular[i] = 0.1f;
+  }
+  Bind(view);
+
+  const int capacity = m->ngeom + static_cast<int>(edits.decor.size()) + 64;
+  if (capacity > scn_capacity_) {
+    mjv_freeScene(&scn_);
+    mjv_makeScene(&view, &scn_, capacity);
+    scn_capacity_ = capacity;
+  }
+  mjvOption opt;
+  mjv_defaultOption(&opt);
+  for (int g = 0; g < mjNGROUP; ++g) opt.sitegroup[g] = 0;
+  mjvCamera cam;
+  mjv_defaultCamera(&cam);
+  cam.type = mjCAMERA_FREE;
+  for (int i = 0; i < 3; ++i) cam.lookat[i] = camera.lookat_W[i];
+  cam.distance = camera.distance_m;
+  cam.azimuth = camera.azimuth_deg;
+  cam.elevation = camera.elevation_deg;
+  mjv_updateScene(&view, d, &opt, nullptr, &cam, mjCAT_ALL, &scn_);
+
+  // Hidden bodies and colour overrides.
+  const std::set<int> hidden(edits.hidden_bodies.begin(), edits.hidden_bodies.end());
+  int kept = 0;
+  for (int i = 0; i < scn_.ngeom; ++i) {
+    mjvGeom& g = scn_.geoms[i];
+    if (g.objtype == mjOBJ_GEOM && g.objid >= 0 && g.objid < m->ngeom) {
+      if (hidden.count(m->geom_bodyid[g.objid])) continue;
+      const auto it = edits.geom_rgba.find(g.objid);
+      if (it != edits.geom_rgba.end()) std::copy(it->second.begin(), it->second.end(), g.rgba);
+    }
+    if (kept != i) scn_.geoms[kept] = g;
+    ++kept;
+  }
+  scn_.ngeom = kept;
+
+  // Decoration geoms.
+  for (const DecorGeom& dg : edits.decor) {
+    if (scn_.ngeom >= scn_.maxgeom) break;
+    mjvGeom* g = scn_.geoms + scn_.ngeom++;
+    mjtNum size[3] = {dg.size[0], dg.size[1], dg.size[2]};
+    mjtNum pos[3], mat[9];
+    for (int r = 0; r < 3; ++r) {
+      pos[r] = dg.X_WD.translation()[r];
+      for (int c = 0; c < 3; ++c) mat[3 * r + c] = dg.X_WD.linear()(r, c);
+    }
+    mjv_initGeom(g, dg.type, size, pos, mat, dg.rgba.data());
+    g->category = mjCAT_DECOR;
+    g->emission = dg.emission;
+    g->specular = 0.2f;
+    g->shininess = 0.3f;
+  }
+
+  // A key light from above and behind the camera's left shoulder, casting shadows.
+  if (scn_.nlight < mjMAXLIGHT) {
+    mjvLight& l = scn_.lights[scn_.nlight++];
+    std::memset(&l, 0, sizeof l);
+    const double az = (camera.azimuth_deg + 35.0) * kPi / 180.0;
+    Eigen::Vector3d dir(-std::cos(az) * 0.45, -std::sin(az) * 0.45, -1.0);
+    dir.normalize();
+    const Eigen::Vector3d pos = camera.lookat_W - 2.0 * dir;
+    for (int i = 0; i < 3; ++i) {
+      l.pos[i] = static_cast<float>(pos[i]);
+      l.dir[i] = static_cast<float>(dir[i]);
+      l.diffuse[i] = 0.35f;
+      l.specular[i] = 0.15f;
+    }
+    l.attenuation[0] = 1.0f;
+    l.cutoff = 180.0f;
+    l.directional = 1;
+    l.castshadow = edits.shadows ? 1 : 0;
+  }
+  scn_.flags[mjRND_FOG] = 0;
+  scn_.flags[mjRND_SHADOW] = edits.shadows ? 1 : 0;
+  scn_.flags[mjRND_SKYBOX] = 0;
+  scn_.flags[mjRND_REFLECTION] = 0;
+
+  mjr_setBuffer(mjFB_OFFSCREEN, &con_);
+  const mjrRect viewport = {0, 0, ss * settings_.width_px, ss * settings_.height_px};
+  mjr_render(viewport, &scn_, &con_);
+  // Read colour and coverage: MuJoCo clears to transparent black, so alpha is the coverage
+  // of each pixel; every ss × ss block is averaged (antialiasing) and the background is
+  // composited under it.
+  const int w = settings_.width_px, h = settings_.height_px;
+  const int W = ss * w, H = ss * h;
+  const OsMesa& gl = *osmesa_;
+  gl.bind_framebuffer(GL_READ_FRAMEBUFFER, con_.offFBO);
+  gl.read_buffer(GL_COLOR_ATTACHMENT0);
+  gl.pixel_store(GL_PACK_ALIGNMENT, 1);
+  std::vector<unsigned char> rgba(4 * static_cast<size_t>(W) * H);
+  gl.read_pixels(0, 0, W, H, GL_RGBA, GL_UNSIGNED_BYTE, rgba.data());
+  gl.bind_framebuffer(GL_FRAMEBUFFER, con_.offFBO);
+
+  Image im;
+  im.width = w;
+  im.height = h;
+  im.rgb.resize(3 * static_cast<size_t>(w) * h);
+  double bg[3];
+  for (int c = 0; c < 3; ++c) bg[c] = 255.0 * std::clamp(settings_.background[c], 0.0f, 1.0f);
+  const double n = ss * ss;
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      unsigned sum[4] = {0, 0, 0, 0};
+      for (int sy = 0; sy < ss; ++sy) {
+        const int row = H - 1 - (ss * y + sy);  // rows come bottom-up
+        const unsigned char* p = &rgba[4 * (static_cast<size_t>(row) * W + ss * x)];
+        for (int sx = 0; sx < ss; ++sx, p += 4)
+          for (int c = 0; c < 4; ++c) sum[c] += p[c];
+      }
+      const double uncovered = 1.0 - sum[3] / (255.0 * n);
+      unsigned char* dst = &im.rgb[3 * (static_cast<size_t>(y) * w + x)];
+      for (int c = 0; c < 3; ++c)
+        dst[c] = static_cast<unsigned char>(
+            std::clamp(std::lround(sum[c] / n + bg[c] * uncovered), 0L, 255L));
+    }
+  }
+  ++render_count_;
+  render_ms_ += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+                    .count();
+  return im;
+}
+
+}  // namespace graspscore
