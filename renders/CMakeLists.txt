@@ -1,4 +1,8 @@
 # Only this library links OSMesa (software OpenGL) and libpng.
+if(NOT TARGET graspscore_mjcf OR NOT TARGET graspscore_validator)
+  message(STATUS "renders: skipped (needs the mjcf and validator libraries)")
+  return()
+endif()
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 find_package(PNG REQUIRED)
