@@ -18,6 +18,8 @@ namespace graspscore {
 namespace {
 
 constexpr int kGridCells = 15;  // pad_<side>_grid00 .. 14 in fetch_gripper.xml
+constexpr double kMinMeshThickness_m = 1e-6;  // thinner vertex sets are flat [m]
+constexpr double kMinMeshVolume_m3 = 1e-12;   // 1 mm³
 
 std::string Num(double v) {
   std::ostringstream s;
@@ -104,6 +106,23 @@ void CheckMeshPart(const Part& p, const std::string& where, const std::string& f
         ThrowInput(where, field + ".mesh.faces[" + std::to_string(i) + "]",
                    "vertex index " + std::to_string(m.faces[i][k]) + " out of range [0, " +
                        std::to_string(n) + ")");
+  // Flat (or collinear) vertex sets have no convex hull for MuJoCo's qhull.
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const Eigen::Vector3d& v : m.vertices) mean += v;
+  mean /= static_cast<double>(n);
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (const Eigen::Vector3d& v : m.vertices) cov += (v - mean) * (v - mean).transpose();
+  const double thickness = std::sqrt(std::max(0.0, Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(
+                                                       cov / static_cast<double>(n)).eigenvalues()[0]));
+  if (thickness < kMinMeshThickness_m)
+    ThrowInput(where, field + ".mesh",
+               "part '" + p.name + "' is degenerate: its vertices lie in a plane or on a line (thickness " +
+                   FormatNumber(thickness) + " m), so it has no volume");
+  const double volume = std::abs(SignedVolume(m));
+  if (volume < kMinMeshVolume_m3)
+    ThrowInput(where, field + ".mesh",
+               "part '" + p.name + "' encloses no volume (" + FormatNumber(volume) +
+                   " m³): not a closed surface?");
 }
 
 std::string GeomXml(const Part& p, const std::string& name, const ObjectModel& object) {
@@ -483,19 +502,26 @@ Scene BuildScene(const ObjectModel& object, const GripperSpec& gripper,
   SetHandPose(scene, d, X_park);
   SetFingerOpening(scene, d, gripper.max_opening_m);
   CompensateHandGravity(scene, d);
+  // At rest: over each window of rest_duration_s, no point of the object moved farther than
+  // rest_speed_mps · rest_duration_s. (Displacement, not speed: mesh parts on the plane can
+  // chatter at the step rate with a nonzero speed and no net motion.)
   const double radius = ObjectRadius(m, scene.ids);
   const int min_steps = static_cast<int>(std::ceil(options.settle_min_time_s / options.timestep_s));
   const int max_steps = static_cast<int>(std::ceil(options.settle_max_time_s / options.timestep_s));
-  const int rest_steps = std::max(1, static_cast<int>(std::ceil(options.rest_duration_s / options.timestep_s)));
-  int at_rest = 0, step = 0;
+  const int window = std::max(1, static_cast<int>(std::ceil(options.rest_duration_s / options.timestep_s)));
+  const double rest_move = options.rest_speed_mps * window * options.timestep_s;
+  mj_forward(m, d);
+  Pose X_start = BodyPose(d, scene.ids.object_body);
+  int step = 0;
   try {
-    for (; step < max_steps; ++step) {
+    for (; step < max_steps && DataWarningCount(d) == 0; ++step) {
       mj_step(m, d);
-      const mjtNum* v = d->qvel + scene.ids.object_dof;
-      const double speed = mju_norm3(v) + mju_norm3(v + 3) * radius;
-      at_rest = speed < options.rest_speed_mps ? at_rest + 1 : 0;
-      if (DataWarningCount(d) > 0) break;
-      if (step + 1 >= min_steps && at_rest >= rest_steps) {
+      if ((step + 1) % window != 0) continue;
+      const Pose X_now = BodyPose(d, scene.ids.object_body);
+      const double moved = (X_now.translation() - X_start.translation()).norm() +
+                           radius * RotationAngle(X_start.linear(), X_now.linear());
+      X_start = X_now;
+      if (step + 1 >= min_steps && moved < rest_move) {
         scene.settled = true;
         ++step;
         break;

@@ -49,8 +49,9 @@ struct SceneOptions {
   double timestep_s = 0.002;           // simulation time step [s]
   double settle_max_time_s = 2.0;      // longest the object may take to come to rest [s]
   double settle_min_time_s = 0.2;      // shortest settling time [s]
-  double rest_speed_mps = 1e-4;        // at rest: every point of the object slower than this [m/s]
-  double rest_duration_s = 0.1;        // ... for this long [s]
+  double rest_speed_mps = 1e-4;        // at rest: no point of the object moved faster than this
+                                       // on average [m/s] ...
+  double rest_duration_s = 0.1;        // ... over a window this long [s]
   double drop_height_m = 0.0005;       // the object starts this far above its resting pose [m]
   double park_height_m = 1.0;          // the open hand waits this high above the table [m]
 };

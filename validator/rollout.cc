@@ -6,6 +6,7 @@
 #include <random>
 
 #include "analyzer/error.h"
+#include "analyzer/torque.h"
 
 namespace graspscore {
 namespace {
@@ -71,9 +72,11 @@ std::vector<TestSpec> MakeTests(bool lift, bool hold, bool slide, int slide_dire
   std::vector<TestSpec> tests;
   if (lift) tests.push_back({TestKind::kLift, -1, 0, 0});
   if (hold) tests.push_back({TestKind::kHold, -1, 0, 0});
-  if (slide)
+  if (slide) {
+    const std::vector<double> theta = SlideDirections(slide_directions);  // the analyzer's θ_k
     for (int k = 0; k < slide_directions; ++k)
-      tests.push_back({TestKind::kSlide, k, slide_directions, 2 * kPi * k / slide_directions});
+      tests.push_back({TestKind::kSlide, k, slide_directions, theta[k]});
+  }
   return tests;
 }
 

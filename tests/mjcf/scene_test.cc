@@ -1,0 +1,274 @@
+#include "mjcf/scene.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Eigenvalues>
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "analyzer/error.h"
+#include "analyzer/object_io.h"
+#include "tests/mjcf/sim_test_util.h"
+
+namespace graspscore {
+namespace {
+
+using testing::BoxObject;
+using SceneTest = testing::MujocoTest;
+
+std::string ReadFile(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+TEST_F(SceneTest, GripperFileCompilesOnItsOwnWithTheFetchFacts) {
+  const auto dir = std::filesystem::path(GRASPSCORE_SOURCE_DIR) / "mjcf";
+  const ModelPtr m = CompileMjcf({{"fetch_gripper.xml", ReadFile(dir / "fetch_gripper.xml")}},
+                                 "fetch_gripper.xml", "gripper");
+  const mjModel* mm = m.get();
+  const int palm = mj_name2id(mm, mjOBJ_BODY, "gripper_link");
+  const int plus = mj_name2id(mm, mjOBJ_BODY, "finger_plus");
+  const int minus = mj_name2id(mm, mjOBJ_BODY, "finger_minus");
+  ASSERT_GE(palm, 0);
+  EXPECT_DOUBLE_EQ(mm->body_mass[palm], 1.5175);
+  EXPECT_DOUBLE_EQ(mm->body_mass[plus], 0.0798);
+  EXPECT_DOUBLE_EQ(mm->body_mass[minus], 0.0798);
+  for (const char* j : {"finger_plus", "finger_minus"}) {
+    const int id = mj_name2id(mm, mjOBJ_JOINT, j);
+    EXPECT_EQ(mm->jnt_type[id], mjJNT_SLIDE);
+    EXPECT_TRUE(mm->jnt_limited[id]);
+    EXPECT_DOUBLE_EQ(mm->jnt_range[2 * id], 0.0);
+    EXPECT_DOUBLE_EQ(mm->jnt_range[2 * id + 1], 0.05);
+  }
+  const int grip = mj_name2id(mm, mjOBJ_ACTUATOR, "grip");
+  EXPECT_TRUE(mm->actuator_forcelimited[grip]);
+  EXPECT_DOUBLE_EQ(mm->actuator_forcerange[2 * grip + 1], 100.0);
+  EXPECT_EQ(mm->opt.cone, mjCONE_ELLIPTIC);
+  EXPECT_EQ(mm->opt.solver, mjSOL_NEWTON);
+  EXPECT_GT(mm->opt.noslip_iterations, 0);
+  const int mocap = mj_name2id(mm, mjOBJ_BODY, "hand_mocap");
+  EXPECT_GE(mm->body_mocapid[mocap], 0);
+}
+
+TEST_F(SceneTest, ObjectInertialIsOursNotMujocos) {
+  ObjectModel box = BoxObject({0.03, 0.02, 0.03}, 0.2, 0.8);
+  // Move the CoM off the box centre: MuJoCo would put it at the centre from the geometry.
+  box.props_O.com_m = Eigen::Vector3d(0.01, -0.005, 0.002);
+  const Scene s = BuildScene(box, DefaultGripperSpec(), SceneOptions{});
+  const mjModel* m = s.model.get();
+  const int b = s.ids.object_body;
+  EXPECT_DOUBLE_EQ(m->body_mass[b], 0.2);
+  EXPECT_NEAR(m->body_ipos[3 * b + 0], 0.01, 1e-12);
+  EXPECT_NEAR(m->body_ipos[3 * b + 1], -0.005, 1e-12);
+  EXPECT_NEAR(m->body_ipos[3 * b + 2], 0.002, 1e-12);
+  const double trace = box.props_O.inertia_kgm2.trace();
+  EXPECT_NEAR(m->body_inertia[3 * b] + m->body_inertia[3 * b + 1] + m->body_inertia[3 * b + 2],
+              trace, 1e-12);
+}
+
+TEST_F(SceneTest, ObjectComesToRestOnTheTable) {
+  const ObjectModel box = BoxObject({0.03, 0.02, 0.04}, 0.3, 0.8);
+  const Scene s = BuildScene(box, DefaultGripperSpec(), SceneOptions{});
+  EXPECT_TRUE(s.settled);
+  // Resting on its bottom face: the centre 0.04 above the table, within the contact's give.
+  EXPECT_NEAR(s.X_WO_settled.translation().z(), 0.04, 5e-4);
+  EXPECT_LT(RotationAngle(Eigen::Matrix3d::Identity(), s.X_WO_settled.linear()), 1e-3);
+  ASSERT_EQ(static_cast<int>(s.qpos_settled.size()), s.model->nq);
+}
+
+TEST_F(SceneTest, EveryPadModelCompilesAndActivatesOnlyItsGeoms) {
+  const ObjectModel box = BoxObject({0.03, 0.02, 0.03}, 0.2, 0.8);
+  for (PadModel pad : {PadModel::kDome, PadModel::kBox, PadModel::kGrid}) {
+    for (int condim : {3, 4, 6}) {
+      SceneOptions o;
+      o.pad.model = pad;
+      o.pad.condim = condim;
+      o.pad.multiccd = condim == 6;
+      const Scene s = BuildScene(box, DefaultGripperSpec(), o);
+      const mjModel* m = s.model.get();
+      const size_t expected = pad == PadModel::kGrid ? 15 : 1;
+      EXPECT_EQ(s.ids.pad_plus_geoms.size(), expected) << PadModelName(pad);
+      EXPECT_EQ(s.ids.pad_minus_geoms.size(), expected) << PadModelName(pad);
+      int active_pads = 0;
+      for (int g = 0; g < m->ngeom; ++g) {
+        const char* name = mj_id2name(m, mjOBJ_GEOM, g);
+        if (name && std::string(name).rfind("pad_", 0) == 0 && m->geom_contype[g] != 0) {
+          ++active_pads;
+          EXPECT_EQ(m->geom_condim[g], condim);
+          EXPECT_DOUBLE_EQ(m->geom_friction[3 * g], box.friction);
+        }
+      }
+      EXPECT_EQ(active_pads, static_cast<int>(2 * expected)) << PadModelName(pad);
+      EXPECT_EQ((m->opt.enableflags & mjENBL_MULTICCD) != 0, o.pad.multiccd);
+    }
+  }
+}
+
+TEST_F(SceneTest, GripperSpecSetsGripForceAndOpening) {
+  GripperSpec spec = DefaultGripperSpec();
+  spec.grip_force_N = 60;
+  spec.max_opening_m = 0.08;
+  const Scene s = BuildScene(BoxObject({0.03, 0.02, 0.03}, 0.2, 0.8), spec, SceneOptions{});
+  const mjModel* m = s.model.get();
+  EXPECT_DOUBLE_EQ(m->actuator_forcerange[2 * s.ids.grip_actuator + 1], 60);
+  const int j = mj_name2id(m, mjOBJ_JOINT, "finger_plus");
+  EXPECT_DOUBLE_EQ(m->jnt_range[2 * j + 1], 0.04);
+}
+
+TEST_F(SceneTest, TableFrictionIsTheOptionNotTheObjects) {
+  SceneOptions o;
+  o.table_friction = 0.3;
+  const Scene s = BuildScene(BoxObject({0.03, 0.02, 0.03}, 0.2, 0.9), DefaultGripperSpec(), o);
+  const mjModel* m = s.model.get();
+  EXPECT_DOUBLE_EQ(m->geom_friction[3 * s.ids.table_geom], 0.3);
+  // The table has the higher priority, so its friction applies to object–table contacts.
+  EXPECT_GT(m->geom_priority[s.ids.table_geom], m->geom_priority[s.ids.object_geom_begin]);
+}
+
+TEST_F(SceneTest, MovingTheTableAwayDropsTheObject) {
+  const Scene s = BuildScene(BoxObject({0.03, 0.02, 0.03}, 0.2, 0.8), DefaultGripperSpec(),
+                             SceneOptions{});
+  const mjModel* m = s.model.get();
+  DataPtr d = MakeData(m);
+  ResetToSettled(s, d.get());
+  const double z0 = BodyPose(d.get(), s.ids.object_body).translation().z();
+  d->mocap_pos[3 * s.ids.table_mocap + 2] -= 10;
+  for (int i = 0; i < 100; ++i) mj_step(m, d.get());  // 0.2 s of free fall: 0.196 m
+  const double z1 = BodyPose(d.get(), s.ids.object_body).translation().z();
+  EXPECT_NEAR(z0 - z1, 0.5 * 9.81 * 0.2 * 0.2, 0.01);
+}
+
+TEST_F(SceneTest, MeshPartsCompileAsConvexHulls) {
+  // A tetrahedron-capped prism as a mesh part.
+  ObjectModel o;
+  o.name = "wedge";
+  o.source = "test:wedge";
+  Part p;
+  p.name = "wedge";
+  p.shape = Shape::kMesh;
+  p.mesh.vertices = {{0, 0, 0}, {0.04, 0, 0}, {0, 0.04, 0}, {0, 0, 0.04}};
+  p.mesh.faces = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
+  p.density_kgm3 = 1000;
+  o.parts.push_back(p);
+  ComputeMassProperties(o, 0.05);
+  o.X_WO = DefaultRestingPose(o);
+  const Scene s = BuildScene(o, DefaultGripperSpec(), SceneOptions{});
+  EXPECT_EQ(s.model->nmesh, 3);  // two finger bodies and the wedge
+  EXPECT_TRUE(s.settled);
+}
+
+TEST_F(SceneTest, InsideOutMeshIsFlippedNotRejected) {
+  ObjectModel o;
+  o.name = "wedge";
+  Part p;
+  p.shape = Shape::kMesh;
+  p.mesh.vertices = {{0, 0, 0}, {0.04, 0, 0}, {0, 0.04, 0}, {0, 0, 0.04}};
+  p.mesh.faces = {{0, 1, 2}, {0, 3, 1}, {0, 2, 3}, {1, 3, 2}};  // all faces inward
+  p.mass_kg = 0.05;
+  p.props_O.mass_kg = 0.05;
+  p.props_O.com_m = Eigen::Vector3d(0.01, 0.01, 0.01);
+  p.props_O.inertia_kgm2 = Eigen::Vector3d(2e-6, 2e-6, 2e-6).asDiagonal();
+  o.parts.push_back(p);
+  o.props_O = p.props_O;
+  EXPECT_NO_THROW(BuildScene(o, DefaultGripperSpec(), SceneOptions{}));
+}
+
+// (g) A degenerate mesh gives a clear error, not an exit or a hang.
+TEST_F(SceneTest, DegenerateMeshGivesAClearError) {
+  const auto flat = [] {
+    ObjectModel o;
+    o.name = "flat";
+    o.source = "flat.obj";
+    Part p;
+    p.name = "sheet";
+    p.shape = Shape::kMesh;
+    // All vertices in the plane z = 0: no volume.
+    p.mesh.vertices = {{0, 0, 0}, {0.05, 0, 0}, {0, 0.05, 0}, {0.05, 0.05, 0}};
+    p.mesh.faces = {{0, 1, 2}, {1, 3, 2}, {0, 2, 1}, {1, 2, 3}};
+    p.mass_kg = 0.1;
+    o.parts.push_back(p);
+    o.props_O.mass_kg = 0.1;
+    o.props_O.inertia_kgm2 = Eigen::Vector3d(1e-5, 1e-5, 1e-5).asDiagonal();
+    return o;
+  };
+  const auto start = std::chrono::steady_clock::now();
+  try {
+    BuildScene(flat(), DefaultGripperSpec(), SceneOptions{});
+    FAIL() << "built a scene with a flat mesh";
+  } catch (const InputError& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("flat.obj"), std::string::npos) << msg;    // names the input
+    EXPECT_NE(msg.find("sheet"), std::string::npos) << msg;       // names the part
+    EXPECT_NE(msg.find("degenerate"), std::string::npos) << msg;  // says what is wrong
+  }
+  EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(10));
+
+  ObjectModel too_few = flat();
+  too_few.parts[0].mesh.vertices.resize(3);
+  too_few.parts[0].mesh.faces = {{0, 1, 2}};
+  EXPECT_THROW(BuildScene(too_few, DefaultGripperSpec(), SceneOptions{}), InputError);
+
+  ObjectModel bad_index = flat();
+  bad_index.parts[0].mesh.faces[0] = Eigen::Vector3i(0, 1, 9);
+  EXPECT_THROW(BuildScene(bad_index, DefaultGripperSpec(), SceneOptions{}), InputError);
+
+  ObjectModel not_finite = flat();
+  not_finite.parts[0].mesh.vertices[1].x() = std::nan("");
+  EXPECT_THROW(BuildScene(not_finite, DefaultGripperSpec(), SceneOptions{}), InputError);
+}
+
+TEST_F(SceneTest, ModelErrorsCarryMujocosMessage) {
+  ObjectModel o = BoxObject({0.03, 0.02, 0.03}, 0.2, 0.8, "odd");
+  o.props_O.inertia_kgm2 = Eigen::Vector3d(-1e-5, 1e-5, 1e-5).asDiagonal();  // not physical
+  try {
+    BuildScene(o, DefaultGripperSpec(), SceneOptions{});
+    FAIL() << "compiled a negative inertia";
+  } catch (const InputError& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("test:odd"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("MuJoCo"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("inertia"), std::string::npos) << msg;
+  }
+}
+
+TEST_F(SceneTest, BadObjectsAreInputErrors) {
+  ObjectModel o = BoxObject({0.03, 0.02, 0.03}, 0.2, 0.8);
+  o.parts[0].size_m.y() = 0;
+  EXPECT_THROW(BuildScene(o, DefaultGripperSpec(), SceneOptions{}), InputError);
+  ObjectModel massless = BoxObject({0.03, 0.02, 0.03}, 0.2, 0.8);
+  massless.props_O.mass_kg = 0;
+  EXPECT_THROW(BuildScene(massless, DefaultGripperSpec(), SceneOptions{}), InputError);
+  ObjectModel empty;
+  EXPECT_THROW(BuildScene(empty, DefaultGripperSpec(), SceneOptions{}), InputError);
+}
+
+TEST_F(SceneTest, EveryBuiltinObjectBuildsAndSettles) {
+  for (const std::string& name : BuiltinObjectNames()) {
+    const ObjectModel o = LoadObject(name, std::nullopt);
+    const Scene s = BuildScene(o, DefaultGripperSpec(), SceneOptions{});
+    EXPECT_TRUE(s.settled) << name;
+    // At rest near the resting pose the object file gives.
+    EXPECT_NEAR(s.X_WO_settled.translation().z(), o.X_WO.translation().z(), 0.005) << name;
+  }
+}
+
+TEST_F(SceneTest, OptionsJsonRoundTripAndErrors) {
+  SceneOptions o;
+  o.pad.model = PadModel::kGrid;
+  o.pad.condim = 6;
+  o.pad.torsional_friction_m = 0.002;
+  o.table_friction = 0.7;
+  const SceneOptions back = SceneOptionsFromJson(SceneOptionsToJson(o), "test");
+  EXPECT_EQ(back.pad.model, PadModel::kGrid);
+  EXPECT_EQ(back.pad.condim, 6);
+  EXPECT_DOUBLE_EQ(back.pad.torsional_friction_m, 0.002);
+  EXPECT_DOUBLE_EQ(back.table_friction, 0.7);
+  EXPECT_THROW(SceneOptionsFromJson(nlohmann::json{{"pad", {{"model", "sponge"}}}}, "t"), InputError);
+  EXPECT_THROW(SceneOptionsFromJson(nlohmann::json{{"pad", {{"condim", 5}}}}, "t"), InputError);
+  EXPECT_THROW(SceneOptionsFromJson(nlohmann::json{{"tabel_friction", 0.5}}, "t"), InputError);
+}
+
+}  // namespace
+}  // namespace graspscore

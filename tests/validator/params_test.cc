@@ -1,0 +1,46 @@
+#include "validator/params.h"
+
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "analyzer/error.h"
+
+namespace graspscore {
+namespace {
+
+TEST(ValidatorParamsTest, DefaultsAreTheDesignsProtocol) {
+  const ValidatorParams p;
+  EXPECT_DOUBLE_EQ(p.rotated_rad, 5 * kDegree);
+  EXPECT_DOUBLE_EQ(p.slipped_m, 0.01);
+  EXPECT_DOUBLE_EQ(p.lift_height_m, 0.10);
+  EXPECT_DOUBLE_EQ(p.lift_speed_mps, 0.2);
+  EXPECT_DOUBLE_EQ(p.lift_hold_s, 1.0);
+  EXPECT_DOUBLE_EQ(p.hold_time_s, 5.0);
+  EXPECT_DOUBLE_EQ(p.slide_distance_m, 0.10);
+  EXPECT_DOUBLE_EQ(p.slide_speed_mps, 0.1);
+}
+
+TEST(ValidatorParamsTest, JsonRoundTrip) {
+  ValidatorParams p;
+  p.hold_time_s = 2.5;
+  p.stop_when_decided = false;
+  p.approach_checks = 3;
+  const ValidatorParams back = ValidatorParamsFromJson(ValidatorParamsToJson(p), "test");
+  EXPECT_EQ(ValidatorParamsToJson(back), ValidatorParamsToJson(p));
+}
+
+TEST(ValidatorParamsTest, BadValuesNameTheField) {
+  try {
+    ValidatorParamsFromJson(nlohmann::json{{"lift_speed_mps", -1}}, "params.json");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("params.json: lift_speed_mps"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(ValidatorParamsFromJson(nlohmann::json{{"hold_time", 5}}, "p"), InputError);
+  EXPECT_THROW(ValidatorParamsFromJson(nlohmann::json{{"stop_when_decided", 1}}, "p"), InputError);
+  EXPECT_THROW(ValidatorParamsFromJson(nlohmann::json::array(), "p"), InputError);
+}
+
+}  // namespace
+}  // namespace graspscore

@@ -1,0 +1,279 @@
+#include "validator/rollout.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "analyzer/object_io.h"
+#include "analyzer/proposer.h"
+#include "analyzer/torque.h"
+#include "tests/mjcf/sim_test_util.h"
+
+namespace graspscore {
+namespace {
+
+using testing::BoxObject;
+using testing::TopDownGrasp;
+using RolloutTest = testing::MujocoTest;
+
+constexpr double kDeg = kDegree;
+
+Grasp MakeGrasp(const std::string& id, const Pose& X_OG, double width_m) {
+  Grasp g;
+  g.id = id;
+  g.X_OG = X_OG;
+  g.width_m = width_m;
+  return g;
+}
+
+const TestSpec kLift{TestKind::kLift, -1, 0, 0};
+const TestSpec kHold{TestKind::kHold, -1, 0, 0};
+
+// A full rollout, without stopping once the outcome is decided, so that ΔR is the physical
+// rotation over the whole test.
+ValidatorParams FullLength() {
+  ValidatorParams p;
+  p.stop_when_decided = false;
+  return p;
+}
+
+// A box 6 × 4 × 6 cm, grasped from above across its 4 cm through (2 mm above) its CoM.
+ObjectModel SmallBox(double mass_kg = 0.2, double friction = 0.8) {
+  return BoxObject({0.03, 0.02, 0.03}, mass_kg, friction);
+}
+const Pose kBoxCentreGrasp = TopDownGrasp({0, 0, 0.002});
+
+// (a) A grasp through the CoM of a uniform box lifts with ΔR < 1°.
+TEST_F(RolloutTest, GraspThroughTheComLiftsWithoutRotating) {
+  const Scene s = BuildScene(SmallBox(), DefaultGripperSpec(), SceneOptions{});
+  const auto r = ValidateGrasp(s, FullLength(), MakeGrasp("com", kBoxCentreGrasp, 0.04), {kLift, kHold});
+  ASSERT_EQ(r.size(), 2u);
+  for (const RolloutResult& x : r) {
+    EXPECT_EQ(x.outcome, Outcome::kStable) << TestKindName(x.test.kind) << ": " << x.reason;
+    EXPECT_LT(x.max_rotation_rad, 1 * kDeg) << TestKindName(x.test.kind);
+    EXPECT_LT(x.max_slip_m, 0.002) << TestKindName(x.test.kind);
+    EXPECT_TRUE(x.contacts.pad_plus_end && x.contacts.pad_minus_end);
+    EXPECT_GT(x.stability, 1 / (1 * kDeg));
+  }
+}
+
+// The squeeze is the gripper spec's 100 N on each side of the object, whatever the width.
+TEST_F(RolloutTest, FingersSqueezeWithTheGripForce) {
+  for (double half_width : {0.01, 0.02, 0.04}) {
+    const Scene s = BuildScene(BoxObject({0.03, half_width, 0.03}, 0.2, 0.8), DefaultGripperSpec(),
+                               SceneOptions{});
+    RolloutRunner runner(s, ValidatorParams{});
+    const PreparedGrasp p = runner.Prepare(MakeGrasp("g", kBoxCentreGrasp, 2 * half_width), 0);
+    ASSERT_TRUE(p.feasible) << p.reason;
+    const mjData* d = runner.data();
+    double plus = 0, minus = 0;
+    for (int i = 0; i < d->ncon; ++i) {
+      const int b1 = s.model->geom_bodyid[d->contact[i].geom1];
+      const int b2 = s.model->geom_bodyid[d->contact[i].geom2];
+      mjtNum f[6];
+      mj_contactForce(s.model.get(), d, i, f);
+      if (b1 == s.ids.finger_plus_body || b2 == s.ids.finger_plus_body) plus += f[0];
+      if (b1 == s.ids.finger_minus_body || b2 == s.ids.finger_minus_body) minus += f[0];
+    }
+    EXPECT_NEAR(plus, 100, 2) << half_width;
+    EXPECT_NEAR(minus, 100, 2) << half_width;
+    // Centred: the coupled fingers close the object between them symmetrically.
+    EXPECT_NEAR(p.X_GO_ref.translation().y(), 0, 1e-3) << half_width;
+    EXPECT_NEAR(p.opening_m, 2 * half_width, 1.5e-3) << half_width;
+  }
+}
+
+// (b) Near the free end of the hammer's handle, closing axis horizontal, the gravity torque
+// about the closing axis (≈ 0.25 N·m) exceeds what the pads resist: the hammer turns (ΔR > 10°)
+// or drops when lifted. Near its CoM the same grasp holds.
+TEST_F(RolloutTest, HammerHeldAtTheHandleEndRotatesWhenLifted) {
+  const ObjectModel hammer = LoadObject("hammer", std::nullopt);
+  const Scene s = BuildScene(hammer, DefaultGripperSpec(), SceneOptions{});
+  // From above, closing across the 0.032 m handle; the grasp centre 0.034 m above the table
+  // so that the fingertips (0.031 m ahead of it) clear the table.
+  const Grasp end = MakeGrasp("end", TopDownGrasp({0.03, 0, 0.034}), 0.032);
+  const Grasp near_com = MakeGrasp("com", TopDownGrasp({0.255, 0, 0.034}), 0.032);
+  const ValidatorParams p = FullLength();
+  const RolloutResult lift = ValidateGrasp(s, p, end, {kLift})[0];
+  EXPECT_TRUE(lift.outcome == Outcome::kRotated || lift.outcome == Outcome::kDropped)
+      << OutcomeName(lift.outcome) << " " << lift.reason;
+  if (lift.outcome == Outcome::kRotated) {
+    EXPECT_GT(lift.max_rotation_rad, 10 * kDeg);
+  }
+  // With the table gone (the thesis' protocol) it swings further.
+  const RolloutResult hold = ValidateGrasp(s, p, end, {kHold})[0];
+  EXPECT_TRUE(hold.outcome == Outcome::kRotated || hold.outcome == Outcome::kDropped);
+  EXPECT_GT(hold.max_rotation_rad, lift.max_rotation_rad);
+
+  for (const RolloutResult& r : ValidateGrasp(s, p, near_com, {kLift, kHold})) {
+    EXPECT_EQ(r.outcome, Outcome::kStable) << TestKindName(r.test.kind) << ": " << r.reason;
+    EXPECT_LT(r.max_rotation_rad, 5 * kDeg);
+  }
+}
+
+// (c) A box too heavy for the grip: 20 kg at μ 0.3 needs 196 N of friction, the pads give
+// 2 · 0.3 · 100 = 60 N. It slips or drops; the same box at 2 kg (19.6 N) holds.
+TEST_F(RolloutTest, BoxTooHeavyForTheGripSlipsOrDrops) {
+  const Scene heavy = BuildScene(SmallBox(20, 0.3), DefaultGripperSpec(), SceneOptions{});
+  for (const RolloutResult& r :
+       ValidateGrasp(heavy, ValidatorParams{}, MakeGrasp("heavy", kBoxCentreGrasp, 0.04), {kLift, kHold})) {
+    EXPECT_TRUE(r.outcome == Outcome::kSlipped || r.outcome == Outcome::kDropped)
+        << TestKindName(r.test.kind) << ": " << OutcomeName(r.outcome);
+    EXPECT_EQ(r.stability == 0, r.outcome == Outcome::kDropped);
+  }
+  const Scene light = BuildScene(SmallBox(2, 0.3), DefaultGripperSpec(), SceneOptions{});
+  const RolloutResult r = ValidateGrasp(light, FullLength(), MakeGrasp("light", kBoxCentreGrasp, 0.04), {kLift})[0];
+  EXPECT_EQ(r.outcome, Outcome::kStable) << r.reason;
+}
+
+// (d) Grasp poses that cannot be reached are infeasible, and say why.
+TEST_F(RolloutTest, UnreachableGraspsAreInfeasible) {
+  const Scene s = BuildScene(SmallBox(), DefaultGripperSpec(), SceneOptions{});
+  RolloutRunner runner(s, ValidatorParams{});
+  // The grasp centre 2 cm below the box centre: the fingertips reach 3.1 cm further, into
+  // the table.
+  const PreparedGrasp low = runner.Prepare(MakeGrasp("low", TopDownGrasp({0, 0, -0.02}), 0.04), 0);
+  EXPECT_FALSE(low.feasible);
+  EXPECT_EQ(low.outcome, Outcome::kInfeasible);
+  EXPECT_EQ(low.reason, "gripper_penetrates_table");
+  const RolloutResult r = runner.Run(low, kLift);
+  EXPECT_EQ(r.outcome, Outcome::kInfeasible);
+  EXPECT_EQ(r.steps, 0);
+  EXPECT_EQ(r.stability, 0);
+
+  // On a 10 cm tall box, 5 cm below its top: the palm (3.2 cm behind the grasp centre)
+  // enters the box.
+  const Scene tall = BuildScene(BoxObject({0.03, 0.02, 0.05}, 0.2, 0.8), DefaultGripperSpec(), SceneOptions{});
+  RolloutRunner tall_runner(tall, ValidatorParams{});
+  EXPECT_EQ(tall_runner.Prepare(MakeGrasp("deep", TopDownGrasp({0, 0, 0}), 0.04), 0).reason,
+            "palm_penetrates_object");
+
+  // A box wider than the opening (0.12 m across the closing axis).
+  const Scene wide = BuildScene(BoxObject({0.03, 0.06, 0.03}, 0.2, 0.8), DefaultGripperSpec(), SceneOptions{});
+  RolloutRunner wide_runner(wide, ValidatorParams{});
+  EXPECT_EQ(wide_runner.Prepare(MakeGrasp("wide", kBoxCentreGrasp, 0.1), 0).reason,
+            "object_does_not_fit_opening");
+
+  // Closing on air.
+  const PreparedGrasp air = runner.Prepare(MakeGrasp("air", TopDownGrasp({0.2, 0, 0.05}), 0.04), 0);
+  EXPECT_EQ(air.outcome, Outcome::kInfeasible);
+  EXPECT_EQ(air.reason.rfind("not_grasped", 0), 0u) << air.reason;
+}
+
+// (e) A centred grasp on a box slides stably in all 8 directions.
+TEST_F(RolloutTest, CentredGraspSlidesStablyInEveryDirection) {
+  const Scene s = BuildScene(SmallBox(), DefaultGripperSpec(), SceneOptions{});
+  const std::vector<TestSpec> slides = MakeTests(false, false, true, 8);
+  ASSERT_EQ(slides.size(), 8u);
+  const auto results = ValidateGrasp(s, FullLength(), MakeGrasp("c", kBoxCentreGrasp, 0.04), slides);
+  for (const RolloutResult& r : results) {
+    EXPECT_EQ(r.outcome, Outcome::kStable) << "k = " << r.test.direction_index << ": " << r.reason;
+    EXPECT_LT(r.max_rotation_rad, 2 * kDeg) << r.test.direction_index;
+    EXPECT_LT(r.max_slip_m, 0.005) << r.test.direction_index;
+    // The box stayed on the table and in the grip: no drop, both fingers on it at the end.
+    EXPECT_TRUE(r.contacts.pad_plus_end && r.contacts.pad_minus_end);
+  }
+}
+
+TEST_F(RolloutTest, SlideDirectionsAreTheAnalyzers) {
+  const std::vector<double> theta = SlideDirections(16);
+  const std::vector<TestSpec> tests = MakeTests(true, true, true, 16);
+  ASSERT_EQ(tests.size(), 18u);
+  EXPECT_EQ(tests[0].kind, TestKind::kLift);
+  EXPECT_EQ(tests[1].kind, TestKind::kHold);
+  for (int k = 0; k < 16; ++k) {
+    EXPECT_EQ(tests[2 + k].direction_index, k);
+    EXPECT_EQ(tests[2 + k].direction_rad, theta[k]);
+  }
+}
+
+TEST_F(RolloutTest, StoppingEarlyKeepsTheOutcome) {
+  const ObjectModel hammer = LoadObject("hammer", std::nullopt);
+  const Scene s = BuildScene(hammer, DefaultGripperSpec(), SceneOptions{});
+  const Grasp end = MakeGrasp("end", TopDownGrasp({0.03, 0, 0.034}), 0.032);
+  const RolloutResult full = ValidateGrasp(s, FullLength(), end, {kHold})[0];
+  const RolloutResult early = ValidateGrasp(s, ValidatorParams{}, end, {kHold})[0];
+  EXPECT_EQ(early.outcome, full.outcome);
+  EXPECT_LT(early.steps, full.steps);
+  EXPECT_GT(early.decided_at_s, 0);
+  EXPECT_DOUBLE_EQ(early.decided_at_s, full.decided_at_s);
+}
+
+TEST_F(RolloutTest, EveryTestStartsFromTheSameGraspedState) {
+  const Scene s = BuildScene(SmallBox(), DefaultGripperSpec(), SceneOptions{});
+  const Grasp g = MakeGrasp("g", kBoxCentreGrasp, 0.04);
+  RolloutRunner runner(s, ValidatorParams{});
+  const PreparedGrasp p = runner.Prepare(g, 0);
+  const RolloutResult a = runner.Run(p, kLift);
+  runner.Run(p, kHold);
+  const RolloutResult b = runner.Run(p, kLift);
+  EXPECT_EQ(a.rotation_rad, b.rotation_rad);
+  EXPECT_EQ(a.slip_m, b.slip_m);
+  EXPECT_EQ(a.steps, b.steps);
+  // And a fresh runner gives the same numbers.
+  EXPECT_EQ(ValidateGrasp(s, ValidatorParams{}, g, {kLift})[0].rotation_rad, a.rotation_rad);
+}
+
+TEST_F(RolloutTest, UnstableSimulationIsASimErrorNotACrash) {
+  AllowAnyWarnings();
+  Scene s = BuildScene(SmallBox(), DefaultGripperSpec(), SceneOptions{});
+  RolloutRunner runner(s, ValidatorParams{});
+  const PreparedGrasp p = runner.Prepare(MakeGrasp("g", kBoxCentreGrasp, 0.04), 0);
+  ASSERT_TRUE(p.feasible);
+  s.model->opt.gravity[2] = std::nan("");  // every acceleration becomes NaN: MuJoCo warns
+  const RolloutResult r = runner.Run(p, kLift);
+  EXPECT_EQ(r.outcome, Outcome::kSimError);
+  EXPECT_NE(r.reason.find("bad qacc"), std::string::npos) << r.reason;
+  EXPECT_FALSE(r.reason.empty());
+  EXPECT_EQ(r.stability, 0);
+}
+
+TEST_F(RolloutTest, MujocoErrorInsideAStepIsASimError) {
+  Scene s = BuildScene(SmallBox(), DefaultGripperSpec(), SceneOptions{});
+  s.model->nstack = 100;  // every mjData made from now on has too small a stack for a step
+  const RolloutResult r = ValidateGrasp(s, ValidatorParams{}, MakeGrasp("g", kBoxCentreGrasp, 0.04), {kLift})[0];
+  EXPECT_EQ(r.outcome, Outcome::kSimError);
+  EXPECT_NE(r.reason.find("MuJoCo"), std::string::npos) << r.reason;
+}
+
+// The acceptance check: among the analyzer's proposals on the hammer, the grasp with
+// the lowest analytic lift margin lifts stably and the feasible one with the highest rotates
+// or drops.
+TEST_F(RolloutTest, HammerLiftAgreesWithTheAnalyticMarginAtBothEnds) {
+  const ObjectModel hammer = LoadObject("hammer", std::nullopt);
+  const GripperSpec spec = DefaultGripperSpec();
+  ProposerParams pp;
+  pp.count = 20;
+  const std::vector<Grasp> grasps = ProposalGrasps(ProposeGrasps(hammer, spec, pp));
+  ASSERT_GE(grasps.size(), 10u);
+  TorqueScene ts;
+  ts.X_WO = hammer.X_WO;
+  ts.p_OC = hammer.props_O.com_m;
+  ts.mass_kg = hammer.props_O.mass_kg;
+  ts.tau_max_Nm = spec.tau_max_Nm;
+  std::vector<std::pair<double, size_t>> by_margin;
+  for (size_t i = 0; i < grasps.size(); ++i) by_margin.push_back({AnalyzeLift(ts, grasps[i].X_OG).margin, i});
+  std::sort(by_margin.begin(), by_margin.end());
+  const Scene s = BuildScene(hammer, spec, SceneOptions{});
+  RolloutRunner runner(s, ValidatorParams{});
+
+  const Grasp& best = grasps[by_margin.front().second];
+  const RolloutResult low = runner.Run(runner.Prepare(best, 0), kLift);
+  EXPECT_EQ(low.outcome, Outcome::kStable) << best.id << " margin " << by_margin.front().first;
+
+  bool checked = false;
+  for (auto it = by_margin.rbegin(); it != by_margin.rend() && !checked; ++it) {
+    const PreparedGrasp p = runner.Prepare(grasps[it->second], 0);
+    if (!p.feasible) continue;
+    const RolloutResult high = runner.Run(p, kLift);
+    EXPECT_GT(it->first, 1.0);
+    EXPECT_TRUE(high.outcome == Outcome::kRotated || high.outcome == Outcome::kDropped)
+        << grasps[it->second].id << " margin " << it->first << ": " << OutcomeName(high.outcome);
+    checked = true;
+  }
+  EXPECT_TRUE(checked);
+}
+
+}  // namespace
+}  // namespace graspscore
