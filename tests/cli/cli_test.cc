@@ -118,3 +118,35 @@ TEST(Cli, BadInputsExitTwoNamingFileFieldAndValue) {
 }
 
 }  // namespace
+
+namespace {
+
+std::string ReadAll(const std::string& path) {
+  std::ifstream in(path);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+TEST(Cli, ProposeIsReproducibleForASeedAndFeedsAnalyze) {
+  const auto d = Dir("propose");
+  const std::string a = (d / "a.json").string(), b = (d / "b.json").string();
+  ASSERT_EQ(RunCli("propose --object hammer --count 50 --seed 3 --out " + a).code, 0);
+  ASSERT_EQ(RunCli("propose --object hammer --count 50 --seed 3 --out " + b).code, 0);
+  EXPECT_EQ(ReadAll(a), ReadAll(b));
+  const nlohmann::json j = nlohmann::json::parse(ReadAll(a));
+  EXPECT_EQ(j["grasps"].size(), 50u);
+  const Result r = RunCli("analyze --object hammer --grasps " + a + " --out " + (d / "an.json").string());
+  EXPECT_EQ(r.code, 0) << r.output;
+}
+
+TEST(Cli, ProposeOnAnObjectTooWideForTheGripperSaysSo) {
+  const auto d = Dir("propose_wide");
+  const std::string obj = Write(d / "wide.json", R"({"schema":"graspscore.object/1","name":"crate",
+      "parts":[{"name":"body","type":"box","size":[0.2,0.2,0.15],"density":300}]})");
+  const std::string out = (d / "g.json").string();
+  const Result r = RunCli("propose --object " + obj + " --count 20 --out " + out);
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("opening"), std::string::npos) << r.output;
+  EXPECT_EQ(nlohmann::json::parse(ReadAll(out))["grasps"].size(), 0u);
+}
+
+}  // namespace
