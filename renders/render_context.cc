@@ -158,7 +158,7 @@ Image RenderContext::Render(const mjModel* m, mjData* d, const FreeCamera& camer
   view.vis.map.shadowclip = static_cast<float>(settings_.shadow_clip_m / extent);
   view.vis.headlight.active = 1;
   for (int i = 0; i < 3; ++i) {
-    view.vis.headlight.ambient[i] = 0.30f;
+    view.vis.headlight.ambient[i] = 0.25f;
     view.vis.headlight.diffuse[i] = 0.35f;
     view.vis.headlight.specular[i] = 0.1f;
   }
@@ -225,7 +225,7 @@ Image RenderContext::Render(const mjModel* m, mjData* d, const FreeCamera& camer
     for (int i = 0; i < 3; ++i) {
       l.pos[i] = static_cast<float>(pos[i]);
       l.dir[i] = static_cast<float>(dir[i]);
-      l.diffuse[i] = 0.35f;
+      l.diffuse[i] = 0.30f;
       l.specular[i] = 0.15f;
     }
     l.attenuation[0] = 1.0f;

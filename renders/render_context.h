@@ -52,7 +52,7 @@ struct DecorGeom {
   Eigen::Vector3d size = Eigen::Vector3d::Zero(); // MuJoCo geom size (box: half extents) [m]
   Pose X_WD = Pose::Identity();                   // pose in the world
   std::array<float, 4> rgba{1, 1, 1, 1};
-  float emission = 0.2f;                          // self-illumination, keeps colours legible [-]
+  float emission = 0.1f;                          // self-illumination, keeps colours legible [-]
 };
 
 // Changes to the drawn scene that leave the model and its data untouched.

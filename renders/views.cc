@@ -288,30 +288,39 @@ std::vector<int> SelectGlyphGrasps(const Analysis& analysis, int max_count) {
       ++count;
     }
   }
-  // Evenly spaced over each class, in proportion to its size.
+  // Evenly spaced over each class, in proportion to its size (largest remainders).
   std::array<std::vector<int>, kNumGraspClasses> by_class;
   for (int i = 0; i < n; ++i)
     if (!chosen[static_cast<size_t>(i)])
       by_class[static_cast<size_t>(ClassOf(analysis.grasps[static_cast<size_t>(i)]))].push_back(i);
   const int rest = n - count, room = max_count - count;
-  for (const std::vector<int>& members : by_class) {
-    if (members.empty() || room <= 0) continue;
-    const int k = std::min<int>(static_cast<int>(members.size()),
-                                static_cast<int>(std::ceil(static_cast<double>(room) *
-                                                           members.size() / rest)));
+  std::array<int, kNumGraspClasses> quota{};
+  std::array<double, kNumGraspClasses> remainder{};
+  int given = 0;
+  for (size_t c = 0; c < by_class.size() && rest > 0; ++c) {
+    const double share = static_cast<double>(room) * static_cast<double>(by_class[c].size()) / rest;
+    quota[c] = static_cast<int>(std::floor(share));
+    remainder[c] = share - quota[c];
+    given += quota[c];
+  }
+  while (given < room) {
+    size_t best = 0;
+    for (size_t c = 1; c < by_class.size(); ++c)
+      if (remainder[c] > remainder[best]) best = c;
+    if (remainder[best] <= 0) break;
+    ++quota[best];
+    remainder[best] = 0;
+    ++given;
+  }
+  for (size_t c = 0; c < by_class.size(); ++c) {
+    const std::vector<int>& members = by_class[c];
+    const int k = std::min(quota[c], static_cast<int>(members.size()));
     for (int j = 0; j < k; ++j)
       chosen[static_cast<size_t>(members[static_cast<size_t>(
           (static_cast<long>(j) * static_cast<long>(members.size())) / k)])] = 1;
   }
   for (int i = 0; i < n; ++i)
     if (chosen[static_cast<size_t>(i)]) out.push_back(i);
-  if (static_cast<int>(out.size()) > max_count) {
-    // Rounding up per class may overshoot by a few: drop evenly from the sample.
-    std::vector<int> trimmed;
-    for (int j = 0; j < max_count; ++j)
-      trimmed.push_back(out[static_cast<size_t>((static_cast<long>(j) * static_cast<long>(out.size())) / max_count)]);
-    out = std::move(trimmed);
-  }
   return out;
 }
 

@@ -6,8 +6,8 @@ packages=(
   libmujoco-dev libeigen3-dev libassimp-dev liburdfdom-dev libosmesa6-dev
   nlohmann-json3-dev libcli11-dev libspdlog-dev libpng-dev libhdf5-dev libtbb-dev
   libbullet-extras-dev libgtest-dev libbenchmark-dev
+  chromium
 )
-if [[ "${GRASPSCORE_WITH_CHROMIUM:-0}" == 1 ]]; then packages+=(chromium); fi
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -1,0 +1,118 @@
+#include "renders/filmstrip.h"
+
+#include <cmath>
+
+#include "renders/views.h"
+
+namespace graspscore {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// Corners of the gripper's boxes at X_WG.
+std::vector<Eigen::Vector3d> GripperPoints_W(const GripperSpec& gripper, const Pose& X_WG,
+                                             double width_m) {
+  std::vector<Eigen::Vector3d> points;
+  for (const GripperBox& b : GripperBoxesAt(gripper, width_m))
+    for (int k = 0; k < 8; ++k) {
+      const Eigen::Vector3d& h = b.half_extents_m;
+      points.push_back(X_WG * (b.X_GB * Eigen::Vector3d((k & 1 ? 1 : -1) * h[0],
+                                                        (k & 2 ? 1 : -1) * h[1],
+                                                        (k & 4 ? 1 : -1) * h[2])));
+    }
+  return points;
+}
+
+// Renders the runner's current state: the hand visible, the table in a neutral colour.
+Image RenderState(RenderContext& context, const Scene& scene, mjData* d, const FreeCamera& camera) {
+  const mjModel* m = scene.model.get();
+  mj_forward(m, d);
+  ViewEdits edits;
+  const std::vector<int> table = TableBodies(scene);
+  for (int g = 0; g < m->ngeom; ++g)
+    for (int b : table)
+      if (m->geom_bodyid[g] == b) edits.geom_rgba[g] = {0.80f, 0.80f, 0.78f, 1.0f};
+  return context.Render(m, d, camera, edits);
+}
+
+}  // namespace
+
+Filmstrip RenderFilmstrip(RenderContext& context, const Scene& scene, const ValidatorParams& params,
+                          const Grasp& grasp, TestKind test, double direction_deg,
+                          const FilmstripOptions& options) {
+  Filmstrip strip;
+  strip.grasp_id = grasp.id;
+  strip.test = test;
+  strip.direction_deg = test == TestKind::kSlide ? direction_deg : 0.0;
+  TestSpec spec;
+  spec.kind = test;
+  if (test == TestKind::kSlide) {
+    spec.direction_index = 0;
+    spec.directions = 1;
+    spec.direction_rad = direction_deg * kPi / 180.0;
+  }
+
+  // The full test, played out to its end.
+  ValidatorParams full = params;
+  full.stop_when_decided = false;
+  // The same test cut short where the mid-test frame is taken.
+  ValidatorParams cut = full;
+  std::string mid_label;
+  switch (test) {
+    case TestKind::kLift:
+      cut.lift_hold_s = 0;
+      mid_label = "top of the rise";
+      break;
+    case TestKind::kHold:
+      cut.hold_time_s = 0.5 * params.hold_time_s;
+      mid_label = "half the hold";
+      break;
+    case TestKind::kSlide:
+      cut.slide_distance_m = 0.5 * params.slide_distance_m;
+      cut.slide_hold_s = 0;
+      mid_label = "hand at half the slide";
+      break;
+  }
+
+  RolloutRunner runner(scene, full);
+  const PreparedGrasp prepared = runner.Prepare(grasp, options.seed);
+  strip.feasible = prepared.feasible;
+  if (!prepared.feasible) {
+    strip.result = runner.Run(prepared, spec);
+    return strip;
+  }
+
+  // One camera for every frame, framing the object and the hand before and after the motion.
+  const double width = prepared.opening_m > 0 ? prepared.opening_m : grasp.width_m;
+  std::vector<Eigen::Vector3d> points = ObjectPoints_W(scene.object, scene.X_WO_settled);
+  for (const Eigen::Vector3d& p : GripperPoints_W(scene.gripper, prepared.X_WG, width))
+    points.push_back(p);
+  Eigen::Vector3d motion = Eigen::Vector3d::Zero();
+  if (test == TestKind::kLift) motion = Eigen::Vector3d(0, 0, params.lift_height_m);
+  if (test == TestKind::kSlide)
+    motion = params.slide_distance_m * Eigen::Vector3d(std::cos(spec.direction_rad),
+                                                       std::sin(spec.direction_rad), 0);
+  const size_t n = points.size();
+  for (size_t i = 0; i < n; ++i) points.push_back(points[i] + motion);
+  const double azimuth = LongSideAzimuthDeg(ObjectPoints_W(scene.object, scene.X_WO_settled));
+  const FreeCamera camera =
+      FitCamera(points, azimuth + 25.0, options.elevation_deg, context.settings(), 0.9);
+  const double dt = scene.model->opt.timestep;
+
+  strip.frames.push_back({"after closing", 0.0, 0.0, RenderState(context, scene, runner.data(), camera)});
+
+  RolloutRunner cut_runner(scene, cut);
+  const PreparedGrasp cut_prepared = cut_runner.Prepare(grasp, options.seed);
+  if (cut_prepared.feasible) {
+    const RolloutResult mid = cut_runner.Run(cut_prepared, spec);
+    strip.frames.push_back({mid_label, mid.steps * dt, mid.rotation_rad,
+                            RenderState(context, scene, cut_runner.data(), camera)});
+  }
+
+  strip.result = runner.Run(prepared, spec);
+  strip.frames.push_back({"end", strip.result.steps * dt, strip.result.rotation_rad,
+                          RenderState(context, scene, runner.data(), camera)});
+  return strip;
+}
+
+}  // namespace graspscore
