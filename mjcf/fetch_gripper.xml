@@ -12,8 +12,9 @@
   force limit is the squeeze force, set from the gripper spec (100 N).
 
   Each pad carries three alternative contact models; exactly one is active. The file as
-  written activates the default (the dome); mjcf/scene.cc switches models through the
-  geoms' contype/conaffinity after compiling. mjcf/README.md explains each setting.
+  written activates the default (the dome; torsional friction (2/3)·μ·a for μ 0.8 and a 1 mm
+  patch); mjcf/scene.cc switches models through the geoms' contype/conaffinity after
+  compiling and sets the friction from the object. mjcf/README.md explains each setting.
 
   Collision categories (contype bit / conaffinity): gripper 1 / table+object (6),
   table 2 / gripper+object (5), object 4 / gripper+table (3). Gripper geoms never collide
@@ -32,7 +33,7 @@
   <default>
     <default class="gripper">
       <geom type="box" contype="1" conaffinity="6" condim="3" priority="1"
-            friction="0.8 0.0005 0.0001" solref="0.004 1" solimp="0.95 0.99 0.0005"
+            friction="0.8 0.000533 0.0001" solref="0.004 1" solimp="0.95 0.99 0.0005"
             rgba="0.35 0.37 0.40 1"/>
       <default class="pad">
         <geom group="3" condim="4" rgba="0.10 0.10 0.10 1"/>
@@ -78,11 +79,15 @@
         <!-- 0.0798 kg (URDF); inertia of a solid box 0.060 × 0.014 × 0.0264 m (the URDF's
              (0.002, 0, 0) is not a valid inertia). -->
         <inertial pos="0.001 0.007 0" mass="0.0798" diaginertia="5.94e-6 2.86e-5 2.52e-5"/>
-        <!-- finger body: x ∈ [−0.029, 0.031], z ±0.0132, its inner face 3 mm behind the pad
-             surface (y = 0 at zero travel), behind every pad model, so that only the pad
-             touches a held object. -->
+        <!-- finger body: x ∈ [−0.029, 0.031], y 1–14 mm, z ±0.0132. Its inner face lies 1 mm
+             behind the pad surface (y = 0 at zero travel): behind the pads, but in front of the
+             dome's mid-plane (1.5 mm), so that an object edge pressed into the dome's thin rim
+             meets the finger body before it passes the dome's middle, where the ellipsoid's
+             contact normal would flip. -->
         <geom name="finger_plus_shell" class="gripper" type="mesh" mesh="finger_plus_shell"/>
-        <!-- pad model "dome": one shallow ellipsoid whose apex is the pad surface. -->
+        <!-- pad model "dome": one shallow ellipsoid (1.5 mm deep, curvature radii 0.6 m along
+             x and 0.12 m along z at its apex) whose apex is the pad surface: one contact per
+             pad at a well-defined place whatever the object's shape. -->
         <geom name="pad_plus_dome" class="pad" type="ellipsoid" size="0.030 0.0015 0.0132"
               pos="0.001 0.0015 0"/>
         <!-- pad model "box": one thin box over the whole pad. -->

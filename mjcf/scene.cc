@@ -234,7 +234,7 @@ void Configure(mjModel* m, SceneIds& ids, const ObjectModel& object, const Gripp
     f[0] = object.friction;
     if (finger) {
       m->geom_condim[g] = o.pad.condim;
-      f[1] = o.pad.torsional_friction_m;
+      f[1] = TorsionalFriction(o.pad, object.friction);
       f[2] = o.pad.rolling_friction_m;
     }
     if (m->geom_contype[g] == 0) continue;
@@ -264,8 +264,7 @@ void CheckOptions(const SceneOptions& o) {
   const std::string where = "scene options";
   if (o.pad.condim != 3 && o.pad.condim != 4 && o.pad.condim != 6)
     ThrowInput(where, "pad.condim", "must be 3, 4 or 6, got " + std::to_string(o.pad.condim));
-  if (!(o.pad.torsional_friction_m >= 0))
-    ThrowInput(where, "pad.torsional_friction_m", "must be ≥ 0");
+  if (!(o.pad.patch_radius_m >= 0)) ThrowInput(where, "pad.patch_radius_m", "must be ≥ 0");
   if (!(o.pad.rolling_friction_m >= 0)) ThrowInput(where, "pad.rolling_friction_m", "must be ≥ 0");
   if (!(o.table_friction >= 0)) ThrowInput(where, "table_friction", "must be ≥ 0");
   if (!(o.timestep_s > 0 && o.timestep_s <= 0.01))
@@ -281,6 +280,10 @@ double ObjectRadius(const mjModel* m, const SceneIds& ids) {
 }
 
 }  // namespace
+
+double TorsionalFriction(const PadContact& pad, double object_friction) {
+  return 2.0 / 3.0 * object_friction * pad.patch_radius_m;
+}
 
 const char* PadModelName(PadModel m) {
   switch (m) {
@@ -310,7 +313,7 @@ SceneOptions SceneOptionsFromJson(const nlohmann::json& j, const std::string& wh
     const nlohmann::json& p = j["pad"];
     const std::string pw = where + ": pad";
     if (!p.is_object()) ThrowInput(where, "pad", "expected a JSON object, got " + p.dump());
-    static const std::set<std::string> pad_keys = {"model", "condim", "torsional_friction_m",
+    static const std::set<std::string> pad_keys = {"model", "condim", "patch_radius_m",
                                                    "rolling_friction_m", "multiccd"};
     for (const auto& [k, v] : p.items())
       if (!pad_keys.count(k)) ThrowInput(where, "pad." + k, "unknown pad option");
@@ -319,7 +322,7 @@ SceneOptions SceneOptionsFromJson(const nlohmann::json& j, const std::string& wh
       o.pad.model = PadModelFromName(p["model"].get<std::string>(), where, "pad.model");
     }
     o.pad.condim = static_cast<int>(Number(p, "condim", pw, o.pad.condim));
-    o.pad.torsional_friction_m = Number(p, "torsional_friction_m", pw, o.pad.torsional_friction_m);
+    o.pad.patch_radius_m = Number(p, "patch_radius_m", pw, o.pad.patch_radius_m);
     o.pad.rolling_friction_m = Number(p, "rolling_friction_m", pw, o.pad.rolling_friction_m);
     if (p.contains("multiccd")) {
       if (!p["multiccd"].is_boolean()) ThrowInput(where, "pad.multiccd", "expected true or false");
@@ -342,7 +345,7 @@ nlohmann::json SceneOptionsToJson(const SceneOptions& o) {
   return {{"pad",
            {{"model", PadModelName(o.pad.model)},
             {"condim", o.pad.condim},
-            {"torsional_friction_m", o.pad.torsional_friction_m},
+            {"patch_radius_m", o.pad.patch_radius_m},
             {"rolling_friction_m", o.pad.rolling_friction_m},
             {"multiccd", o.pad.multiccd}}},
           {"table_friction", o.table_friction},

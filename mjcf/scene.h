@@ -30,17 +30,21 @@ const char* PadModelName(PadModel m);
 PadModel PadModelFromName(const std::string& name, const std::string& where,
                           const std::string& field);
 
-// Contact parameters of the pad–object contacts. The sliding friction is the object's.
+// Contact parameters of the finger–object contacts. The sliding friction μ is the object's.
 struct PadContact {
   PadModel model = PadModel::kDome;
   int condim = 4;                        // 3: sliding; 4: + torsional; 6: + rolling [-]
-  // Torsional friction [m]: the most torque about the contact normal per newton of normal
-  // force. A pressure patch of radius a with uniform pressure gives (2/3)·μ·a. With 100 N on
-  // each pad the closing-axis limit is τmax_y ≈ 2 · 100 N · this (dome model).
-  double torsional_friction_m = 0.0005;
+  // Radius a of the pressure patch that one contact stands for [m]. Its torsional friction
+  // (the most torque about the contact normal per newton of normal force) is that of a
+  // uniform-pressure disc, (2/3)·μ·a. For the dome, one contact per pad: the closing-axis
+  // limit is τmax_y ≈ 2 · F_grip · (2/3)·μ·a = 0.107 N·m at 100 N, μ 0.8, a = 1 mm.
+  double patch_radius_m = 0.001;
   double rolling_friction_m = 0.0001;    // rolling friction [m] (condim 6 only)
   bool multiccd = false;                 // MuJoCo 2.2.2's experimental multi-point convex collision
 };
+
+// Torsional friction coefficient [m] of a finger–object contact: (2/3)·μ·a.
+double TorsionalFriction(const PadContact& pad, double object_friction);
 
 // Everything that shapes a compiled scene besides the object and the gripper spec.
 struct SceneOptions {

@@ -98,6 +98,7 @@ TEST_F(SceneTest, EveryPadModelCompilesAndActivatesOnlyItsGeoms) {
           ++active_pads;
           EXPECT_EQ(m->geom_condim[g], condim);
           EXPECT_DOUBLE_EQ(m->geom_friction[3 * g], box.friction);
+          EXPECT_DOUBLE_EQ(m->geom_friction[3 * g + 1], 2.0 / 3.0 * box.friction * o.pad.patch_radius_m);
         }
       }
       EXPECT_EQ(active_pads, static_cast<int>(2 * expected)) << PadModelName(pad);
@@ -258,12 +259,12 @@ TEST_F(SceneTest, OptionsJsonRoundTripAndErrors) {
   SceneOptions o;
   o.pad.model = PadModel::kGrid;
   o.pad.condim = 6;
-  o.pad.torsional_friction_m = 0.002;
+  o.pad.patch_radius_m = 0.002;
   o.table_friction = 0.7;
   const SceneOptions back = SceneOptionsFromJson(SceneOptionsToJson(o), "test");
   EXPECT_EQ(back.pad.model, PadModel::kGrid);
   EXPECT_EQ(back.pad.condim, 6);
-  EXPECT_DOUBLE_EQ(back.pad.torsional_friction_m, 0.002);
+  EXPECT_DOUBLE_EQ(back.pad.patch_radius_m, 0.002);
   EXPECT_DOUBLE_EQ(back.table_friction, 0.7);
   EXPECT_THROW(SceneOptionsFromJson(nlohmann::json{{"pad", {{"model", "sponge"}}}}, "t"), InputError);
   EXPECT_THROW(SceneOptionsFromJson(nlohmann::json{{"pad", {{"condim", 5}}}}, "t"), InputError);

@@ -1,0 +1,168 @@
+// Speed of the MuJoCo validator on the built-in hammer: rollouts per second per core for each
+// test, steps per test, the validator's step rate against a bare mj_step loop on the same
+// model, the 2-thread speed-up of the batch runner and the CPU time to validate one grasp fully
+// (lift + hold + 8 slides). Prints a Markdown table (validator/README.md, "Benchmarks").
+//
+// Usage: bench_validator [grasps (default 16)] [repeats (default 2)]
+#include <benchmark/benchmark.h>
+#include <time.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <thread>
+
+#include "analyzer/object_io.h"
+#include "analyzer/proposer.h"
+#include "mjcf/scene.h"
+#include "validator/batch.h"
+
+namespace graspscore {
+namespace {
+
+double CpuSeconds(clockid_t clock) {
+  timespec t{};
+  clock_gettime(clock, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+double ThreadCpu() { return CpuSeconds(CLOCK_THREAD_CPUTIME_ID); }
+double WallSeconds() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+struct TestStats {
+  int rollouts = 0;
+  double cpu_s = 0;        // approach + close + settle + test, per rollout summed
+  double test_steps = 0;   // summed
+  double pre_steps = 0;    // summed
+};
+
+}  // namespace
+}  // namespace graspscore
+
+int main(int argc, char** argv) {
+  using namespace graspscore;
+  const int n_grasps = argc > 1 ? std::atoi(argv[1]) : 16;
+  const int repeats = argc > 2 ? std::atoi(argv[2]) : 2;
+  InstallMujocoHandlers();
+
+  const ObjectModel hammer = LoadObject("hammer", std::nullopt);
+  const GripperSpec spec = DefaultGripperSpec();
+  ProposerParams pp;
+  pp.count = n_grasps;
+  const std::vector<Grasp> grasps = ProposalGrasps(ProposeGrasps(hammer, spec, pp));
+  const Scene scene = BuildScene(hammer, spec, SceneOptions{});
+  const ValidatorParams params;
+  std::printf("hammer (%.2f kg), %zu proposed grasps, pad model %s, time step %.4f s, %u hardware threads\n\n",
+              hammer.props_O.mass_kg, grasps.size(), PadModelName(scene.options.pad.model),
+              scene.model->opt.timestep, std::thread::hardware_concurrency());
+
+  // 1. Rollouts per second per core, one test kind at a time; each rollout pays its own
+  //    approach, close and settle (infeasible grasps are left out).
+  RolloutRunner runner(scene, params);
+  std::vector<Grasp> feasible;
+  for (const Grasp& g : grasps)
+    if (runner.Prepare(g, 0).feasible) feasible.push_back(g);
+  const TestSpec lift{TestKind::kLift, -1, 0, 0}, hold{TestKind::kHold, -1, 0, 0};
+  const std::vector<TestSpec> slides = MakeTests(false, false, true, 8);
+  TestStats stats[3];
+  for (int rep = 0; rep < repeats; ++rep) {
+    for (size_t i = 0; i < feasible.size(); ++i) {
+      for (int t = 0; t < 3; ++t) {
+        const TestSpec& spec_t = t == 0 ? lift : t == 1 ? hold : slides[i % slides.size()];
+        const double c0 = ThreadCpu();
+        const PreparedGrasp p = runner.Prepare(feasible[i], 0);
+        const RolloutResult r = runner.Run(p, spec_t);
+        stats[t].cpu_s += ThreadCpu() - c0;
+        stats[t].rollouts += 1;
+        stats[t].test_steps += r.steps;
+        stats[t].pre_steps += r.pre_steps;
+        benchmark::DoNotOptimize(r.rotation_rad);
+      }
+    }
+  }
+  std::printf("| test | rollouts/s per core | CPU ms per rollout | steps per rollout (approach+close+settle / test) |\n");
+  std::printf("|---|---|---|---|\n");
+  const char* names[3] = {"lift", "hold", "slide"};
+  for (int t = 0; t < 3; ++t) {
+    const TestStats& s = stats[t];
+    std::printf("| %s | %.1f | %.1f | %.0f / %.0f |\n", names[t], s.rollouts / s.cpu_s,
+                1e3 * s.cpu_s / s.rollouts, s.pre_steps / s.rollouts, s.test_steps / s.rollouts);
+  }
+
+  // 2. The validator's step rate against a bare mj_step loop from the same grasped state:
+  //    a full 5 s hold (no early stop) on the grasp whose hold is stable.
+  ValidatorParams full = params;
+  full.stop_when_decided = false;
+  RolloutRunner full_runner(scene, full);
+  const Grasp* steady = nullptr;
+  for (const Grasp& g : feasible) {
+    const PreparedGrasp p = full_runner.Prepare(g, 0);
+    if (full_runner.Run(p, hold).outcome == Outcome::kStable) {
+      steady = &g;
+      break;
+    }
+  }
+  if (steady != nullptr) {
+    const mjModel* m = scene.model.get();
+    DataPtr bare = MakeData(m);
+    const PreparedGrasp p = full_runner.Prepare(*steady, 0);
+    double validator_cpu = 0, bare_cpu = 0;
+    long validator_steps = 0, bare_steps = 0;
+    for (int rep = 0; rep < 4 * repeats; ++rep) {
+      double c0 = ThreadCpu();
+      const RolloutResult r = full_runner.Run(p, hold);
+      validator_cpu += ThreadCpu() - c0;
+      validator_steps += r.steps;
+      // The same start state and table move, then nothing but mj_step.
+      full_runner.Prepare(*steady, 0);
+      mj_copyData(bare.get(), m, full_runner.data());
+      bare->mocap_pos[3 * scene.ids.table_mocap + 2] -= params.table_away_m;
+      c0 = ThreadCpu();
+      for (int i = 0; i < r.steps; ++i) mj_step(m, bare.get());
+      bare_cpu += ThreadCpu() - c0;
+      bare_steps += r.steps;
+    }
+    const double v = static_cast<double>(validator_steps) / validator_cpu;
+    const double b = static_cast<double>(bare_steps) / bare_cpu;
+    std::printf("\nstep rate on a held hammer (5 s hold, grasp %s): validator %.0f steps/s, bare mj_step %.0f steps/s, "
+                "ratio %.3f (overhead %.1f %%)\n",
+                steady->id.c_str(), v, b, v / b, 100.0 * (b / v - 1.0));
+  }
+
+  // 3. CPU time to validate one grasp fully: lift + hold + 8 slides from one approach.
+  const std::vector<TestSpec> all = MakeTests(true, true, true, 8);
+  double grasp_cpu = 0, worst = 0;
+  long grasp_steps = 0;
+  int n = 0;
+  for (int rep = 0; rep < repeats; ++rep) {
+    for (const Grasp& g : feasible) {
+      const double c0 = ThreadCpu();
+      const PreparedGrasp p = runner.Prepare(g, 0);
+      grasp_steps += p.pre_steps;
+      for (const TestSpec& t : all) grasp_steps += runner.Run(p, t).steps;
+      const double c = ThreadCpu() - c0;
+      grasp_cpu += c;
+      worst = std::max(worst, c);
+      ++n;
+    }
+  }
+  std::printf("\nfull validation of one grasp (lift + hold + 8 slides): %.3f s CPU on average, %.3f s at most, "
+              "%.0f steps on average (%d grasp validations)\n",
+              grasp_cpu / n, worst, static_cast<double>(grasp_steps) / n, n);
+
+  // 4. The batch runner on 1 and 2 threads (wall time; same records).
+  BatchOptions options;
+  options.tests = all;
+  double wall[2] = {0, 0};
+  for (int threads = 1; threads <= 2; ++threads) {
+    options.threads = threads;
+    const double w0 = WallSeconds();
+    for (int rep = 0; rep < repeats; ++rep)
+      RunBatch(scene, params, grasps, options, [](const RolloutResult& r) { benchmark::DoNotOptimize(r.steps); });
+    wall[threads - 1] = WallSeconds() - w0;
+  }
+  std::printf("\nbatch of %zu grasps x 10 tests: 1 thread %.2f s, 2 threads %.2f s wall, speed-up %.2fx\n",
+              grasps.size(), wall[0] / repeats, wall[1] / repeats, wall[0] / wall[1]);
+  return 0;
+}
