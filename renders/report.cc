@@ -18,6 +18,7 @@
 #include "renders/html.h"
 #include "renders/image.h"
 #include "renders/views.h"
+#include "validator/batch.h"
 
 namespace graspscore {
 namespace {
@@ -179,6 +180,23 @@ std::string AgreementHtml(const nlohmann::json& a, const std::string& what) {
   return h;
 }
 
+// A JSON value of a limits file as text: numbers to 4 significant digits, arrays in
+// parentheses, null as "none".
+std::string JsonText(const nlohmann::json& j) {
+  if (j.is_null()) return "none";
+  if (j.is_boolean()) return j.get<bool>() ? "yes" : "no";
+  if (j.is_number()) return FormatSig(j.get<double>(), 4);
+  if (j.is_string()) return j.get<std::string>();
+  if (j.is_array()) {
+    std::string s = "(";
+    for (size_t i = 0; i < j.size(); ++i) s += (i ? ", " : "") + JsonText(j[i]);
+    return s + ")";
+  }
+  std::string s;
+  for (const auto& [k, v] : j.items()) s += (s.empty() ? "" : ", ") + k + ": " + JsonText(v);
+  return s;
+}
+
 std::string Swatch(const std::string& colour) {
   return "<span class=\"swatch\" style=\"background:" + Esc(colour) + "\"></span>";
 }
@@ -228,6 +246,24 @@ struct Disagreement {
 };
 
 }  // namespace
+
+std::vector<RolloutRecord> RolloutRecords(const std::vector<RolloutResult>& results) {
+  std::vector<RolloutRecord> records;
+  records.reserve(results.size());
+  for (const RolloutResult& r : results) {
+    RolloutRecord rec;
+    rec.grasp_id = r.grasp_id;
+    rec.test = r.test.kind;
+    rec.direction_deg = DirectionDeg(r.test).value_or(0.0);
+    rec.outcome = r.outcome;
+    rec.rotation_rad = r.rotation_rad;
+    rec.max_rotation_rad = r.max_rotation_rad;
+    rec.slip_m = r.slip_m;
+    rec.line = static_cast<int>(records.size()) + 1;
+    records.push_back(std::move(rec));
+  }
+  return records;
+}
 
 ReportSummary WriteReport(const ReportInput& input, const ReportOptions& options,
                           const std::string& out_dir, RenderContext* context) {
@@ -540,8 +576,8 @@ ReportSummary WriteReport(const ReportInput& input, const ReportOptions& options
       const double rotated_deg = protocol.rotated_rad * kRadToDeg;
       for (int pass = 0; pass < 2; ++pass) {
         ScatterPlot plot;
-        plot.title = pass == 0 ? "Lift and hold: analytic margin vs. measured rotation"
-                               : "Slide: analytic margin at the rollout's direction vs. measured rotation";
+        plot.title = pass == 0 ? "Lift and hold: margin vs. measured rotation"
+                               : "Slide: margin at the rollout's direction vs. rotation";
         plot.x_label = "margin max_i |τ_G,i| / τmax_i (≤ 1: predicted stable)";
         plot.y_label = "max ΔR of the object in the hand [°]";
         plot.x_rules = {1.0};
@@ -579,19 +615,6 @@ ReportSummary WriteReport(const ReportInput& input, const ReportOptions& options
            "analysis rejects that held; points left of it and above are grasps it accepts that "
            "turned. Triangles at the top are clipped. Hover a point for its grasp.</p>\n";
     }
-    h += "<h2>Disagreements</h2>\n";
-    h += "<p>" + std::to_string(false_stable.size()) + " rollouts the analysis calls stable were not; " +
-         std::to_string(false_unstable.size()) + " it calls unstable held.</p>\n";
-    if (!strips.empty()) {
-      h += "<p class=\"muted\">The most confident wrong predictions (lowest margin among the "
-           "first kind, highest among the second), one filmstrip per grasp, replayed from one "
-           "fixed camera. The middle frame is the same test cut short (lift: at the top of the "
-           "rise; hold: half the time; slide: a hand that stops at half the distance).</p>\n";
-      for (const StripHtml& s : strips) h += s.html;
-    } else if (!false_stable.empty() || !false_unstable.empty()) {
-      h += "<p class=\"muted\">No filmstrips: " +
-           std::string(draw ? "none requested." : "they need the object's scene.") + "</p>\n";
-    }
   }
 
   // Calibration.
@@ -599,7 +622,7 @@ ReportSummary WriteReport(const ReportInput& input, const ReportOptions& options
     const nlohmann::json& L = *input.limits;
     h += "<h2>Calibration</h2>\n<table class=\"kv\">";
     if (L.contains("tau_max_Nm") && L["tau_max_Nm"].is_array())
-      h += "<tr><th>fitted τmax</th><td>" + Esc(L["tau_max_Nm"].dump()) + " N·m</td></tr>";
+      h += "<tr><th>fitted τmax</th><td>" + Esc(JsonText(L["tau_max_Nm"])) + " N·m</td></tr>";
     if (L.contains("margin_threshold") && L["margin_threshold"].is_number())
       h += "<tr><th>fitted margin threshold</th><td>" + FormatSig(L["margin_threshold"].get<double>(), 4) + "</td></tr>";
     if (L.contains("source") && L["source"].is_string())
@@ -608,11 +631,11 @@ ReportSummary WriteReport(const ReportInput& input, const ReportOptions& options
     if (F) {
       const nlohmann::json& f = *F;
       if (f.contains("prior") && f["prior"].is_object() && f["prior"].contains("tau_max_Nm"))
-        h += "<tr><th>prior τmax</th><td>" + Esc(f["prior"]["tau_max_Nm"].dump()) + " N·m, margin " +
-             Esc(f["prior"].value("margin_threshold", nlohmann::json()).dump()) + "</td></tr>";
-      if (f.contains("n_examples")) h += "<tr><th>examples</th><td>" + Esc(f["n_examples"].dump()) + "</td></tr>";
-      if (f.contains("n_objects")) h += "<tr><th>objects</th><td>" + Esc(f["n_objects"].dump()) + "</td></tr>";
-      if (f.contains("folds")) h += "<tr><th>folds (by object)</th><td>" + Esc(f["folds"].dump()) + "</td></tr>";
+        h += "<tr><th>prior τmax</th><td>" + Esc(JsonText(f["prior"]["tau_max_Nm"])) + " N·m, margin " +
+             Esc(JsonText(f["prior"].value("margin_threshold", nlohmann::json()))) + "</td></tr>";
+      if (f.contains("n_examples")) h += "<tr><th>examples</th><td>" + Esc(JsonText(f["n_examples"])) + "</td></tr>";
+      if (f.contains("n_objects")) h += "<tr><th>objects</th><td>" + Esc(JsonText(f["n_objects"])) + "</td></tr>";
+      if (f.contains("folds")) h += "<tr><th>folds (by object)</th><td>" + Esc(JsonText(f["folds"])) + "</td></tr>";
       if (f.contains("objective") && f["objective"].is_string())
         h += "<tr><th>objective (τmax)</th><td>" + Esc(f["objective"].get<std::string>()) + "</td></tr>";
       if (f.contains("margin_objective") && f["margin_objective"].is_string())
@@ -627,17 +650,17 @@ ReportSummary WriteReport(const ReportInput& input, const ReportOptions& options
              "[N·m]</th><th>prior kept</th></tr>";
         for (const nlohmann::json& a : f["training"]["axes"]) {
           if (!a.is_object()) continue;
-          h += "<tr><td>" + Esc(a.value("axis", std::string("?"))) + "</td><td class=\"num\">" +
-               Esc(a.value("lower_Nm", nlohmann::json()).dump()) + "</td><td class=\"num\">" +
-               Esc(a.value("upper_Nm", nlohmann::json()).dump()) + "</td><td>" +
-               Esc(a.value("kept_prior", nlohmann::json()).dump()) + "</td></tr>";
+          h += "<tr><td>" + Esc(JsonText(a.value("axis", nlohmann::json("?")))) + "</td><td class=\"num\">" +
+               Esc(JsonText(a.value("lower_Nm", nlohmann::json()))) + "</td><td class=\"num\">" +
+               Esc(JsonText(a.value("upper_Nm", nlohmann::json()))) + "</td><td>" +
+               Esc(JsonText(a.value("kept_prior", nlohmann::json()))) + "</td></tr>";
         }
         h += "</table>\n";
       }
       if (f.contains("in_sample") && f["in_sample"].is_object()) {
         const nlohmann::json& s = f["in_sample"];
-        if (s.contains("prior")) h += AgreementHtml(s["prior"], "in-sample, prior τmax");
-        if (s.contains("fitted")) h += AgreementHtml(s["fitted"], "in-sample, fitted τmax");
+        if (s.contains("prior")) h += AgreementHtml(s["prior"], "calibration examples, prior τmax");
+        if (s.contains("fitted")) h += AgreementHtml(s["fitted"], "calibration examples, fitted τmax");
       }
       if (f.contains("held_out") && f["held_out"].is_object()) {
         const nlohmann::json& s = f["held_out"];
@@ -655,6 +678,22 @@ ReportSummary WriteReport(const ReportInput& input, const ReportOptions& options
     }
   }
 
+  if (pairing) {
+    h += "<h2>Disagreements</h2>\n";
+    h += "<p>" + std::to_string(false_stable.size()) + " rollouts the analysis calls stable were not; " +
+         std::to_string(false_unstable.size()) + " it calls unstable held.</p>\n";
+    if (!strips.empty()) {
+      h += "<p class=\"muted\">The most confident wrong predictions (lowest margin among the "
+           "first kind, highest among the second), one filmstrip per grasp, replayed from one "
+           "fixed camera. The middle frame is the same test cut short (lift: at the top of the "
+           "rise; hold: half the time; slide: a hand that stops at half the distance).</p>\n";
+      for (const StripHtml& s : strips) h += s.html;
+    } else if (!false_stable.empty() || !false_unstable.empty()) {
+      h += "<p class=\"muted\">No filmstrips: " +
+           std::string(draw ? "none requested." : "they need the object's scene.") + "</p>\n";
+    }
+  }
+
   // The grasp table.
   h += "<h2>All grasps</h2>\n<p class=\"muted\">Click a column to sort. Margins: max_i |τ_G,i| / "
        "τmax_i (≤ 1 stable). Ranks among cluster representatives (1 = best).</p>\n";
@@ -669,7 +708,7 @@ ReportSummary WriteReport(const ReportInput& input, const ReportOptions& options
   for (size_t i = 0; i < analysis.grasps.size(); ++i) {
     const GraspAnalysis& g = analysis.grasps[i];
     const GraspClass gc = ClassOf(g);
-    const std::string rank = [&](int r) { return r > 0 ? std::to_string(r) : std::string(); }(g.rank_lift);
+    const std::string rank = g.rank_lift > 0 ? std::to_string(g.rank_lift) : std::string();
     const std::string rank_s = g.rank_slide > 0 ? std::to_string(g.rank_slide) : std::string();
     std::string rec;
     if (g.recommended_lift) rec += "lift";

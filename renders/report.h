@@ -15,6 +15,7 @@
 #include "mjcf/scene.h"
 #include "renders/render_context.h"
 #include "validator/params.h"
+#include "validator/rollout.h"
 
 namespace graspscore {
 
@@ -51,6 +52,10 @@ struct ReportSummary {
   double total_ms = 0;              // wall time of the whole report [ms]
   std::vector<std::string> notes;   // what the report had to leave out, and why
 };
+
+// The records of rollouts run in this process, as ReadRollouts would give them back from the
+// file the batch runner writes (lines numbered from 1 in order).
+std::vector<RolloutRecord> RolloutRecords(const std::vector<RolloutResult>& results);
 
 // Writes DIR/index.html and its images (DIR is created if needed). Renders with `context`
 // when given, else with a RenderContext of options.render made for the call. Throws

@@ -77,17 +77,7 @@ TEST(ReportChromiumTest, OpensWithoutConsoleErrorsAndShowsImages) {
   for (size_t i = 0; i < 4; ++i) {
     const std::vector<RolloutResult> results =
         ValidateGrasp(scene, params, grasps[i], MakeTests(true, false, false, 0));
-    for (const RolloutResult& r : results) {
-      RolloutRecord rec;
-      rec.grasp_id = r.grasp_id;
-      rec.test = r.test.kind;
-      rec.outcome = r.outcome;
-      rec.rotation_rad = r.rotation_rad;
-      rec.max_rotation_rad = r.max_rotation_rad;
-      rec.slip_m = r.slip_m;
-      rec.line = static_cast<int>(rollouts.size()) + 1;
-      rollouts.push_back(rec);
-    }
+    for (const RolloutRecord& r : RolloutRecords(results)) rollouts.push_back(r);
   }
   // One invented disagreement on a grasp that can be replayed, so that the report has a
   // filmstrip to show.
