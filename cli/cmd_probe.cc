@@ -1,0 +1,180 @@
+// graspscore probe: the simulated gripper's maximum static torque per axis, measured by
+// ramping a torque on grasped objects until they turn in the fingers.
+#ifdef GRASPSCORE_HAVE_VALIDATOR
+
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <sstream>
+#include <thread>
+
+#include "analyzer/error.h"
+#include "analyzer/json_util.h"
+#include "analyzer/object_io.h"
+#include "analyzer/proposer.h"
+#include "cli/command.h"
+#include "cli/common.h"
+#include "mjcf/scene.h"
+#include "validator/probe.h"
+
+namespace graspscore::cli {
+namespace {
+
+struct ProbeArgs {
+  std::vector<std::string> objects;
+  std::vector<double> widths_m;
+  int grasps = 5;
+  double box_friction = 0.8;
+  std::string gripper;
+  std::optional<double> grip_force_N;
+  std::string pad_model;
+  std::optional<int> condim;
+  std::optional<bool> multiccd;
+  std::string scene;
+  std::string params;
+  std::optional<double> time_constant_s;
+  std::optional<double> onset_deg;
+  int threads = 0;
+  std::uint64_t seed = 1;
+  std::string out;
+};
+
+std::string Fixed(double v, int digits = 3) {
+  if (!std::isfinite(v)) return "n/a";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
+  return buf;
+}
+
+int RunProbe(const ProbeArgs& args) {
+  GripperSpec gripper = LoadGripperArg(args.gripper, "");
+  if (args.grip_force_N) {
+    if (!(*args.grip_force_N > 0))
+      ThrowInput("--grip-force", "", "must be > 0 N, got " + FormatNumber(*args.grip_force_N));
+    gripper.grip_force_N = *args.grip_force_N;
+  }
+  SceneOptions scene_options =
+      args.scene.empty() ? SceneOptions{} : SceneOptionsFromJson(ReadJsonFile(args.scene), args.scene);
+  if (!args.pad_model.empty()) scene_options.pad.model = PadModelFromName(args.pad_model, "--pad-model", "");
+  if (args.condim) scene_options.pad.condim = *args.condim;
+  if (args.multiccd) scene_options.pad.multiccd = *args.multiccd;
+  ProbeParams params =
+      args.params.empty() ? ProbeParams{} : ProbeParamsFromJson(ReadJsonFile(args.params), args.params);
+  if (args.time_constant_s) params.ramp_time_constant_s = *args.time_constant_s;
+  if (args.onset_deg) params.onset_rad = *args.onset_deg * kDegree;
+  CheckProbeParams(params, "probe parameters");
+  const int threads = args.threads > 0 ? args.threads
+                                       : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+
+  // What to probe: boxes of the given widths, named objects on proposed grasps; by default
+  // every built-in object.
+  std::vector<std::pair<ObjectModel, std::vector<Grasp>>> targets;
+  for (double w : args.widths_m) {
+    if (!(w > 0 && w + 0.002 <= gripper.max_opening_m))
+      ThrowInput("--widths", "", "each width must be in (0, " + FormatNumber(gripper.max_opening_m - 0.002) +
+                                     "] m, got " + FormatNumber(w));
+    targets.push_back({ProbeBox(w, args.box_friction), {ProbeBoxGrasp(w)}});
+  }
+  std::vector<std::string> names = args.objects;
+  if (names.empty() && args.widths_m.empty()) names = BuiltinObjectNames();
+  for (const std::string& name : names) {
+    ObjectModel object = LoadObjectArg(name, std::nullopt);
+    ProposerParams pp;
+    pp.count = args.grasps;
+    pp.seed = args.seed;
+    std::vector<Grasp> grasps = ProposalGrasps(ProposeGrasps(object, gripper, pp));
+    targets.push_back({std::move(object), std::move(grasps)});
+  }
+
+  const bool terminal = StderrIsTerminal();
+  std::vector<GraspProbe> probes;
+  int total = 0, done = 0;
+  for (const auto& t : targets) total += static_cast<int>(t.second.size());
+  for (const auto& [object, grasps] : targets) {
+    const Scene scene = BuildScene(object, gripper, scene_options);
+    ProbeGrasps(scene, ValidatorParams{}, params, grasps, threads, args.seed, {},
+                [&](const GraspProbe& p) {
+                  probes.push_back(p);
+                  ++done;
+                  if (terminal)
+                    std::cerr << "\rprobe: " << done << "/" << total << " grasps (" << object.name << ")   "
+                              << std::flush;
+                });
+  }
+  if (terminal) std::cerr << '\n';
+
+  nlohmann::json report = ProbeReportToJson(probes, gripper, scene_options, params);
+  report["seed"] = args.seed;
+  WriteJsonFile(args.out, report);
+
+  int feasible = 0;
+  for (const GraspProbe& p : probes) feasible += p.feasible ? 1 : 0;
+  std::cout << "probed " << feasible << " of " << probes.size() << " grasps on " << targets.size()
+            << " objects (pad model " << PadModelName(scene_options.pad.model) << ", condim "
+            << scene_options.pad.condim << (scene_options.pad.multiccd ? ", multiccd" : "")
+            << ", grip " << FormatNumber(gripper.grip_force_N) << " N, ramp time constant "
+            << FormatNumber(params.ramp_time_constant_s) << " s, onset "
+            << FormatNumber(params.onset_rad / kDegree) << "°)\n";
+  const std::array<AxisSummary, 3> s = SummarizeProbes(probes);
+  std::cout << "axis  ramps  censored  median   min      q1       q3       max  [N·m]\n";
+  for (int a = 0; a < 3; ++a) {
+    const AxisSummary& x = s[static_cast<size_t>(a)];
+    char line[160];
+    std::snprintf(line, sizeof line, "%-4s  %5d  %8d  %-7s  %-7s  %-7s  %-7s  %-7s\n", a == 0 ? "x" : a == 1 ? "y" : "z",
+                  x.n, x.censored, Fixed(x.median_Nm).c_str(), Fixed(x.min_Nm).c_str(),
+                  Fixed(x.q1_Nm).c_str(), Fixed(x.q3_Nm).c_str(), Fixed(x.max_Nm).c_str());
+    std::cout << line;
+  }
+  std::cout << "wrote " << args.out << '\n';
+  return 0;
+}
+
+void AddProbe(CLI::App& app, Runner& run) {
+  auto args = std::make_shared<ProbeArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "probe",
+      "Measure the simulated gripper's maximum static torque per axis: grasp, switch gravity "
+      "off, remove the table, ramp a torque about each gripper axis (both signs) until the "
+      "object turns in the fingers");
+  cmd->add_option("--object", args->objects,
+                  ObjectHelp() + "; repeat or separate by commas; probed on --grasps proposed "
+                                 "grasps each (default: every built-in object unless --widths is given)")
+      ->delimiter(',');
+  cmd->add_option("--widths", args->widths_m,
+                  "probe boxes of these widths [m] along the closing axis (comma-separated), "
+                  "0.04 × 0.06 m otherwise so that each pad lies flat on a face, grasped from "
+                  "above at their centre")
+      ->delimiter(',');
+  cmd->add_option("--grasps", args->grasps, "proposed grasps per --object (default 5)")
+      ->check(CLI::Range(1, 10000));
+  cmd->add_option("--box-friction", args->box_friction, "pad friction of the --widths boxes (default 0.8)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--gripper", args->gripper, "graspscore.gripper/1 spec (default: shipped Fetch)");
+  cmd->add_option("--grip-force", args->grip_force_N, "squeeze force [N] (default: the gripper spec's)");
+  cmd->add_option("--pad-model", args->pad_model, "pad contact model: dome, box or grid (default: the scene's)")
+      ->check(CLI::IsMember({"dome", "box", "grid"}));
+  cmd->add_option("--condim", args->condim, "pad contact dimension: 3, 4 or 6 (default: the scene's)")
+      ->check(CLI::IsMember({3, 4, 6}));
+  cmd->add_option("--multiccd", args->multiccd, "MuJoCo's multi-point convex collision: true or false");
+  cmd->add_option("--scene", args->scene, "scene options JSON (see mjcf/README.md)");
+  cmd->add_option("--params", args->params, "probe parameters JSON (see validator/probe.h)");
+  cmd->add_option("--time-constant", args->time_constant_s,
+                  "ramp time constant T [s]: the torque grows by e every T, i.e. at τ/T N·m/s (default 1)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--onset-deg", args->onset_deg, "onset angle [deg] (default 1)")->check(CLI::PositiveNumber);
+  cmd->add_option("--threads", args->threads, "worker threads (default: all cores); results do not depend on it")
+      ->check(CLI::Range(1, 1024));
+  cmd->add_option("--seed", args->seed, "seed of the grasp proposer (default 1)");
+  cmd->add_option("--out", args->out, "probe report to write (graspscore.probe_report/1)")->required();
+  cmd->callback([args, &run] { run = [args] { return RunProbe(*args); }; });
+}
+
+}  // namespace
+
+GRASPSCORE_COMMAND("probe", AddProbe);
+
+}  // namespace graspscore::cli
+
+#endif  // GRASPSCORE_HAVE_VALIDATOR
