@@ -34,7 +34,7 @@ struct ReportArgs {
   bool no_images = false;
   int width = 640;
   int height = 480;
-  int max_glyphs = 40;
+  int max_glyphs = 30;
   int filmstrips = 4;
   std::string out;
 };
@@ -140,7 +140,7 @@ void AddReport(CLI::App& app, Runner& run) {
   cmd->add_flag("--no-images", args->no_images, "write the report without rendering");
   cmd->add_option("--width", args->width, "image width [px] (default 640)")->check(CLI::Range(64, 4096));
   cmd->add_option("--height", args->height, "image height [px] (default 480)")->check(CLI::Range(64, 4096));
-  cmd->add_option("--max-glyphs", args->max_glyphs, "grasps drawn per image (default 40)")
+  cmd->add_option("--max-glyphs", args->max_glyphs, "grasps drawn per image (default 30)")
       ->check(CLI::Range(0, 100000));
   cmd->add_option("--filmstrips", args->filmstrips, "disagreements shown as filmstrips (default 4)")
       ->check(CLI::Range(0, 100));

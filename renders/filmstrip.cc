@@ -74,11 +74,20 @@ Filmstrip RenderFilmstrip(RenderContext& context, const Scene& scene, const Vali
       break;
   }
 
+  // The rollout as recorded.
+  {
+    RolloutRunner recorded(scene, params);
+    const PreparedGrasp prepared = recorded.Prepare(grasp, options.seed);
+    strip.feasible = prepared.feasible;
+    strip.result = recorded.Run(prepared, spec);
+    if (!prepared.feasible) return strip;
+  }
+
   RolloutRunner runner(scene, full);
   const PreparedGrasp prepared = runner.Prepare(grasp, options.seed);
-  strip.feasible = prepared.feasible;
   if (!prepared.feasible) {
-    strip.result = runner.Run(prepared, spec);
+    strip.feasible = false;
+    strip.played = runner.Run(prepared, spec);
     return strip;
   }
 
@@ -109,8 +118,8 @@ Filmstrip RenderFilmstrip(RenderContext& context, const Scene& scene, const Vali
                             RenderState(context, scene, cut_runner.data(), camera)});
   }
 
-  strip.result = runner.Run(prepared, spec);
-  strip.frames.push_back({"end", strip.result.steps * dt, strip.result.rotation_rad,
+  strip.played = runner.Run(prepared, spec);
+  strip.frames.push_back({"end of the test", strip.played.steps * dt, strip.played.rotation_rad,
                           RenderState(context, scene, runner.data(), camera)});
   return strip;
 }

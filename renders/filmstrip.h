@@ -24,14 +24,16 @@ struct FilmstripFrame {
   Image image;
 };
 
-// A grasp's test as frames; `result` is the test played out in full (not stopped once
-// decided), so its outcome equals the recorded rollout's and the end frame shows where it led.
+// A grasp's test as frames. `result` is the rollout as the validator records it with the given
+// parameters (stopped once decided, when they say so); the frames and `played` come from the
+// same test played out to its full duration, so the end frame shows where a failure leads.
 struct Filmstrip {
   std::string grasp_id;
   TestKind test = TestKind::kLift;
   double direction_deg = 0;  // slide direction θ [deg] (slides only)
   bool feasible = false;     // false: the grasp could not be prepared (see result.reason)
-  RolloutResult result;
+  RolloutResult result;      // as recorded
+  RolloutResult played;      // played out in full
   std::vector<FilmstripFrame> frames;
 };
 

@@ -124,7 +124,12 @@ void RenderContext::Bind(const mjModel& view) {
   if (con_made_ && fingerprint == model_fingerprint_) return;
   if (con_made_) mjr_freeContext(&con_);
   con_made_ = false;
-  mjr_makeContext(&view, &con_, mjFONTSCALE_100);
+  try {
+    mjr_makeContext(&view, &con_, mjFONTSCALE_100);
+  } catch (const MujocoError& e) {
+    mjr_freeContext(&con_);
+    throw RenderError(std::string("MuJoCo could not set up OpenGL through OSMesa: ") + e.what());
+  }
   con_made_ = true;
   model_fingerprint_ = fingerprint;
   mjr_setBuffer(mjFB_OFFSCREEN, &con_);

@@ -422,10 +422,13 @@ ReportSummary WriteReport(const ReportInput& input, const ReportOptions& options
                Esc(fr.label) + ", t = " + FormatFixed(fr.test_time_s, 2) + " s, ΔR = " +
                FormatFixed(fr.rotation_rad * kRadToDeg, 1) + "°</figcaption></figure>";
         }
-        h += "</div><p class=\"muted\">Replayed to the end: " + std::string(OutcomeName(film.result.outcome)) +
-             ", max ΔR " + FormatFixed(film.result.max_rotation_rad * kRadToDeg, 1) + "°, slip " +
-             FormatFixed(film.result.slip_m * 1000, 1) + " mm. τ_G = " + Vec3Text(d.example->tau_G) +
-             " N·m against τmax = " + Vec3Text(tau_max) + " N·m.</p>";
+        h += "</div><p class=\"muted\">Replayed: " + std::string(OutcomeName(film.result.outcome)) +
+             (film.result.decided_at_s >= 0 ? " at t = " + FormatFixed(film.result.decided_at_s, 2) + " s" : "") +
+             "; played out to the end of the test: max ΔR " +
+             FormatFixed(film.played.max_rotation_rad * kRadToDeg, 1) + "°, slip " +
+             FormatFixed(film.played.slip_m * 1000, 1) + " mm, ended " + OutcomeName(film.played.outcome) +
+             ". τ_G = " + Vec3Text(d.example->tau_G) + " N·m against τmax = " + Vec3Text(tau_max) +
+             " N·m.</p>";
       }
       strips.push_back({h});
     }

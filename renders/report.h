@@ -36,7 +36,7 @@ struct ReportInput {
 
 struct ReportOptions {
   RenderSettings render;      // size of every image
-  int max_glyphs = 40;        // grasps drawn in the overview and torque images
+  int max_glyphs = 30;        // grasps drawn in the overview and torque images
   int filmstrips = 4;         // disagreements shown as filmstrips, most informative first
   bool images = true;         // false: no images even with a scene
   std::string title;          // default: "graspscore report: <object>"
