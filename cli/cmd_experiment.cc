@@ -1,0 +1,158 @@
+// graspscore experiment: reproducible experiments. `calibration`: propose, analyze,
+// validate and probe on the built-in objects, calibrate on folds of objects.
+#ifdef GRASPSCORE_HAVE_EXPERIMENTS
+
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <sstream>
+
+#include "analyzer/error.h"
+#include "analyzer/json_util.h"
+#include "cli/command.h"
+#include "cli/common.h"
+#include "experiments/calibration/calibration_experiment.h"
+
+namespace graspscore::cli {
+namespace {
+
+struct CalibrationArgs {
+  std::string out;
+  std::vector<std::string> objects;
+  int count = CalibrationExperimentOptions{}.count;
+  int threads = 2;
+  std::uint64_t seed = 1;
+  int slide_directions = 8;
+  int folds = CalibrationExperimentOptions{}.folds;
+  double recall_floor = 0.5;
+  std::string gripper;
+  std::string prior;
+  std::string pad_model;
+  std::string scene;
+  std::string params;
+  std::string probe_params;
+  std::string command;
+};
+
+// The prior limits from a graspscore.limits/1 or graspscore.gripper/1 file.
+Limits ReadPriorFile(const std::string& path) {
+  const nlohmann::json j = ReadJsonFile(path);
+  const auto it = j.is_object() ? j.find("schema") : j.end();
+  const std::string schema = it != j.end() && it->is_string() ? it->get<std::string>() : "";
+  GripperSpec spec;
+  if (schema == "graspscore.gripper/1")
+    spec = GripperSpecFromJson(j, path);
+  else if (schema == "graspscore.limits/1")
+    ApplyLimits(path, spec);
+  else
+    ThrowInput(path, "schema", "expected \"graspscore.limits/1\" or \"graspscore.gripper/1\", got " +
+                                   (it != j.end() ? it->dump() : std::string("none")));
+  return Limits{spec.tau_max_Nm, spec.ranking.margin_threshold};
+}
+
+std::string Fixed(const nlohmann::json& v) {
+  if (!v.is_number()) return "n/a";
+  std::ostringstream s;
+  s.precision(3);
+  s << std::fixed << v.get<double>();
+  return s.str();
+}
+
+int RunCalibration(const CalibrationArgs& args) {
+  CalibrationExperimentOptions o;
+  o.out_dir = args.out;
+  o.objects = args.objects;
+  o.count = args.count;
+  o.threads = args.threads;
+  o.seed = args.seed;
+  o.slide_directions = args.slide_directions;
+  o.folds = args.folds;
+  o.recall_floor = args.recall_floor;
+  o.gripper = LoadGripperArg(args.gripper, "");
+  if (!args.prior.empty()) {
+    o.prior = ReadPriorFile(args.prior);
+    o.prior_source = args.prior;
+  }
+  if (!args.scene.empty()) o.scene = SceneOptionsFromJson(ReadJsonFile(args.scene), args.scene);
+  if (!args.pad_model.empty()) o.scene.pad.model = PadModelFromName(args.pad_model, "--pad-model", "");
+  if (!args.params.empty()) o.validator = ValidatorParamsFromJson(ReadJsonFile(args.params), args.params);
+  if (!args.probe_params.empty())
+    o.probe = ProbeParamsFromJson(ReadJsonFile(args.probe_params), args.probe_params);
+  o.command = args.command;
+  const bool terminal = StderrIsTerminal();
+  if (terminal) o.progress = [](const std::string& s) { std::cerr << "\r\033[K" << s << std::flush; };
+  o.log = [terminal](const std::string& s) {
+    if (terminal) std::cerr << "\r\033[K";
+    std::cout << s << std::endl;
+  };
+
+  const nlohmann::json r = RunCalibrationExperiment(o);
+  std::cout << "tau_max probe      [" << Fixed(r["tau_max_probe"][0]) << ", " << Fixed(r["tau_max_probe"][1])
+            << ", " << Fixed(r["tau_max_probe"][2]) << "] N·m\n"
+            << "tau_max calibrated [" << Fixed(r["tau_max_calibrated"][0]) << ", "
+            << Fixed(r["tau_max_calibrated"][1]) << ", " << Fixed(r["tau_max_calibrated"][2]) << "] N·m\n";
+  for (const char* test : {"lift", "slide"})
+    std::cout << test << ": held-out balanced accuracy " << Fixed(r[test]["balanced_accuracy_before"]) << " -> "
+              << Fixed(r[test]["balanced_accuracy_after"]) << ", precision of recommended "
+              << Fixed(r[test]["precision_recommended"]) << '\n';
+  std::cout << "wrote " << args.out << "/calibration.json, calibration.md, limits.json\n";
+  return 0;
+}
+
+void AddExperiment(CLI::App& app, Runner& run) {
+  CLI::App* cmd = app.add_subcommand("experiment", "Reproducible experiments (calibration)");
+  cmd->require_subcommand(1);
+  auto args = std::make_shared<CalibrationArgs>();
+  CLI::App* cal = cmd->add_subcommand(
+      "calibration",
+      "On the built-in objects: propose, analyze, validate (lift, hold, slides), probe, and "
+      "calibrate tau_max and the margin threshold on folds of objects; writes "
+      "DIR/calibration.json and DIR/calibration.md. Rollouts and probes are written as they "
+      "finish; rerunning the same command resumes.");
+  cal->add_option("--out", args->out, "output folder DIR")->required();
+  cal->add_option("--objects", args->objects, "objects, comma-separated (default: the 12 built-ins)")
+      ->delimiter(',');
+  cal->add_option("--count", args->count,
+                  "grasps proposed per object (default " + std::to_string(args->count) + ")")
+      ->check(CLI::Range(1, 100000));
+  cal->add_option("--threads", args->threads, "worker threads (default 2); results do not depend on it")
+      ->check(CLI::Range(1, 1024));
+  cal->add_option("--seed", args->seed, "seed of the proposer and the rollouts (default 1)");
+  cal->add_option("--slide-directions", args->slide_directions, "slide rollouts per grasp (default 8)")
+      ->check(CLI::Range(1, 360));
+  cal->add_option("--folds", args->folds, "k of k-fold validation by object (default " +
+                                              std::to_string(args->folds) + ")")
+      ->check(CLI::Range(2, 1000));
+  cal->add_option("--recall-floor", args->recall_floor,
+                  "margin threshold: least recall of stable examples among recommended (default 0.5)")
+      ->check(CLI::Range(0.0, 1.0));
+  cal->add_option("--gripper", args->gripper, "graspscore.gripper/1 spec (default: shipped Fetch)");
+  cal->add_option("--prior", args->prior,
+                  "limits the fit starts from: a graspscore.limits/1 or graspscore.gripper/1 file "
+                  "(default: the thesis-order provisional limits [0.5, 0.1, 1.0] N·m, independent of the probe)");
+  cal->add_option("--pad-model", args->pad_model, "pad contact model: dome, box or grid (default: the scene's)")
+      ->check(CLI::IsMember({"dome", "box", "grid"}));
+  cal->add_option("--scene", args->scene, "scene options JSON (see mjcf/README.md)");
+  cal->add_option("--params", args->params, "validator parameters JSON (see validator/README.md)");
+  cal->add_option("--probe-params", args->probe_params, "probe parameters JSON (see validator/probe.h)");
+  cal->callback([args, &run, cal] {
+    // The command as given (for the reports).
+    std::string command = "graspscore experiment calibration";
+    for (const CLI::Option* opt : cal->get_options()) {
+      if (opt->count() == 0 || opt->get_name() == "--help") continue;
+      std::string value;
+      for (const std::string& r : opt->results()) value += (value.empty() ? "" : ",") + r;
+      command += " " + opt->get_name() + " " + value;
+    }
+    args->command = command;
+    run = [args] { return RunCalibration(*args); };
+  });
+}
+
+}  // namespace
+
+GRASPSCORE_COMMAND("experiment", AddExperiment);
+
+}  // namespace graspscore::cli
+
+#endif  // GRASPSCORE_HAVE_EXPERIMENTS

@@ -1,0 +1,580 @@
+#include "experiments/calibration/calibration_experiment.h"
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+
+#include "analyzer/agreement.h"
+#include "analyzer/analysis.h"
+#include "analyzer/error.h"
+#include "analyzer/json_util.h"
+#include "analyzer/object_io.h"
+#include "analyzer/proposer.h"
+#include "validator/batch.h"
+#include "validator/rollout.h"
+
+namespace graspscore {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr const char* kAxisNames[3] = {"x", "y", "z"};
+constexpr double kTauTolerance = 0.25;       // target: calibrated within 25 % of the probe
+constexpr double kBalancedAccuracyTarget = 0.90;
+constexpr double kPrecisionTarget = 0.95;
+
+using Clock = std::chrono::steady_clock;
+
+double Seconds(Clock::time_point since) {
+  return std::chrono::duration<double>(Clock::now() - since).count();
+}
+
+nlohmann::json Ratio(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+
+std::string Fixed(double v, int digits = 2) {
+  if (!std::isfinite(v)) return "n/a";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
+  return buf;
+}
+
+// What on disk depends on: a rerun into the same folder must use the same.
+nlohmann::json Settings(const CalibrationExperimentOptions& o, const std::vector<std::string>& objects) {
+  return {{"objects", objects},
+          {"count", o.count},
+          {"seed", o.seed},
+          {"slide_directions", o.slide_directions},
+          {"gripper",
+           {{"name", o.gripper.name},
+            {"grip_force_N", o.gripper.grip_force_N},
+            {"max_opening_m", o.gripper.max_opening_m}}},
+          {"scene", SceneOptionsToJson(o.scene)},
+          {"validator", ValidatorParamsToJson(o.validator)},
+          {"probe", ProbeParamsToJson(o.probe)}};
+}
+
+// Writes DIR/experiment.json, or checks that the one there has the same settings.
+void CheckOrWriteSettings(const fs::path& dir, const nlohmann::json& settings) {
+  const fs::path path = dir / "experiment.json";
+  if (fs::exists(path)) {
+    const nlohmann::json old = ReadJsonFile(path.string());
+    const nlohmann::json& was = Require(old, "settings", path.string(), "");
+    for (const auto& [key, value] : settings.items())
+      if (!was.contains(key) || was[key] != value)
+        ThrowInput(path.string(), "settings." + key,
+                   "this folder holds a run with other settings (" +
+                       (was.contains(key) ? was[key].dump() : std::string("missing")) + ", now " +
+                       value.dump() + "): use another --out, or delete the folder to start over");
+    return;
+  }
+  WriteJsonFile(path.string(), {{"schema", "graspscore.experiment.settings/1"}, {"settings", settings}});
+}
+
+// Everything the experiment keeps of one object.
+struct ObjectRun {
+  std::string name;
+  Analysis analysis;
+  Pairing pairing;
+  std::vector<GraspProbe> probes;                     // in grasp order
+  std::map<std::string, Outcome> outcomes;            // RecordKey → outcome
+  int grasps = 0;
+};
+
+// Per-grasp probed onset per axis and sign: [axis][sign < 0].
+using GraspLimits = std::array<std::array<double, 2>, 3>;
+
+std::map<std::string, GraspLimits> ProbeLimitsByGrasp(const std::vector<GraspProbe>& probes) {
+  std::map<std::string, GraspLimits> out;
+  for (const GraspProbe& p : probes) {
+    if (!p.feasible) continue;
+    GraspLimits l;
+    for (auto& a : l) a = {std::nan(""), std::nan("")};
+    for (const RampResult& r : p.ramps)
+      if (r.trigger != "sim_error") l[static_cast<size_t>(r.axis)][r.sign < 0 ? 1 : 0] = r.onset_Nm;
+    out[p.grasp_id] = l;
+  }
+  return out;
+}
+
+// Stable iff |τ_i| ≤ the grasp's own probed onset for the sign of τ_i on every axis;
+// nullopt when the grasp has no probe.
+std::optional<bool> PredictWithGraspProbe(const LabelledExample& e,
+                                          const std::map<std::string, std::map<std::string, GraspLimits>>& by_object) {
+  const auto o = by_object.find(e.object);
+  if (o == by_object.end()) return std::nullopt;
+  const auto g = o->second.find(e.grasp_id);
+  if (g == o->second.end()) return std::nullopt;
+  for (size_t a = 0; a < 3; ++a) {
+    const double limit = g->second[a][e.tau_G[static_cast<Eigen::Index>(a)] < 0 ? 1 : 0];
+    if (!std::isfinite(limit)) return std::nullopt;
+    if (std::abs(e.tau_G[static_cast<Eigen::Index>(a)]) > limit) return false;
+  }
+  return true;
+}
+
+nlohmann::json PerTestFigure(const AgreementReport& r, double (*f)(const ConfusionMatrix&)) {
+  return {{"all", Ratio(f(r.all))},
+          {"lift", Ratio(f(r.by_test[static_cast<size_t>(TestKind::kLift)]))},
+          {"hold", Ratio(f(r.by_test[static_cast<size_t>(TestKind::kHold)]))},
+          {"slide", Ratio(f(r.by_test[static_cast<size_t>(TestKind::kSlide)]))}};
+}
+
+// Held-out errors of one test, by what the rollout did.
+struct ErrorBreakdown {
+  int fp = 0, fp_slipped = 0, fp_dropped = 0, fp_rotated = 0, fn = 0, n = 0;
+};
+
+}  // namespace
+
+nlohmann::json RunCalibrationExperiment(const CalibrationExperimentOptions& o) {
+  const auto start = Clock::now();
+  if (o.out_dir.empty()) ThrowInput("--out", "", "an output folder is required");
+  if (o.count < 1) ThrowInput("--count", "", "must be ≥ 1, got " + std::to_string(o.count));
+  CheckProbeParams(o.probe, "probe parameters");
+  CheckValidatorParams(o.validator, "validator parameters");
+  const std::vector<std::string> names = o.objects.empty() ? BuiltinObjectNames() : o.objects;
+  const fs::path dir(o.out_dir);
+  fs::create_directories(dir / "objects");
+  CheckOrWriteSettings(dir, Settings(o, names));
+  const auto say = [&](const std::string& s) {
+    if (o.progress) o.progress(s);
+  };
+
+  const std::vector<TestSpec> tests = MakeTests(true, true, true, o.slide_directions);
+  std::vector<ObjectRun> runs;
+  std::vector<LabelledExample> examples;
+  int total_rollouts = 0, total_probes = 0;
+  for (size_t k = 0; k < names.size(); ++k) {
+    const auto t0 = Clock::now();
+    const std::string prefix = "[" + std::to_string(k + 1) + "/" + std::to_string(names.size()) + "] ";
+    ObjectModel object = LoadObject(names[k], std::nullopt);
+    const fs::path odir = dir / "objects" / object.name;
+    fs::create_directories(odir);
+    say(prefix + object.name + ": building the scene and proposing " + std::to_string(o.count) + " grasps");
+    const Scene scene = BuildScene(object, o.gripper, o.scene);
+    // Propose and analyse at the pose the simulated object came to rest in.
+    object.X_WO = scene.X_WO_settled;
+    ProposerParams pp;
+    pp.count = o.count;
+    pp.seed = o.seed;
+    const std::vector<Grasp> grasps = ProposalGrasps(ProposeGrasps(object, o.gripper, pp));
+    WriteGrasps((odir / "grasps.json").string(), grasps, object.name);
+    AnalysisOptions ao;
+    ao.table_friction = o.scene.table_friction;
+    ao.slide_directions = o.slide_directions;
+    ObjectRun run;
+    run.name = object.name;
+    run.grasps = static_cast<int>(grasps.size());
+    run.analysis = AnalyzeGrasps(object, o.gripper, grasps, ao);
+    const std::string analysis_path = (odir / "analysis.json").string();
+    WriteJsonFile(analysis_path, AnalysisToJson(run.analysis));
+
+    // Rollouts, appended as they finish.
+    const std::string rollouts_path = (odir / "rollouts.jsonl").string();
+    BatchOptions bo;
+    bo.threads = o.threads;
+    bo.seed = o.seed;
+    bo.tests = tests;
+    bo.skip = ReadDoneKeys(rollouts_path);
+    bo.progress = [&](const BatchProgress& p) {
+      say(prefix + object.name + ": rollouts " + std::to_string(p.rollouts_done) + "/" +
+          std::to_string(p.rollouts_total) + ", " + Fixed(p.elapsed_s, 0) + " s");
+    };
+    {
+      RolloutWriter writer(rollouts_path, true);
+      const RecordContext context{object.name, PadModelName(o.scene.pad.model), o.seed};
+      RunBatch(scene, o.validator, grasps, bo, [&](const RolloutResult& r) {
+        writer.Write(RolloutToJson(r, context));
+      });
+    }
+
+    // Probes, appended as they finish.
+    const std::string probe_path = (odir / "probe.jsonl").string();
+    std::map<std::string, GraspProbe> probed;
+    for (GraspProbe& p : ReadProbeLines(probe_path)) probed[p.grasp_id] = std::move(p);
+    std::vector<std::string> skip;
+    for (const auto& [id, p] : probed) skip.push_back(id);
+    {
+      RolloutWriter writer(probe_path, true);
+      int done = 0;
+      ProbeGrasps(scene, o.validator, o.probe, grasps, o.threads, o.seed, skip, [&](const GraspProbe& p) {
+        writer.Write(GraspProbeToJson(p));
+        probed[p.grasp_id] = p;
+        say(prefix + object.name + ": probed " + std::to_string(++done) + "/" +
+            std::to_string(grasps.size() - skip.size()) + " grasps");
+      });
+    }
+    for (const Grasp& g : grasps)
+      if (probed.count(g.id)) run.probes.push_back(probed[g.id]);
+
+    // Labels.
+    const std::vector<RolloutRecord> records = ReadRollouts(rollouts_path);
+    for (const RolloutRecord& r : records)
+      run.outcomes[RecordKey(r.grasp_id, r.test,
+                             r.test == TestKind::kSlide ? std::optional<double>(r.direction_deg) : std::nullopt)] =
+          r.outcome;
+    run.pairing = PairRollouts(run.analysis, analysis_path, records, rollouts_path, PairingOptions{});
+    examples.insert(examples.end(), run.pairing.examples.begin(), run.pairing.examples.end());
+    total_rollouts += static_cast<int>(records.size());
+    total_probes += static_cast<int>(run.probes.size());
+    if (o.log) {
+      std::ostringstream line;
+      line << prefix << object.name << ": " << grasps.size() << " grasps, " << records.size()
+           << " rollouts (" << run.pairing.examples.size() << " labelled, " << run.pairing.excluded
+           << " infeasible or sim_error), " << run.probes.size() << " probed, " << Fixed(Seconds(t0), 0)
+           << " s";
+      o.log(line.str());
+    }
+    runs.push_back(std::move(run));
+  }
+  if (examples.empty())
+    ThrowInput(o.out_dir, "", "no labelled examples: every rollout was infeasible or a sim_error");
+
+  // Probe: pooled over objects, grasps and signs.
+  std::vector<GraspProbe> all_probes;
+  for (const ObjectRun& r : runs) all_probes.insert(all_probes.end(), r.probes.begin(), r.probes.end());
+  const std::array<AxisSummary, 3> probe_summary = SummarizeProbes(all_probes);
+  const Eigen::Vector3d tau_probe = SummaryMedians(probe_summary);
+
+  // Calibration on folds of objects.
+  const Limits prior = o.prior ? *o.prior : Limits{kThesisOrderTauMax_Nm, o.gripper.ranking.margin_threshold};
+  const std::string prior_source =
+      !o.prior_source.empty() ? o.prior_source
+                              : "thesis-order provisional limits (hand-set, independent of the probe)";
+  CalibrationParams cp;
+  cp.folds = o.folds;
+  cp.recall_floor = o.recall_floor;
+  const Calibration c = Calibrate(examples, prior, cp);
+  const CrossValidation& cv = c.cross_validation;
+  std::ostringstream source;
+  source << "graspscore experiment calibration: " << examples.size() << " labelled examples on "
+         << c.n_objects << " objects, " << cv.folds << "-fold validation by object; prior ["
+         << FormatNumber(prior.tau_max_Nm.x()) << ", " << FormatNumber(prior.tau_max_Nm.y()) << ", "
+         << FormatNumber(prior.tau_max_Nm.z()) << "] N·m from " << prior_source;
+  WriteJsonFile((dir / "limits.json").string(), LimitsToJson(c, source.str()));
+
+  // Held-out predictions of every example (the fold's fit), for the error breakdown.
+  std::map<std::string, const FitResult*> fit_of_object;
+  for (const FoldResult& f : cv.per_fold)
+    for (const std::string& obj : f.held_out_objects) fit_of_object[obj] = &f.fit;
+  std::map<std::string, const ObjectRun*> run_of;
+  for (const ObjectRun& r : runs) run_of[r.name] = &r;
+  std::map<std::string, std::map<std::string, GraspLimits>> grasp_limits;
+  for (const ObjectRun& r : runs) grasp_limits[r.name] = ProbeLimitsByGrasp(r.probes);
+  std::array<ErrorBreakdown, kNumTestKinds> breakdown{};
+  AgreementReport probe_constant, probe_per_grasp;
+  int without_probe = 0;
+  for (const LabelledExample& e : examples) {
+    probe_constant.Add(PredictStable(e.tau_G, tau_probe), e);
+    if (const auto p = PredictWithGraspProbe(e, grasp_limits))
+      probe_per_grasp.Add(*p, e);
+    else
+      ++without_probe;
+    const auto f = fit_of_object.find(e.object);
+    if (f == fit_of_object.end()) continue;
+    ErrorBreakdown& b = breakdown[static_cast<size_t>(e.test)];
+    ++b.n;
+    const bool predicted = PredictStable(e.tau_G, f->second->limits.tau_max_Nm);
+    if (predicted && !e.stable) {
+      ++b.fp;
+      const auto& outcomes = run_of[e.object]->outcomes;
+      const auto it = outcomes.find(RecordKey(
+          e.grasp_id, e.test, e.test == TestKind::kSlide ? std::optional<double>(e.direction_deg) : std::nullopt));
+      const Outcome out = it == outcomes.end() ? Outcome::kRotated : it->second;
+      b.fp_slipped += out == Outcome::kSlipped;
+      b.fp_dropped += out == Outcome::kDropped;
+      b.fp_rotated += out == Outcome::kRotated;
+    }
+    if (!predicted && e.stable) ++b.fn;
+  }
+
+  // The document.
+  const nlohmann::json fitted = CalibrationToJson(c);
+  nlohmann::json axes = nlohmann::json::array();
+  nlohmann::json tau_cal = nlohmann::json::array(), tau_pr = nlohmann::json::array();
+  for (size_t a = 0; a < 3; ++a) {
+    const double cal = c.fit.limits.tau_max_Nm[static_cast<Eigen::Index>(a)];
+    const double pr = tau_probe[static_cast<Eigen::Index>(a)];
+    tau_cal.push_back(cal);
+    tau_pr.push_back(Ratio(pr));
+    const AxisFit& f = c.fit.axes[a];
+    nlohmann::json folds = nlohmann::json::array();
+    for (const FoldResult& fr : cv.per_fold) folds.push_back(fr.fit.limits.tau_max_Nm[static_cast<Eigen::Index>(a)]);
+    const double rel = cal / pr - 1;
+    const bool identified = !f.kept_prior && f.upper_Nm.has_value();
+    axes.push_back({{"axis", kAxisNames[a]},
+                    {"prior_Nm", prior.tau_max_Nm[static_cast<Eigen::Index>(a)]},
+                    {"probe_Nm", Ratio(pr)},
+                    {"probe_q1_Nm", Ratio(probe_summary[a].q1_Nm)},
+                    {"probe_q3_Nm", Ratio(probe_summary[a].q3_Nm)},
+                    {"probe_min_Nm", Ratio(probe_summary[a].min_Nm)},
+                    {"probe_max_Nm", Ratio(probe_summary[a].max_Nm)},
+                    {"probe_ramps", probe_summary[a].n},
+                    {"probe_censored", probe_summary[a].censored},
+                    {"calibrated_Nm", cal},
+                    {"per_fold_Nm", folds},
+                    {"bracket_lower_Nm", f.lower_Nm},
+                    {"bracket_upper_Nm", f.upper_Nm ? nlohmann::json(*f.upper_Nm) : nlohmann::json(nullptr)},
+                    {"kept_prior", f.kept_prior},
+                    {"identified", identified},
+                    {"relative_to_probe", Ratio(rel)},
+                    {"within_25_percent", std::isfinite(rel) && std::abs(rel) <= kTauTolerance}});
+  }
+  nlohmann::json per_test = nlohmann::json::object();
+  for (TestKind t : {TestKind::kLift, TestKind::kHold, TestKind::kSlide}) {
+    const size_t i = static_cast<size_t>(t);
+    const ErrorBreakdown& b = breakdown[i];
+    per_test[TestKindName(t)] = {
+        {"n_examples", c.n_examples[i]},
+        {"balanced_accuracy_before", Ratio(BalancedAccuracy(cv.before.by_test[i]))},
+        {"balanced_accuracy_after", Ratio(BalancedAccuracy(cv.after.by_test[i]))},
+        {"precision_stable_before", Ratio(PrecisionStable(cv.before.by_test[i]))},
+        {"precision_stable_after", Ratio(PrecisionStable(cv.after.by_test[i]))},
+        {"precision_recommended_before", Ratio(PrecisionStable(cv.before_recommended.by_test[i]))},
+        {"precision_recommended", Ratio(PrecisionStable(cv.after_recommended.by_test[i]))},
+        {"recommended_after", ConfusionToJson(cv.after_recommended.by_test[i])},
+        {"confusion_before", ConfusionToJson(cv.before.by_test[i])},
+        {"confusion_after", ConfusionToJson(cv.after.by_test[i])},
+        {"balanced_accuracy_probe_constant", Ratio(BalancedAccuracy(probe_constant.by_test[i]))},
+        {"balanced_accuracy_probe_per_grasp", Ratio(BalancedAccuracy(probe_per_grasp.by_test[i]))},
+        {"held_out_errors",
+         {{"false_stable", b.fp},
+          {"false_stable_slipped", b.fp_slipped},
+          {"false_stable_dropped", b.fp_dropped},
+          {"false_stable_rotated", b.fp_rotated},
+          {"false_unstable", b.fn}}}};
+  }
+  nlohmann::json outcomes = nlohmann::json::object();
+  OutcomeCounts counts{};
+  for (const ObjectRun& r : runs)
+    for (size_t t = 0; t < counts.size(); ++t)
+      for (size_t k = 0; k < counts[t].size(); ++k) counts[t][k] += r.pairing.outcomes[t][k];
+  nlohmann::json by_object = nlohmann::json::object();
+  for (const ObjectRun& r : runs) {
+    by_object[r.name] = {{"grasps", r.grasps},
+                         {"labelled", r.pairing.examples.size()},
+                         {"excluded", r.pairing.excluded},
+                         {"outcomes", OutcomeCountsToJson(r.pairing.outcomes)},
+                         {"probe", ProbeSummaryToJson(SummarizeProbes(r.probes))},
+                         {"held_out_after", ConfusionToJson(cv.after.by_object.count(r.name)
+                                                                ? cv.after.by_object.at(r.name)
+                                                                : ConfusionMatrix{})}};
+  }
+  bool tau_ok = true;
+  for (const auto& a : axes) tau_ok = tau_ok && a["within_25_percent"].get<bool>();
+  const auto meets = [&](const char* test, const char* key, double target) {
+    const nlohmann::json& v = per_test[test][key];
+    return v.is_number() && v.get<double>() >= target;
+  };
+  nlohmann::json result = {
+      {"schema", "graspscore.experiment.calibration/1"},
+      {"command", o.command},
+      {"objects", names},
+      {"grasps_per_object", o.count},
+      {"seed", o.seed},
+      {"slide_directions", o.slide_directions},
+      {"folds", cv.folds},
+      {"fold_objects", fitted["fold_objects"]},
+      {"pad_model", PadModelName(o.scene.pad.model)},
+      {"scene", SceneOptionsToJson(o.scene)},
+      {"probe_params", ProbeParamsToJson(o.probe)},
+      {"grip_force_N", o.gripper.grip_force_N},
+      {"prior", {{"tau_max_Nm", Vec3ToJson(prior.tau_max_Nm)},
+                 {"margin_threshold", prior.margin_threshold},
+                 {"source", prior_source}}},
+      {"tau_max_probe", tau_pr},
+      {"tau_max_calibrated", tau_cal},
+      {"margin_threshold_calibrated", c.fit.limits.margin_threshold},
+      {"axes", axes},
+      {"lift", per_test["lift"]},
+      {"hold", per_test["hold"]},
+      {"slide", per_test["slide"]},
+      {"all",
+       {{"balanced_accuracy_before", Ratio(BalancedAccuracy(cv.before.all))},
+        {"balanced_accuracy_after", Ratio(BalancedAccuracy(cv.after.all))},
+        {"precision_recommended_before", Ratio(PrecisionStable(cv.before_recommended.all))},
+        {"precision_recommended", Ratio(PrecisionStable(cv.after_recommended.all))}}},
+      {"targets",
+       {{"tau_within_25_percent_of_probe", tau_ok},
+        {"lift_balanced_accuracy_0_90", meets("lift", "balanced_accuracy_after", kBalancedAccuracyTarget)},
+        {"slide_balanced_accuracy_0_90", meets("slide", "balanced_accuracy_after", kBalancedAccuracyTarget)},
+        {"lift_precision_recommended_0_95", meets("lift", "precision_recommended", kPrecisionTarget)},
+        {"slide_precision_recommended_0_95", meets("slide", "precision_recommended", kPrecisionTarget)}}},
+      {"examples", {{"lift", c.n_examples[0]}, {"hold", c.n_examples[1]}, {"slide", c.n_examples[2]},
+                    {"without_probe", without_probe}}},
+      {"outcomes", OutcomeCountsToJson(counts)},
+      {"rollouts", total_rollouts},
+      {"probed_grasps", total_probes},
+      {"by_object", by_object},
+      {"warnings", fitted["warnings"]},
+      {"files", {{"limits", "limits.json"}, {"objects", "objects/<name>/{grasps.json, analysis.json, rollouts.jsonl, probe.jsonl}"}}},
+      {"wall_s", Seconds(start)}};
+  WriteJsonFile((dir / "calibration.json").string(), result);
+  const std::string md = CalibrationMarkdown(result);
+  {
+    const fs::path path = dir / "calibration.md";
+    std::FILE* f = std::fopen(path.string().c_str(), "wb");
+    if (f == nullptr) ThrowInput(path.string(), "", "cannot open for writing");
+    const bool ok = std::fwrite(md.data(), 1, md.size(), f) == md.size();
+    if (std::fclose(f) != 0 || !ok) ThrowInput(path.string(), "", "write failed");
+  }
+  return result;
+}
+
+namespace {
+
+double Num(const nlohmann::json& j) { return j.is_number() ? j.get<double>() : std::nan(""); }
+
+std::string Percent(double v) {
+  if (!std::isfinite(v)) return "n/a";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%+.0f %%", 100 * v);
+  return buf;
+}
+
+// Why an axis' calibrated τmax is off the probe.
+std::string AxisNote(const nlohmann::json& a) {
+  std::ostringstream s;
+  if (!a["identified"].get<bool>()) {
+    s << "not identified: no held-out failure loads this axis above its limit (data bracket ["
+      << Fixed(Num(a["bracket_lower_Nm"])) << ", "
+      << (a["bracket_upper_Nm"].is_number() ? Fixed(Num(a["bracket_upper_Nm"])) : std::string("∞"))
+      << "] N·m" << (a["kept_prior"].get<bool>() ? ", prior kept" : "")
+      << "). The lift and slide loads of these objects stay below it; tests that load it (heavier "
+         "or longer objects, grasps far from the CoM along this axis) would be needed.";
+    return s.str();
+  }
+  s << "contact patch: the probed limit itself varies over the grasps (IQR "
+    << Fixed(Num(a["probe_q1_Nm"])) << "–" << Fixed(Num(a["probe_q3_Nm"])) << ", range "
+    << Fixed(Num(a["probe_min_Nm"])) << "–" << Fixed(Num(a["probe_max_Nm"]))
+    << " N·m) with the grasp's width and contact length, and the fit puts its one threshold where "
+       "the loaded grasps fail, not at the median grasp. A limit per grasp (friction μ·F·w across "
+       "the width plus the pressure couple F·l along the contact) would be needed.";
+  return s.str();
+}
+
+// Why a test's held-out balanced accuracy or precision misses its target.
+std::string TestNote(const nlohmann::json& t) {
+  const nlohmann::json& e = t["held_out_errors"];
+  std::ostringstream s;
+  s << "held-out errors: " << e["false_stable"].get<int>() << " predicted stable but failed ("
+    << e["false_stable_slipped"].get<int>() << " slipped, " << e["false_stable_dropped"].get<int>()
+    << " dropped, " << e["false_stable_rotated"].get<int>() << " rotated), "
+    << e["false_unstable"].get<int>() << " predicted unstable but held. ";
+  const double constant = Num(t["balanced_accuracy_probe_constant"]);
+  const double per_grasp = Num(t["balanced_accuracy_probe_per_grasp"]);
+  s << "With the probed limits the balanced accuracy is " << Fixed(constant) << " for one τmax per axis and "
+    << Fixed(per_grasp) << " for each grasp's own probed limits: ";
+  if (std::isfinite(constant) && std::isfinite(per_grasp) && per_grasp > constant + 0.02)
+    s << "the gap is the contact patch (the limit depends on the grasp, which one τmax per axis "
+         "cannot follow); ";
+  s << "what stays below 1 with the grasp's own static limits is slip (assumed away by the "
+       "thesis) and dynamics (the lift's acceleration, the fall of the object when the table "
+       "goes, the slide's start), which a static torque limit cannot predict; it would take a "
+       "force-closure check for slip and the inertial torque of the motion for dynamics.";
+  return s.str();
+}
+
+}  // namespace
+
+std::string CalibrationMarkdown(const nlohmann::json& r) {
+  std::ostringstream md;
+  md << "# Calibration on held-out objects\n\n";
+  md << "`" << r["command"].get<std::string>() << "`\n\n";
+  md << r["objects"].size() << " objects, " << r["grasps_per_object"].get<int>() << " proposed grasps each, "
+     << r["rollouts"].get<int>() << " rollouts (lift, hold, " << r["slide_directions"].get<int>()
+     << " slides), " << r["probed_grasps"].get<int>() << " probed grasps; pad model "
+     << r["pad_model"].get<std::string>() << ", grip " << FormatNumber(r["grip_force_N"].get<double>())
+     << " N; " << r["folds"].get<int>() << "-fold validation by object; prior τmax "
+     << r["prior"]["tau_max_Nm"].dump() << " N·m (" << r["prior"]["source"].get<std::string>() << "); "
+     << Fixed(r["wall_s"].get<double>(), 0) << " s.\n\n";
+
+  md << "| figure | value | target | met | what the thesis' model leaves out |\n|---|---|---|---|---|\n";
+  for (const auto& a : r["axes"]) {
+    const bool ok = a["within_25_percent"].get<bool>();
+    md << "| τmax " << a["axis"].get<std::string>() << ": calibrated / probe [N·m] | "
+       << Fixed(Num(a["calibrated_Nm"]), 3) << " / " << Fixed(Num(a["probe_Nm"]), 3) << " ("
+       << Percent(Num(a["relative_to_probe"])) << ") | within 25 % | " << (ok ? "yes" : "no") << " | "
+       << (ok ? (a["identified"].get<bool>() ? "" : "(met, but the axis is not identified by the rollouts: " + AxisNote(a) + ")")
+              : AxisNote(a))
+       << " |\n";
+  }
+  for (const char* test : {"lift", "slide"}) {
+    const nlohmann::json& t = r[test];
+    const double before = Num(t["balanced_accuracy_before"]), after = Num(t["balanced_accuracy_after"]);
+    const bool ok = std::isfinite(after) && after >= kBalancedAccuracyTarget;
+    md << "| " << test << ": held-out balanced accuracy, prior → calibrated | " << Fixed(before) << " → "
+       << Fixed(after) << " | ≥ 0.90 | " << (ok ? "yes" : "no") << " | " << (ok ? "" : TestNote(t)) << " |\n";
+  }
+  for (const char* test : {"lift", "slide"}) {
+    const nlohmann::json& t = r[test];
+    const double p = Num(t["precision_recommended"]);
+    const bool ok = std::isfinite(p) && p >= kPrecisionTarget;
+    const nlohmann::json& rec = t["recommended_after"];
+    md << "| " << test << ": held-out precision of recommended (margin ≤ m) | " << Fixed(p) << " ("
+       << rec["tp"].get<int>() << " of " << rec["tp"].get<int>() + rec["fp"].get<int>() << ") | ≥ 0.95 | "
+       << (ok ? "yes" : "no") << " | "
+       << (ok ? "" : std::to_string(rec["fp"].get<int>()) + " recommended examples failed (" +
+                         std::to_string(rec["fp_slipped"].get<int>()) +
+                         " slipped): slip and dynamics, which a static torque limit cannot predict")
+       << " |\n";
+  }
+
+  md << "\n## Per test (held out)\n\n"
+     << "| test | examples | BA prior | BA calibrated | BA probe τmax | BA per-grasp probe | precision stable | "
+        "precision recommended | FP (slipped/dropped/rotated) | FN |\n|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const char* test : {"lift", "hold", "slide"}) {
+    const nlohmann::json& t = r[test];
+    const nlohmann::json& e = t["held_out_errors"];
+    md << "| " << test << " | " << t["n_examples"].get<int>() << " | " << Fixed(Num(t["balanced_accuracy_before"]))
+       << " | " << Fixed(Num(t["balanced_accuracy_after"])) << " | "
+       << Fixed(Num(t["balanced_accuracy_probe_constant"])) << " | "
+       << Fixed(Num(t["balanced_accuracy_probe_per_grasp"])) << " | " << Fixed(Num(t["precision_stable_after"]))
+       << " | " << Fixed(Num(t["precision_recommended"])) << " | " << e["false_stable"].get<int>() << " ("
+       << e["false_stable_slipped"].get<int>() << "/" << e["false_stable_dropped"].get<int>() << "/"
+       << e["false_stable_rotated"].get<int>() << ") | " << e["false_unstable"].get<int>() << " |\n";
+  }
+  md << "\nBA probe τmax: one limit per axis, the probe's medians, no fit (in-sample). BA per-grasp "
+        "probe: each grasp judged against its own probed onset torques (sign by sign), no fit.\n";
+
+  md << "\n## τmax per axis [N·m]\n\n| axis | prior | probe median | probe IQR | probe range | ramps "
+        "(censored) | calibrated | per fold | data bracket |\n|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& a : r["axes"]) {
+    std::string folds;
+    for (const auto& f : a["per_fold_Nm"]) folds += (folds.empty() ? "" : ", ") + Fixed(Num(f), 3);
+    md << "| " << a["axis"].get<std::string>() << " | " << Fixed(Num(a["prior_Nm"]), 3) << " | "
+       << Fixed(Num(a["probe_Nm"]), 3) << " | " << Fixed(Num(a["probe_q1_Nm"]), 3) << "–"
+       << Fixed(Num(a["probe_q3_Nm"]), 3) << " | " << Fixed(Num(a["probe_min_Nm"]), 3) << "–"
+       << Fixed(Num(a["probe_max_Nm"]), 3) << " | " << a["probe_ramps"].get<int>() << " ("
+       << a["probe_censored"].get<int>() << ") | " << Fixed(Num(a["calibrated_Nm"]), 3) << " | " << folds
+       << " | [" << Fixed(Num(a["bracket_lower_Nm"]), 3) << ", "
+       << (a["bracket_upper_Nm"].is_number() ? Fixed(Num(a["bracket_upper_Nm"]), 3) : std::string("∞")) << "]"
+       << (a["kept_prior"].get<bool>() ? " (prior kept)" : "") << " |\n";
+  }
+  md << "\nMargin threshold: " << Fixed(Num(r["margin_threshold_calibrated"]), 3) << " (prior "
+     << Fixed(Num(r["prior"]["margin_threshold"]), 3) << ").\n";
+
+  md << "\n## Per object\n\n| object | grasps | labelled | excluded | probe median x / y / z [N·m] | held-out BA "
+        "(calibrated) |\n|---|---|---|---|---|---|\n";
+  for (const auto& [name, ob] : r["by_object"].items()) {
+    const nlohmann::json& p = ob["probe"];
+    md << "| " << name << " | " << ob["grasps"].get<int>() << " | " << ob["labelled"].get<int>() << " | "
+       << ob["excluded"].get<int>() << " | " << Fixed(Num(p["x"]["median_Nm"]), 3) << " / "
+       << Fixed(Num(p["y"]["median_Nm"]), 3) << " / " << Fixed(Num(p["z"]["median_Nm"]), 3) << " | "
+       << Fixed(Num(ob["held_out_after"]["balanced_accuracy"])) << " |\n";
+  }
+  if (!r["warnings"].empty()) {
+    md << "\nWarnings:\n";
+    for (const auto& w : r["warnings"]) md << "- " << w.get<std::string>() << "\n";
+  }
+  return md.str();
+}
+
+}  // namespace graspscore
