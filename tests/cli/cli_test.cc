@@ -150,3 +150,40 @@ TEST(Cli, ProposeOnAnObjectTooWideForTheGripperSaysSo) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(Cli, RunDoesTheWholeJobIntoOneFolder) {
+  const auto d = Dir("run");
+  const Result r = RunCli("run --count 6 --slide-directions 4 --threads 2 --out " + d.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  for (const char* f : {"grasps.json", "analysis.json", "rollouts.jsonl", "index.html"})
+    EXPECT_TRUE(std::filesystem::exists(d / f)) << f;
+  // One record per grasp and test: lift, hold and 4 slides.
+  std::ifstream in(d / "rollouts.jsonl");
+  int records = 0;
+  for (std::string line; std::getline(in, line);)
+    if (line.find("\"grasp_id\"") != std::string::npos) ++records;
+  EXPECT_EQ(records, 6 * 6);
+  const std::string html = ReadAll((d / "index.html").string());
+  EXPECT_NE(html.find("hammer"), std::string::npos);
+  EXPECT_NE(html.find(".png"), std::string::npos);
+}
+
+TEST(Cli, ReportOfANonBuiltInObjectNeedsTheObject) {
+  const auto d = Dir("report_custom");
+  const std::string obj = Write(d / "brick.json", R"({"schema":"graspscore.object/1","name":"brick",
+      "parts":[{"name":"body","type":"box","size":[0.1,0.02,0.03],"density":1500}]})");
+  const std::string grasps = (d / "g.json").string(), analysis = (d / "a.json").string();
+  ASSERT_EQ(RunCli("propose --object " + obj + " --count 5 --out " + grasps).code, 0);
+  ASSERT_EQ(RunCli("analyze --object " + obj + " --grasps " + grasps + " --out " + analysis).code, 0);
+  const Result bad = RunCli("report --analysis " + analysis + " --out " + (d / "r1").string());
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.output.find("--object"), std::string::npos) << bad.output;
+  const Result ok = RunCli("report --analysis " + analysis + " --object " + obj + " --out " +
+                           (d / "r2").string());
+  EXPECT_EQ(ok.code, 0) << ok.output;
+  EXPECT_TRUE(std::filesystem::exists(d / "r2" / "index.html"));
+}
+
+}  // namespace
