@@ -24,7 +24,7 @@
 <mujoco model="fetch_gripper">
   <compiler angle="radian" autolimits="false" boundmass="0" boundinertia="0"/>
 
-  <option timestep="0.002" integrator="Euler" cone="elliptic" impratio="10" solver="Newton"
+  <option timestep="0.001" integrator="Euler" cone="elliptic" impratio="10" solver="Newton"
           iterations="100" tolerance="1e-10" noslip_iterations="3" noslip_tolerance="1e-8"
           gravity="0 0 -9.81"/>
 

@@ -50,7 +50,7 @@ double TorsionalFriction(const PadContact& pad, double object_friction);
 struct SceneOptions {
   PadContact pad;
   double table_friction = 0.5;         // μ_t between object and table [-]
-  double timestep_s = 0.002;           // simulation time step [s]
+  double timestep_s = 0.001;           // simulation time step [s]
   double settle_max_time_s = 2.0;      // longest the object may take to come to rest [s]
   double settle_min_time_s = 0.2;      // shortest settling time [s]
   double rest_speed_mps = 1e-4;        // at rest: no point of the object moved faster than this

@@ -47,8 +47,15 @@ struct ValidatorParams {
   double rotated_rad = 5 * kDegree;     // rotated when ΔR exceeds this [rad]
   double slipped_m = 0.01;              // slipped when the grasp point slips farther [m]
   double dropped_slip_m = 0.05;         // dropped when the grasp point slips farther [m]
-  double dropped_no_contact_s = 0.05;   // dropped when neither pad touches the object this long [s]
+  double dropped_no_contact_s = 0.05;   // dropped when neither finger touches the object this long [s]
+  double drop_confirm_s = 0.25;         // after a rotation or slip, watch this long for a drop [s]
   bool stop_when_decided = true;        // end a rollout as soon as its outcome is decided
+  // Once the hand has stopped, a rollout is decided stable when, over a window, the object
+  // turned and slipped in G slower than these rates and, continued at the measured rates to
+  // the end of the test, would stay below the rotated/slipped thresholds.
+  double rest_window_s = 0.5;           // [s]
+  double rest_rotation_rate_radps = 1e-3;  // [rad/s]
+  double rest_slip_rate_mps = 1e-4;     // [m/s]
 
   // Stability score 1/ΔR (thesis); ΔR below this counts as this, so the score stays finite [rad].
   double min_score_rotation_rad = 1e-3;

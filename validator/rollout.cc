@@ -352,7 +352,12 @@ RolloutResult RolloutRunner::Run(const PreparedGrasp& prepared, const TestSpec& 
   int event_step = -1, decided_step = -1, no_contact = 0;
   bool dropped = false, sim_error = false;
   // After a rotation or slip, keep going this long to see whether the object drops.
-  const int n_confirm = Steps(0.25, dt);
+  const int n_confirm = Steps(p_.drop_confirm_s, dt);
+  // At rest once the hand stopped: checked at the end of each window.
+  const int n_motion = Steps(motion.duration(), dt);
+  const int n_window = std::max(1, Steps(p_.rest_window_s, dt));
+  Pose X_GO_window = prepared.X_GO_ref;
+  bool at_rest = false;
   int i = 0;
   try {
     for (i = 1; i <= n; ++i) {
@@ -402,6 +407,21 @@ RolloutResult RolloutRunner::Run(const PreparedGrasp& prepared, const TestSpec& 
         decided_step = event_step;
         break;
       }
+      if (i >= n_motion && (i - n_motion) % n_window == 0) {
+        if (i > n_motion && i < n && event_step < 0 && !dropped) {
+          const double window_s = n_window * dt, left_s = (n - i) * dt;
+          const double turn_rate = RotationAngle(X_GO_window.linear(), X_GO.linear()) / window_s;
+          const double slip_rate = (X_GO * p_O_grasp - X_GO_window * p_O_grasp).norm() / window_s;
+          at_rest = turn_rate < p_.rest_rotation_rate_radps && slip_rate < p_.rest_slip_rate_mps &&
+                    r.max_rotation_rad + turn_rate * left_s < p_.rotated_rad &&
+                    r.max_slip_m + slip_rate * left_s < p_.slipped_m;
+          if (at_rest && p_.stop_when_decided) {
+            decided_step = i;
+            break;
+          }
+        }
+        X_GO_window = X_GO;
+      }
     }
   } catch (const MujocoError& e) {
     d->pstack = 0;
@@ -421,6 +441,7 @@ RolloutResult RolloutRunner::Run(const PreparedGrasp& prepared, const TestSpec& 
                                             : "slip exceeded the threshold";
     } else {
       r.outcome = Outcome::kStable;
+      if (at_rest && decided_step >= 0) r.reason = "at rest";
     }
     if (decided_step >= 0) r.decided_at_s = decided_step * dt;
     r.stability = r.outcome == Outcome::kDropped

@@ -136,7 +136,8 @@ TEST_F(SceneTest, MovingTheTableAwayDropsTheObject) {
   ResetToSettled(s, d.get());
   const double z0 = BodyPose(d.get(), s.ids.object_body).translation().z();
   d->mocap_pos[3 * s.ids.table_mocap + 2] -= 10;
-  for (int i = 0; i < 100; ++i) mj_step(m, d.get());  // 0.2 s of free fall: 0.196 m
+  const int steps = static_cast<int>(std::lround(0.2 / m->opt.timestep));
+  for (int i = 0; i < steps; ++i) mj_step(m, d.get());  // 0.2 s of free fall: 0.196 m
   const double z1 = BodyPose(d.get(), s.ids.object_body).translation().z();
   EXPECT_NEAR(z0 - z1, 0.5 * 9.81 * 0.2 * 0.2, 0.01);
 }
