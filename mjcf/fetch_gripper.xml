@@ -11,10 +11,10 @@
   force-limited actuator on the opening tendon (opening = sum of both finger travels); its
   force limit is the squeeze force, set from the gripper spec (100 N).
 
-  Each pad carries three alternative contact models; exactly one is active. The file as
-  written activates the default (the dome; torsional friction (2/3)·μ·a for μ 0.8 and a 1 mm
-  patch); mjcf/scene.cc switches models through the geoms' contype/conaffinity after
-  compiling and sets the friction from the object. mjcf/README.md explains each setting.
+  Each finger includes its pad from a file of its own: pad_dome_<side>.xml as written here
+  (the default; torsional friction (2/3)·μ·a for μ 0.8 and a 1 mm patch), pad_box_<side>.xml
+  or pad_grid_<side>.xml when mjcf/scene.cc composes a scene with another pad model; it also
+  sets the friction from the object. mjcf/README.md explains each setting.
 
   Collision categories (contype bit / conaffinity): gripper 1 / table+object (6),
   table 2 / gripper+object (5), object 4 / gripper+table (3). Gripper geoms never collide
@@ -36,14 +36,10 @@
             friction="0.8 0.000533 0.0001" solref="0.004 1" solimp="0.95 0.99 0.0005"
             rgba="0.35 0.37 0.40 1"/>
       <default class="pad">
-        <geom group="3" condim="4" rgba="0.10 0.10 0.10 1"/>
-        <default class="pad_off">
-          <geom contype="0" conaffinity="0" group="4"/>
+        <geom condim="4" rgba="0.10 0.10 0.10 1"/>
+        <default class="pad_cell">
+          <geom size="0.006 0.002 0.0044"/>
         </default>
-      </default>
-      <default class="pad_grid">
-        <geom contype="0" conaffinity="0" group="4" condim="4" size="0.006 0.002 0.0044"
-              rgba="0.10 0.10 0.10 1"/>
       </default>
     </default>
   </default>
@@ -85,29 +81,8 @@
              meets the finger body before it passes the dome's middle, where the ellipsoid's
              contact normal would flip. -->
         <geom name="finger_plus_shell" class="gripper" type="mesh" mesh="finger_plus_shell"/>
-        <!-- pad model "dome": one shallow ellipsoid (1.5 mm deep, curvature radii 0.6 m along
-             x and 0.12 m along z at its apex) whose apex is the pad surface: one contact per
-             pad at a well-defined place whatever the object's shape. -->
-        <geom name="pad_plus_dome" class="pad" type="ellipsoid" size="0.030 0.0015 0.0132"
-              pos="0.001 0.0015 0"/>
-        <!-- pad model "box": one thin box over the whole pad. -->
-        <geom name="pad_plus_box" class="pad_off" size="0.030 0.002 0.0132" pos="0.001 0.002 0"/>
-        <!-- pad model "grid": 5 × 3 boxes (12 × 8.8 mm) tiling the pad. -->
-        <geom name="pad_plus_grid00" class="pad_grid" pos="-0.023 0.002 -0.0088"/>
-        <geom name="pad_plus_grid01" class="pad_grid" pos="-0.023 0.002 0"/>
-        <geom name="pad_plus_grid02" class="pad_grid" pos="-0.023 0.002 0.0088"/>
-        <geom name="pad_plus_grid03" class="pad_grid" pos="-0.011 0.002 -0.0088"/>
-        <geom name="pad_plus_grid04" class="pad_grid" pos="-0.011 0.002 0"/>
-        <geom name="pad_plus_grid05" class="pad_grid" pos="-0.011 0.002 0.0088"/>
-        <geom name="pad_plus_grid06" class="pad_grid" pos="0.001 0.002 -0.0088"/>
-        <geom name="pad_plus_grid07" class="pad_grid" pos="0.001 0.002 0"/>
-        <geom name="pad_plus_grid08" class="pad_grid" pos="0.001 0.002 0.0088"/>
-        <geom name="pad_plus_grid09" class="pad_grid" pos="0.013 0.002 -0.0088"/>
-        <geom name="pad_plus_grid10" class="pad_grid" pos="0.013 0.002 0"/>
-        <geom name="pad_plus_grid11" class="pad_grid" pos="0.013 0.002 0.0088"/>
-        <geom name="pad_plus_grid12" class="pad_grid" pos="0.025 0.002 -0.0088"/>
-        <geom name="pad_plus_grid13" class="pad_grid" pos="0.025 0.002 0"/>
-        <geom name="pad_plus_grid14" class="pad_grid" pos="0.025 0.002 0.0088"/>
+        <!-- the pad: mjcf/scene.cc includes pad_<model>_plus.xml instead for other models -->
+        <include file="pad_dome_plus.xml"/>
       </body>
 
       <body name="finger_minus">
@@ -115,25 +90,7 @@
                damping="30"/>
         <inertial pos="0.001 -0.007 0" mass="0.0798" diaginertia="5.94e-6 2.86e-5 2.52e-5"/>
         <geom name="finger_minus_shell" class="gripper" type="mesh" mesh="finger_minus_shell"/>
-        <geom name="pad_minus_dome" class="pad" type="ellipsoid" size="0.030 0.0015 0.0132"
-              pos="0.001 -0.0015 0"/>
-        <geom name="pad_minus_box" class="pad_off" size="0.030 0.002 0.0132"
-              pos="0.001 -0.002 0"/>
-        <geom name="pad_minus_grid00" class="pad_grid" pos="-0.023 -0.002 -0.0088"/>
-        <geom name="pad_minus_grid01" class="pad_grid" pos="-0.023 -0.002 0"/>
-        <geom name="pad_minus_grid02" class="pad_grid" pos="-0.023 -0.002 0.0088"/>
-        <geom name="pad_minus_grid03" class="pad_grid" pos="-0.011 -0.002 -0.0088"/>
-        <geom name="pad_minus_grid04" class="pad_grid" pos="-0.011 -0.002 0"/>
-        <geom name="pad_minus_grid05" class="pad_grid" pos="-0.011 -0.002 0.0088"/>
-        <geom name="pad_minus_grid06" class="pad_grid" pos="0.001 -0.002 -0.0088"/>
-        <geom name="pad_minus_grid07" class="pad_grid" pos="0.001 -0.002 0"/>
-        <geom name="pad_minus_grid08" class="pad_grid" pos="0.001 -0.002 0.0088"/>
-        <geom name="pad_minus_grid09" class="pad_grid" pos="0.013 -0.002 -0.0088"/>
-        <geom name="pad_minus_grid10" class="pad_grid" pos="0.013 -0.002 0"/>
-        <geom name="pad_minus_grid11" class="pad_grid" pos="0.013 -0.002 0.0088"/>
-        <geom name="pad_minus_grid12" class="pad_grid" pos="0.025 -0.002 -0.0088"/>
-        <geom name="pad_minus_grid13" class="pad_grid" pos="0.025 -0.002 0"/>
-        <geom name="pad_minus_grid14" class="pad_grid" pos="0.025 -0.002 0.0088"/>
+        <include file="pad_dome_minus.xml"/>
       </body>
     </body>
   </worldbody>

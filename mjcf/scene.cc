@@ -17,7 +17,7 @@
 namespace graspscore {
 namespace {
 
-constexpr int kGridCells = 15;  // pad_<side>_grid00 .. 14 in fetch_gripper.xml
+constexpr int kGridCells = 15;  // pad_<side>_grid00 .. 14 in pad_grid_<side>.xml
 constexpr double kMinMeshThickness_m = 1e-6;  // thinner vertex sets are flat [m]
 constexpr double kMinMeshVolume_m3 = 1e-12;   // 1 mm³
 
@@ -186,21 +186,18 @@ SceneIds FindIds(const mjModel* m, PadModel pad) {
   ids.finger_plus_dof = m->jnt_dofadr[fp];
   ids.finger_minus_dof = m->jnt_dofadr[fm];
   ids.grip_actuator = Id(m, mjOBJ_ACTUATOR, "grip");
-  for (const char* side : {"plus", "minus"}) {
-    std::vector<int>& out = std::string(side) == "plus" ? ids.pad_plus_geoms : ids.pad_minus_geoms;
-    const std::string base = std::string("pad_") + side + "_";
-    switch (pad) {
-      case PadModel::kDome: out.push_back(Id(m, mjOBJ_GEOM, (base + "dome").c_str())); break;
-      case PadModel::kBox: out.push_back(Id(m, mjOBJ_GEOM, (base + "box").c_str())); break;
-      case PadModel::kGrid:
-        for (int k = 0; k < kGridCells; ++k) {
-          char name[32];
-          std::snprintf(name, sizeof name, "%sgrid%02d", base.c_str(), k);
-          out.push_back(Id(m, mjOBJ_GEOM, name));
-        }
-        break;
-    }
+  // The pad geoms: every geom named pad_<side>_... of the included pad file.
+  for (int g = 0; g < m->ngeom; ++g) {
+    const char* name = mj_id2name(m, mjOBJ_GEOM, g);
+    if (name == nullptr) continue;
+    const std::string n(name);
+    if (n.rfind("pad_plus_", 0) == 0) ids.pad_plus_geoms.push_back(g);
+    if (n.rfind("pad_minus_", 0) == 0) ids.pad_minus_geoms.push_back(g);
   }
+  const size_t cells = pad == PadModel::kGrid ? kGridCells : 1;
+  if (ids.pad_plus_geoms.size() != cells || ids.pad_minus_geoms.size() != cells)
+    throw MujocoError(std::string("scene model has the wrong pad geoms for the pad model ") +
+                      PadModelName(pad));
   ids.object_geom_begin = m->body_geomadr[ids.object_body];
   ids.object_geom_end = ids.object_geom_begin + m->body_geomnum[ids.object_body];
   return ids;
@@ -214,30 +211,17 @@ bool IsGripperBody(const SceneIds& ids, int b) {
 // spec or the options, in the freshly compiled model.
 void Configure(mjModel* m, SceneIds& ids, const ObjectModel& object, const GripperSpec& gripper,
                const SceneOptions& o) {
-  const std::set<int> active(ids.pad_plus_geoms.begin(), ids.pad_plus_geoms.end());
-  std::set<int> pads = active;
-  pads.insert(ids.pad_minus_geoms.begin(), ids.pad_minus_geoms.end());
   for (int g = 0; g < m->ngeom; ++g) {
-    if (!IsGripperBody(ids, m->geom_bodyid[g])) continue;
-    const std::string name = mj_id2name(m, mjOBJ_GEOM, g) ? mj_id2name(m, mjOBJ_GEOM, g) : "";
-    const bool is_pad = name.rfind("pad_", 0) == 0;
-    mjtNum* f = m->geom_friction + 3 * g;
-    const bool finger = m->geom_bodyid[g] != ids.gripper_body;
-    if (is_pad) {
-      const bool on = pads.count(g) > 0;
-      m->geom_contype[g] = on ? 1 : 0;
-      m->geom_conaffinity[g] = on ? 6 : 0;
-      m->geom_group[g] = on ? 2 : 4;
-    }
+    if (!IsGripperBody(ids, m->geom_bodyid[g]) || m->geom_contype[g] == 0) continue;
     // Every finger geom (pad and finger body) touches the object like the pad; the palm uses
     // the object's sliding friction only.
+    mjtNum* f = m->geom_friction + 3 * g;
     f[0] = object.friction;
-    if (finger) {
+    if (m->geom_bodyid[g] != ids.gripper_body) {
       m->geom_condim[g] = o.pad.condim;
       f[1] = TorsionalFriction(o.pad, object.friction);
       f[2] = o.pad.rolling_friction_m;
     }
-    if (m->geom_contype[g] == 0) continue;
     ids.gripper_geoms.push_back(g);
     if (m->geom_bodyid[g] == ids.finger_plus_body) ids.finger_plus_geoms.push_back(g);
     if (m->geom_bodyid[g] == ids.finger_minus_body) ids.finger_minus_geoms.push_back(g);
@@ -372,7 +356,19 @@ std::map<std::string, std::string> ComposeSceneFiles(const ObjectModel& object,
   std::map<std::string, std::string> files;
   const std::filesystem::path gripper_path = GripperMjcfPath(gripper);
   const std::string gripper_file = gripper_path.filename().string();
-  files[gripper_file] = ReadTextFile(gripper_path);
+  const std::filesystem::path dir = gripper_path.parent_path();
+  // The gripper file includes the dome pads; other pad models include their own files.
+  std::string gripper_xml = ReadTextFile(gripper_path);
+  const std::string model = PadModelName(options.pad.model);
+  for (const std::string side : {"plus", "minus"}) {
+    const std::string dome = "pad_dome_" + side + ".xml", chosen = "pad_" + model + "_" + side + ".xml";
+    const size_t at = gripper_xml.find("\"" + dome + "\"");
+    if (at == std::string::npos)
+      ThrowInput(gripper_path.string(), "", "does not include " + dome + " (the pads)");
+    gripper_xml.replace(at + 1, dome.size(), chosen);
+    files[chosen] = ReadTextFile(dir / chosen);
+  }
+  files[gripper_file] = gripper_xml;
   files["table.xml"] = ReadTextFile(std::filesystem::path(DataDir()) / "mjcf" / "table.xml");
 
   std::string assets, geoms;

@@ -80,7 +80,7 @@ struct SceneIds {
   int finger_plus_qpos = -1, finger_minus_qpos = -1;
   int finger_plus_dof = -1, finger_minus_dof = -1;
   int grip_actuator = -1;       // ctrl: target opening [m]; below 0 squeezes at full force
-  std::vector<int> pad_plus_geoms, pad_minus_geoms;        // active pad geoms of each finger
+  std::vector<int> pad_plus_geoms, pad_minus_geoms;        // pad geoms of each finger
   std::vector<int> finger_plus_geoms, finger_minus_geoms;  // colliding geoms of each finger
   std::vector<int> gripper_geoms;                          // every colliding gripper geom
   int object_geom_begin = -1, object_geom_end = -1;  // object geoms [begin, end)

@@ -25,7 +25,9 @@ std::string ReadFile(const std::filesystem::path& p) {
 
 TEST_F(SceneTest, GripperFileCompilesOnItsOwnWithTheFetchFacts) {
   const auto dir = std::filesystem::path(GRASPSCORE_SOURCE_DIR) / "mjcf";
-  const ModelPtr m = CompileMjcf({{"fetch_gripper.xml", ReadFile(dir / "fetch_gripper.xml")}},
+  const ModelPtr m = CompileMjcf({{"fetch_gripper.xml", ReadFile(dir / "fetch_gripper.xml")},
+                                  {"pad_dome_plus.xml", ReadFile(dir / "pad_dome_plus.xml")},
+                                  {"pad_dome_minus.xml", ReadFile(dir / "pad_dome_minus.xml")}},
                                  "fetch_gripper.xml", "gripper");
   const mjModel* mm = m.get();
   const int palm = mj_name2id(mm, mjOBJ_BODY, "gripper_link");
@@ -78,7 +80,7 @@ TEST_F(SceneTest, ObjectComesToRestOnTheTable) {
   ASSERT_EQ(static_cast<int>(s.qpos_settled.size()), s.model->nq);
 }
 
-TEST_F(SceneTest, EveryPadModelCompilesAndActivatesOnlyItsGeoms) {
+TEST_F(SceneTest, EveryPadModelCompilesWithOnlyItsGeoms) {
   const ObjectModel box = BoxObject({0.03, 0.02, 0.03}, 0.2, 0.8);
   for (PadModel pad : {PadModel::kDome, PadModel::kBox, PadModel::kGrid}) {
     for (int condim : {3, 4, 6}) {
@@ -102,6 +104,12 @@ TEST_F(SceneTest, EveryPadModelCompilesAndActivatesOnlyItsGeoms) {
         }
       }
       EXPECT_EQ(active_pads, static_cast<int>(2 * expected)) << PadModelName(pad);
+      int all_pads = 0;
+      for (int g = 0; g < m->ngeom; ++g) {
+        const char* name = mj_id2name(m, mjOBJ_GEOM, g);
+        all_pads += name && std::string(name).rfind("pad_", 0) == 0;
+      }
+      EXPECT_EQ(all_pads, active_pads) << PadModelName(pad);  // no idle geoms of other models
       EXPECT_EQ((m->opt.enableflags & mjENBL_MULTICCD) != 0, o.pad.multiccd);
     }
   }
