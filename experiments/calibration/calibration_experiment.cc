@@ -6,6 +6,8 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
+#include <random>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -14,6 +16,7 @@
 #include "analyzer/agreement.h"
 #include "analyzer/analysis.h"
 #include "analyzer/error.h"
+#include "analyzer/geometry.h"
 #include "analyzer/json_util.h"
 #include "analyzer/object_io.h"
 #include "analyzer/proposer.h"
@@ -46,15 +49,16 @@ std::string Fixed(double v, int digits = 2) {
 }
 
 // What on disk depends on: a rerun into the same folder must use the same.
-nlohmann::json Settings(const CalibrationExperimentOptions& o, const std::vector<std::string>& objects) {
+nlohmann::json Settings(const CalibrationExperimentOptions& o, const GripperSpec& gripper,
+                        const std::vector<std::string>& objects) {
   return {{"objects", objects},
           {"count", o.count},
           {"seed", o.seed},
           {"slide_directions", o.slide_directions},
           {"gripper",
-           {{"name", o.gripper.name},
-            {"grip_force_N", o.gripper.grip_force_N},
-            {"max_opening_m", o.gripper.max_opening_m}}},
+           {{"name", gripper.name},
+            {"grip_force_N", gripper.grip_force_N},
+            {"max_opening_m", gripper.max_opening_m}}},
           {"scene", SceneOptionsToJson(o.scene)},
           {"validator", ValidatorParamsToJson(o.validator)},
           {"probe", ProbeParamsToJson(o.probe)}};
@@ -84,8 +88,37 @@ struct ObjectRun {
   Pairing pairing;
   std::vector<GraspProbe> probes;                     // in grasp order
   std::map<std::string, Outcome> outcomes;            // RecordKey → outcome
+  std::vector<Eigen::Vector3d> support_W;             // surface points on the table [m]
   int grasps = 0;
 };
+
+constexpr int kSupportSamples = 6000;       // surface points drawn to find the support
+constexpr double kSupportHeight_m = 0.001;  // points this close to the table support it
+
+// Points of the object's surface, at rest at X_WO, that touch the table (in W).
+std::vector<Eigen::Vector3d> SupportPoints(const ObjectModel& object, const Pose& X_WO, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::vector<Eigen::Vector3d> all;
+  double z_min = std::numeric_limits<double>::infinity();
+  for (const SurfacePoint& s : SampleSurface(object, kSupportSamples, rng)) {
+    all.push_back(X_WO * s.p_O);
+    z_min = std::min(z_min, all.back().z());
+  }
+  std::vector<Eigen::Vector3d> out;
+  for (const Eigen::Vector3d& p : all)
+    if (p.z() < z_min + kSupportHeight_m) out.push_back(p);
+  return out;
+}
+
+// The wedge condition of a slide along u (unit, horizontal) of a grasp centred at p_WG.
+bool Wedges(const std::vector<Eigen::Vector3d>& support_W, const Eigen::Vector3d& p_WG,
+            const Eigen::Vector3d& u, double table_friction) {
+  if (support_W.empty()) return false;
+  double reach = -std::numeric_limits<double>::infinity();
+  for (const Eigen::Vector3d& p : support_W) reach = std::max(reach, (p - p_WG).dot(u));
+  const double h = p_WG.z() - support_W.front().z();
+  return table_friction * h > reach;
+}
 
 // Per-grasp probed onset per axis and sign: [axis][sign < 0].
 using GraspLimits = std::array<std::array<double, 2>, 3>;
@@ -119,13 +152,6 @@ std::optional<bool> PredictWithGraspProbe(const LabelledExample& e,
   return true;
 }
 
-nlohmann::json PerTestFigure(const AgreementReport& r, double (*f)(const ConfusionMatrix&)) {
-  return {{"all", Ratio(f(r.all))},
-          {"lift", Ratio(f(r.by_test[static_cast<size_t>(TestKind::kLift)]))},
-          {"hold", Ratio(f(r.by_test[static_cast<size_t>(TestKind::kHold)]))},
-          {"slide", Ratio(f(r.by_test[static_cast<size_t>(TestKind::kSlide)]))}};
-}
-
 // Held-out errors of one test, by what the rollout did.
 struct ErrorBreakdown {
   int fp = 0, fp_slipped = 0, fp_dropped = 0, fp_rotated = 0, fn = 0, n = 0;
@@ -139,10 +165,11 @@ nlohmann::json RunCalibrationExperiment(const CalibrationExperimentOptions& o) {
   if (o.count < 1) ThrowInput("--count", "", "must be ≥ 1, got " + std::to_string(o.count));
   CheckProbeParams(o.probe, "probe parameters");
   CheckValidatorParams(o.validator, "validator parameters");
+  const GripperSpec gripper = o.gripper ? *o.gripper : DefaultGripperSpec();
   const std::vector<std::string> names = o.objects.empty() ? BuiltinObjectNames() : o.objects;
   const fs::path dir(o.out_dir);
   fs::create_directories(dir / "objects");
-  CheckOrWriteSettings(dir, Settings(o, names));
+  CheckOrWriteSettings(dir, Settings(o, gripper, names));
   const auto say = [&](const std::string& s) {
     if (o.progress) o.progress(s);
   };
@@ -158,13 +185,13 @@ nlohmann::json RunCalibrationExperiment(const CalibrationExperimentOptions& o) {
     const fs::path odir = dir / "objects" / object.name;
     fs::create_directories(odir);
     say(prefix + object.name + ": building the scene and proposing " + std::to_string(o.count) + " grasps");
-    const Scene scene = BuildScene(object, o.gripper, o.scene);
+    const Scene scene = BuildScene(object, gripper, o.scene);
     // Propose and analyse at the pose the simulated object came to rest in.
     object.X_WO = scene.X_WO_settled;
     ProposerParams pp;
     pp.count = o.count;
     pp.seed = o.seed;
-    const std::vector<Grasp> grasps = ProposalGrasps(ProposeGrasps(object, o.gripper, pp));
+    const std::vector<Grasp> grasps = ProposalGrasps(ProposeGrasps(object, gripper, pp));
     WriteGrasps((odir / "grasps.json").string(), grasps, object.name);
     AnalysisOptions ao;
     ao.table_friction = o.scene.table_friction;
@@ -172,7 +199,8 @@ nlohmann::json RunCalibrationExperiment(const CalibrationExperimentOptions& o) {
     ObjectRun run;
     run.name = object.name;
     run.grasps = static_cast<int>(grasps.size());
-    run.analysis = AnalyzeGrasps(object, o.gripper, grasps, ao);
+    run.support_W = SupportPoints(object, object.X_WO, o.seed);
+    run.analysis = AnalyzeGrasps(object, gripper, grasps, ao);
     const std::string analysis_path = (odir / "analysis.json").string();
     WriteJsonFile(analysis_path, AnalysisToJson(run.analysis));
 
@@ -244,7 +272,7 @@ nlohmann::json RunCalibrationExperiment(const CalibrationExperimentOptions& o) {
   const Eigen::Vector3d tau_probe = SummaryMedians(probe_summary);
 
   // Calibration on folds of objects.
-  const Limits prior = o.prior ? *o.prior : Limits{kThesisOrderTauMax_Nm, o.gripper.ranking.margin_threshold};
+  const Limits prior = o.prior ? *o.prior : Limits{kThesisOrderTauMax_Nm, gripper.ranking.margin_threshold};
   const std::string prior_source =
       !o.prior_source.empty() ? o.prior_source
                               : "thesis-order provisional limits (hand-set, independent of the probe)";
@@ -259,6 +287,12 @@ nlohmann::json RunCalibrationExperiment(const CalibrationExperimentOptions& o) {
          << FormatNumber(prior.tau_max_Nm.x()) << ", " << FormatNumber(prior.tau_max_Nm.y()) << ", "
          << FormatNumber(prior.tau_max_Nm.z()) << "] N·m from " << prior_source;
   WriteJsonFile((dir / "limits.json").string(), LimitsToJson(c, source.str()));
+  // The same fit on the lift and hold tests alone (the gravity load only).
+  std::vector<LabelledExample> lifts;
+  for (const LabelledExample& e : examples)
+    if (e.test != TestKind::kSlide) lifts.push_back(e);
+  std::optional<Calibration> c_lift;
+  if (!lifts.empty()) c_lift = Calibrate(lifts, prior, cp);
 
   // Held-out predictions of every example (the fold's fit), for the error breakdown.
   std::map<std::string, const FitResult*> fit_of_object;
@@ -269,7 +303,8 @@ nlohmann::json RunCalibrationExperiment(const CalibrationExperimentOptions& o) {
   std::map<std::string, std::map<std::string, GraspLimits>> grasp_limits;
   for (const ObjectRun& r : runs) grasp_limits[r.name] = ProbeLimitsByGrasp(r.probes);
   std::array<ErrorBreakdown, kNumTestKinds> breakdown{};
-  AgreementReport probe_constant, probe_per_grasp;
+  AgreementReport probe_constant, probe_per_grasp, wedge_only, wedge_and_probe;
+  int wedges = 0, wedges_failed = 0, slides_failed = 0;
   int without_probe = 0;
   for (const LabelledExample& e : examples) {
     probe_constant.Add(PredictStable(e.tau_G, tau_probe), e);
@@ -277,6 +312,24 @@ nlohmann::json RunCalibrationExperiment(const CalibrationExperimentOptions& o) {
       probe_per_grasp.Add(*p, e);
     else
       ++without_probe;
+    if (e.test == TestKind::kSlide) {
+      // Wedge condition at this slide's direction, from the analysis' own pose.
+      const ObjectRun& run = *run_of[e.object];
+      const Grasp* grasp = nullptr;
+      for (const GraspAnalysis& g : run.analysis.grasps)
+        if (g.grasp.id == e.grasp_id) grasp = &g.grasp;
+      if (grasp != nullptr) {
+        const Eigen::Vector3d p_WG = (run.analysis.X_WO * grasp->X_OG).translation();
+        const double th = e.direction_deg * 3.14159265358979323846 / 180;
+        const bool wedge = Wedges(run.support_W, p_WG, Eigen::Vector3d(std::cos(th), std::sin(th), 0),
+                                  run.analysis.options.table_friction);
+        wedges += wedge;
+        wedges_failed += wedge && !e.stable;
+        slides_failed += !e.stable;
+        wedge_only.Add(!wedge, e);
+        if (const auto p = PredictWithGraspProbe(e, grasp_limits)) wedge_and_probe.Add(!wedge && *p, e);
+      }
+    }
     const auto f = fit_of_object.find(e.object);
     if (f == fit_of_object.end()) continue;
     ErrorBreakdown& b = breakdown[static_cast<size_t>(e.test)];
@@ -344,6 +397,13 @@ nlohmann::json RunCalibrationExperiment(const CalibrationExperimentOptions& o) {
         {"confusion_after", ConfusionToJson(cv.after.by_test[i])},
         {"balanced_accuracy_probe_constant", Ratio(BalancedAccuracy(probe_constant.by_test[i]))},
         {"balanced_accuracy_probe_per_grasp", Ratio(BalancedAccuracy(probe_per_grasp.by_test[i]))},
+        {"balanced_accuracy_after_lift_only_fit",
+         c_lift && t != TestKind::kSlide ? Ratio(BalancedAccuracy(c_lift->cross_validation.after.by_test[i]))
+                                         : nlohmann::json(nullptr)},
+        {"precision_recommended_lift_only_fit",
+         c_lift && t != TestKind::kSlide
+             ? Ratio(PrecisionStable(c_lift->cross_validation.after_recommended.by_test[i]))
+             : nlohmann::json(nullptr)},
         {"held_out_errors",
          {{"false_stable", b.fp},
           {"false_stable_slipped", b.fp_slipped},
@@ -385,13 +445,29 @@ nlohmann::json RunCalibrationExperiment(const CalibrationExperimentOptions& o) {
       {"pad_model", PadModelName(o.scene.pad.model)},
       {"scene", SceneOptionsToJson(o.scene)},
       {"probe_params", ProbeParamsToJson(o.probe)},
-      {"grip_force_N", o.gripper.grip_force_N},
+      {"grip_force_N", gripper.grip_force_N},
       {"prior", {{"tau_max_Nm", Vec3ToJson(prior.tau_max_Nm)},
                  {"margin_threshold", prior.margin_threshold},
                  {"source", prior_source}}},
       {"tau_max_probe", tau_pr},
       {"tau_max_calibrated", tau_cal},
       {"margin_threshold_calibrated", c.fit.limits.margin_threshold},
+      {"lift_only_fit",
+       c_lift ? nlohmann::json{{"tau_max_Nm", Vec3ToJson(c_lift->fit.limits.tau_max_Nm)},
+                               {"margin_threshold", c_lift->fit.limits.margin_threshold},
+                               {"kept_prior", {c_lift->fit.axes[0].kept_prior, c_lift->fit.axes[1].kept_prior,
+                                               c_lift->fit.axes[2].kept_prior}},
+                               {"per_fold", CalibrationToJson(*c_lift)["per_fold"]}}
+              : nlohmann::json(nullptr)},
+      {"slide_wedge",
+       {{"condition", "table_friction * h > r: h = height of the grasp centre above the table, r = how far the "
+                      "object's support on the table reaches ahead of the grasp centre along the slide"},
+        {"slides", c.n_examples[static_cast<size_t>(TestKind::kSlide)]},
+        {"wedging", wedges},
+        {"wedging_failed", wedges_failed},
+        {"failed", slides_failed},
+        {"balanced_accuracy_wedge_only", Ratio(BalancedAccuracy(wedge_only.all))},
+        {"balanced_accuracy_wedge_and_grasp_probe", Ratio(BalancedAccuracy(wedge_and_probe.all))}}},
       {"axes", axes},
       {"lift", per_test["lift"]},
       {"hold", per_test["hold"]},
@@ -460,25 +536,44 @@ std::string AxisNote(const nlohmann::json& a) {
   return s.str();
 }
 
-// Why a test's held-out balanced accuracy or precision misses its target.
-std::string TestNote(const nlohmann::json& t) {
+// Why a test's held-out balanced accuracy misses its target.
+std::string TestNote(const nlohmann::json& r, const char* test) {
+  const nlohmann::json& t = r[test];
   const nlohmann::json& e = t["held_out_errors"];
   std::ostringstream s;
-  s << "held-out errors: " << e["false_stable"].get<int>() << " predicted stable but failed ("
+  s << "Held-out errors: " << e["false_stable"].get<int>() << " predicted stable but failed ("
     << e["false_stable_slipped"].get<int>() << " slipped, " << e["false_stable_dropped"].get<int>()
     << " dropped, " << e["false_stable_rotated"].get<int>() << " rotated), "
     << e["false_unstable"].get<int>() << " predicted unstable but held. ";
   const double constant = Num(t["balanced_accuracy_probe_constant"]);
   const double per_grasp = Num(t["balanced_accuracy_probe_per_grasp"]);
-  s << "With the probed limits the balanced accuracy is " << Fixed(constant) << " for one τmax per axis and "
-    << Fixed(per_grasp) << " for each grasp's own probed limits: ";
+  s << "Probed limits, no fit: BA " << Fixed(constant) << " with one τmax per axis, " << Fixed(per_grasp)
+    << " with each grasp's own. ";
   if (std::isfinite(constant) && std::isfinite(per_grasp) && per_grasp > constant + 0.02)
-    s << "the gap is the contact patch (the limit depends on the grasp, which one τmax per axis "
-         "cannot follow); ";
-  s << "what stays below 1 with the grasp's own static limits is slip (assumed away by the "
-       "thesis) and dynamics (the lift's acceleration, the fall of the object when the table "
-       "goes, the slide's start), which a static torque limit cannot predict; it would take a "
-       "force-closure check for slip and the inertial torque of the motion for dynamics.";
+    s << "Contact patch: the limit depends on the grasp (width, contact length), which one τmax per "
+         "axis cannot follow; it would take a limit per grasp (e.g. F·(h + μ·w), F·(l + μ·w) about "
+         "x, z). ";
+  if (std::string(test) == "slide") {
+    const nlohmann::json& w = r["slide_wedge"];
+    s << "Dynamics of the table contact: " << w["failed"].get<int>() << " of " << w["slides"].get<int>()
+      << " slides failed although their static torque is small; " << w["wedging_failed"].get<int>() << " of the "
+      << w["wedging"].get<int>() << " slides that meet the wedge condition μ_t·h > r failed (BA of that "
+         "condition alone "
+      << Fixed(Num(w["balanced_accuracy_wedge_only"])) << ", with each grasp's probed limits "
+      << Fixed(Num(w["balanced_accuracy_wedge_and_grasp_probe"]))
+      << "): an object clamped high above its base tilts its leading edge into the table, the "
+         "table's normal force grows far beyond the m·g the thesis assumes, and its friction with "
+         "it. It would take the wedge check (or the table's normal force solved with the grasp's "
+         "compliance) next to the torque test. ";
+  } else {
+    const double lift_only = Num(t["balanced_accuracy_after_lift_only_fit"]);
+    s << "Fitted on lift and hold alone the held-out BA is " << Fixed(lift_only)
+      << ": the pooled fit is pulled down by the slides, whose failures the torque does not "
+         "explain. ";
+  }
+  s << "What remains is slip (assumed away by the thesis; a force-closure check) and dynamics "
+       "(the lift's acceleration, the object's fall when the table goes), which a static limit "
+       "cannot predict.";
   return s.str();
 }
 
@@ -511,7 +606,7 @@ std::string CalibrationMarkdown(const nlohmann::json& r) {
     const double before = Num(t["balanced_accuracy_before"]), after = Num(t["balanced_accuracy_after"]);
     const bool ok = std::isfinite(after) && after >= kBalancedAccuracyTarget;
     md << "| " << test << ": held-out balanced accuracy, prior → calibrated | " << Fixed(before) << " → "
-       << Fixed(after) << " | ≥ 0.90 | " << (ok ? "yes" : "no") << " | " << (ok ? "" : TestNote(t)) << " |\n";
+       << Fixed(after) << " | ≥ 0.90 | " << (ok ? "yes" : "no") << " | " << (ok ? "" : TestNote(r, test)) << " |\n";
   }
   for (const char* test : {"lift", "slide"}) {
     const nlohmann::json& t = r[test];
@@ -522,8 +617,12 @@ std::string CalibrationMarkdown(const nlohmann::json& r) {
        << rec["tp"].get<int>() << " of " << rec["tp"].get<int>() + rec["fp"].get<int>() << ") | ≥ 0.95 | "
        << (ok ? "yes" : "no") << " | "
        << (ok ? "" : std::to_string(rec["fp"].get<int>()) + " recommended examples failed (" +
-                         std::to_string(rec["fp_slipped"].get<int>()) +
-                         " slipped): slip and dynamics, which a static torque limit cannot predict")
+                         std::to_string(rec["fp_slipped"].get<int>()) + " slipped); " +
+                         (std::string(test) == "slide"
+                              ? "see the slide row above: the table contact's dynamics (wedging)"
+                              : "fitted on lift and hold alone: " +
+                                    Fixed(Num(t["precision_recommended_lift_only_fit"])) +
+                                    "; the rest is slip and dynamics"))
        << " |\n";
   }
 
@@ -544,6 +643,22 @@ std::string CalibrationMarkdown(const nlohmann::json& r) {
   md << "\nBA probe τmax: one limit per axis, the probe's medians, no fit (in-sample). BA per-grasp "
         "probe: each grasp judged against its own probed onset torques (sign by sign), no fit.\n";
 
+  if (r["lift_only_fit"].is_object()) {
+    const nlohmann::json& l = r["lift_only_fit"];
+    md << "\nFit on lift and hold alone: τmax " << l["tau_max_Nm"].dump() << " N·m (prior kept per axis: "
+       << l["kept_prior"].dump() << "), margin threshold " << Fixed(Num(l["margin_threshold"]), 3)
+       << "; held-out lift BA " << Fixed(Num(r["lift"]["balanced_accuracy_after_lift_only_fit"]))
+       << ", precision of recommended " << Fixed(Num(r["lift"]["precision_recommended_lift_only_fit"])) << ".\n";
+  }
+  {
+    const nlohmann::json& w = r["slide_wedge"];
+    md << "\nSlides and the wedge condition μ_t·h > r: " << w["wedging"].get<int>() << " of "
+       << w["slides"].get<int>() << " slides meet it, " << w["wedging_failed"].get<int>() << " of them failed; "
+       << w["failed"].get<int>() << " slides failed in all. BA of \"stable iff no wedge\": "
+       << Fixed(Num(w["balanced_accuracy_wedge_only"])) << "; with each grasp's probed limits as well: "
+       << Fixed(Num(w["balanced_accuracy_wedge_and_grasp_probe"])) << ".\n";
+  }
+
   md << "\n## τmax per axis [N·m]\n\n| axis | prior | probe median | probe IQR | probe range | ramps "
         "(censored) | calibrated | per fold | data bracket |\n|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& a : r["axes"]) {
@@ -561,12 +676,19 @@ std::string CalibrationMarkdown(const nlohmann::json& r) {
   md << "\nMargin threshold: " << Fixed(Num(r["margin_threshold_calibrated"]), 3) << " (prior "
      << Fixed(Num(r["prior"]["margin_threshold"]), 3) << ").\n";
 
-  md << "\n## Per object\n\n| object | grasps | labelled | excluded | probe median x / y / z [N·m] | held-out BA "
-        "(calibrated) |\n|---|---|---|---|---|---|\n";
+  md << "\n## Per object\n\n| object | grasps | labelled | excluded | lift failed | slide failed | probe median "
+        "x / y / z [N·m] | held-out BA (calibrated) |\n|---|---|---|---|---|---|---|---|\n";
   for (const auto& [name, ob] : r["by_object"].items()) {
     const nlohmann::json& p = ob["probe"];
+    const auto failed = [&](const char* test) {
+      const nlohmann::json& c = ob["outcomes"][test];
+      int n = 0, bad = 0;
+      for (const char* k : {"stable", "rotated", "slipped", "dropped"}) n += c.value(k, 0);
+      for (const char* k : {"rotated", "slipped", "dropped"}) bad += c.value(k, 0);
+      return std::to_string(bad) + "/" + std::to_string(n);
+    };
     md << "| " << name << " | " << ob["grasps"].get<int>() << " | " << ob["labelled"].get<int>() << " | "
-       << ob["excluded"].get<int>() << " | " << Fixed(Num(p["x"]["median_Nm"]), 3) << " / "
+       << ob["excluded"].get<int>() << " | " << failed("lift") << " | " << failed("slide") << " | " << Fixed(Num(p["x"]["median_Nm"]), 3) << " / "
        << Fixed(Num(p["y"]["median_Nm"]), 3) << " / " << Fixed(Num(p["z"]["median_Nm"]), 3) << " | "
        << Fixed(Num(ob["held_out_after"]["balanced_accuracy"])) << " |\n";
   }

@@ -4,6 +4,14 @@
 // grasps, fit τmax and the margin threshold on folds of objects, and compare the held-out
 // agreement before and after the fit, and the fitted τmax with the probed one.
 //
+// Besides the fit on all tests (the calibration's objective), the report holds diagnostics
+// of what the torque model misses: the agreement of the probed limits (one per axis, and
+// each grasp's own), a fit on the lift and hold tests alone, and for slides the wedge
+// condition μ_t·h > r (h: height of the grasp centre above the table, r: how far the
+// object's support on the table reaches ahead of the grasp centre along the slide): an
+// object clamped that high above its base tilts its leading edge into the table when
+// dragged, the table's normal force grows beyond m·g, and with it the friction.
+//
 // Files under the output folder DIR:
 //   experiment.json           the settings of the run (a rerun into DIR must match them)
 //   objects/<name>/grasps.json, analysis.json
@@ -39,13 +47,15 @@ inline const Eigen::Vector3d kThesisOrderTauMax_Nm{0.5, 0.1, 1.0};
 struct CalibrationExperimentOptions {
   std::string out_dir;                  // DIR
   std::vector<std::string> objects;     // built-in names or object files (default: all built-ins)
-  int count = 12;                       // grasps proposed per object [-]
+  int count = 24;                       // grasps proposed per object [-]
   int threads = 2;                      // worker threads (results do not depend on it)
   std::uint64_t seed = 1;               // proposer and rollout seed
   int slide_directions = 8;             // K slide rollouts per grasp, θ_k = 2πk/K
   int folds = 4;                        // k of the k-fold validation by object
   double recall_floor = 0.5;            // margin threshold fit: least recall of stable
-  GripperSpec gripper;                  // the gripper (its τmax is not used: see prior)
+  std::optional<GripperSpec> gripper;   // the gripper (default: DefaultGripperSpec()); its
+                                        // τmax is what the analyses are written with, the fit
+                                        // starts from `prior`
   std::optional<Limits> prior;          // the fit's start (default: kThesisOrderTauMax_Nm and
                                         // the gripper's margin threshold)
   std::string prior_source;             // where the prior came from (for the reports)
