@@ -178,6 +178,7 @@ nlohmann::json RunCalibrationExperiment(const CalibrationExperimentOptions& o) {
   std::vector<ObjectRun> runs;
   std::vector<LabelledExample> examples;
   int total_rollouts = 0, total_probes = 0;
+  std::int64_t rollouts_now = 0, probes_now = 0;  // run by this invocation (the rest: on disk)
   for (size_t k = 0; k < names.size(); ++k) {
     const auto t0 = Clock::now();
     const std::string prefix = "[" + std::to_string(k + 1) + "/" + std::to_string(names.size()) + "] ";
@@ -218,9 +219,9 @@ nlohmann::json RunCalibrationExperiment(const CalibrationExperimentOptions& o) {
     {
       RolloutWriter writer(rollouts_path, true);
       const RecordContext context{object.name, PadModelName(o.scene.pad.model), o.seed};
-      RunBatch(scene, o.validator, grasps, bo, [&](const RolloutResult& r) {
-        writer.Write(RolloutToJson(r, context));
-      });
+      rollouts_now += RunBatch(scene, o.validator, grasps, bo, [&](const RolloutResult& r) {
+                        writer.Write(RolloutToJson(r, context));
+                      }).rollouts;
     }
 
     // Probes, appended as they finish.
@@ -235,6 +236,7 @@ nlohmann::json RunCalibrationExperiment(const CalibrationExperimentOptions& o) {
       ProbeGrasps(scene, o.validator, o.probe, grasps, o.threads, o.seed, skip, [&](const GraspProbe& p) {
         writer.Write(GraspProbeToJson(p));
         probed[p.grasp_id] = p;
+        ++probes_now;
         say(prefix + object.name + ": probed " + std::to_string(++done) + "/" +
             std::to_string(grasps.size() - skip.size()) + " grasps");
       });
@@ -466,6 +468,7 @@ nlohmann::json RunCalibrationExperiment(const CalibrationExperimentOptions& o) {
         {"wedging", wedges},
         {"wedging_failed", wedges_failed},
         {"failed", slides_failed},
+        {"failed_within_probe_limits", probe_constant.by_test[static_cast<size_t>(TestKind::kSlide)].fp},
         {"balanced_accuracy_wedge_only", Ratio(BalancedAccuracy(wedge_only.all))},
         {"balanced_accuracy_wedge_and_grasp_probe", Ratio(BalancedAccuracy(wedge_and_probe.all))}}},
       {"axes", axes},
@@ -491,7 +494,8 @@ nlohmann::json RunCalibrationExperiment(const CalibrationExperimentOptions& o) {
       {"by_object", by_object},
       {"warnings", fitted["warnings"]},
       {"files", {{"limits", "limits.json"}, {"objects", "objects/<name>/{grasps.json, analysis.json, rollouts.jsonl, probe.jsonl}"}}},
-      {"wall_s", Seconds(start)}};
+      {"wall_s", Seconds(start)},
+      {"run_now", {{"rollouts", rollouts_now}, {"probed_grasps", probes_now}}}};
   WriteJsonFile((dir / "calibration.json").string(), result);
   const std::string md = CalibrationMarkdown(result);
   {
@@ -515,24 +519,33 @@ std::string Percent(double v) {
   return buf;
 }
 
-// Why an axis' calibrated τmax is off the probe.
-std::string AxisNote(const nlohmann::json& a) {
+// Why an axis' calibrated τmax is off the probe (a: the axis' entry, r: the document).
+std::string AxisNote(const nlohmann::json& a, const nlohmann::json& r, size_t axis) {
   std::ostringstream s;
+  const double probe = Num(a["probe_Nm"]);
   if (!a["identified"].get<bool>()) {
-    s << "not identified: no held-out failure loads this axis above its limit (data bracket ["
+    s << "Not identified: no failure loads this axis above its limit (data bracket ["
       << Fixed(Num(a["bracket_lower_Nm"])) << ", "
       << (a["bracket_upper_Nm"].is_number() ? Fixed(Num(a["bracket_upper_Nm"])) : std::string("∞"))
       << "] N·m" << (a["kept_prior"].get<bool>() ? ", prior kept" : "")
-      << "). The lift and slide loads of these objects stay below it; tests that load it (heavier "
-         "or longer objects, grasps far from the CoM along this axis) would be needed.";
+      << "): the lift and slide loads of these objects stay below it. It would take tests that load "
+         "it (heavier or longer objects, grasps far from the CoM along this axis).";
     return s.str();
   }
-  s << "contact patch: the probed limit itself varies over the grasps (IQR "
-    << Fixed(Num(a["probe_q1_Nm"])) << "–" << Fixed(Num(a["probe_q3_Nm"])) << ", range "
-    << Fixed(Num(a["probe_min_Nm"])) << "–" << Fixed(Num(a["probe_max_Nm"]))
-    << " N·m) with the grasp's width and contact length, and the fit puts its one threshold where "
-       "the loaded grasps fail, not at the median grasp. A limit per grasp (friction μ·F·w across "
-       "the width plus the pressure couple F·l along the contact) would be needed.";
+  const double q1 = Num(a["probe_q1_Nm"]), q3 = Num(a["probe_q3_Nm"]);
+  if (r["lift_only_fit"].is_object()) {
+    const double lift_only = Num(r["lift_only_fit"]["tau_max_Nm"][axis]);
+    s << "Fitted on lift and hold alone: " << Fixed(lift_only, 3) << " N·m ("
+      << Percent(lift_only / probe - 1) << " of the probe). ";
+  }
+  s << "The pooled fit also weighs the " << r["examples"]["slide"].get<int>()
+    << " slides, whose failures come mostly from the table contact (see the slide row), not "
+       "from this torque; the fit lowers the limit to reject them. ";
+  if (std::isfinite(q1) && std::isfinite(q3) && q3 > 1.5 * q1)
+    s << "Contact patch: the probed limit itself spreads over the grasps (IQR " << Fixed(q1) << "–"
+      << Fixed(q3) << " N·m) with the grasp's width and contact length, so one threshold cannot sit "
+         "at every grasp's limit; it would take a limit per grasp (F·(h + μ·w) about x, F·(l + μ·w) "
+         "about z).";
   return s.str();
 }
 
@@ -556,7 +569,8 @@ std::string TestNote(const nlohmann::json& r, const char* test) {
   if (std::string(test) == "slide") {
     const nlohmann::json& w = r["slide_wedge"];
     s << "Dynamics of the table contact: " << w["failed"].get<int>() << " of " << w["slides"].get<int>()
-      << " slides failed although their static torque is small; " << w["wedging_failed"].get<int>() << " of the "
+      << " slides failed, " << w["failed_within_probe_limits"].get<int>()
+      << " of them with their static torque within the probed limits; " << w["wedging_failed"].get<int>() << " of the "
       << w["wedging"].get<int>() << " slides that meet the wedge condition μ_t·h > r failed (BA of that "
          "condition alone "
       << Fixed(Num(w["balanced_accuracy_wedge_only"])) << ", with each grasp's probed limits "
@@ -567,9 +581,10 @@ std::string TestNote(const nlohmann::json& r, const char* test) {
          "compliance) next to the torque test. ";
   } else {
     const double lift_only = Num(t["balanced_accuracy_after_lift_only_fit"]);
-    s << "Fitted on lift and hold alone the held-out BA is " << Fixed(lift_only)
-      << ": the pooled fit is pulled down by the slides, whose failures the torque does not "
-         "explain. ";
+    s << "Fitted on lift and hold alone the held-out BA is " << Fixed(lift_only);
+    if (std::isfinite(lift_only) && lift_only > Num(t["balanced_accuracy_after"]) + 0.02)
+      s << ": the pooled fit is pulled down by the slides, whose failures the torque does not explain";
+    s << ". ";
   }
   s << "What remains is slip (assumed away by the thesis; a force-closure check) and dynamics "
        "(the lift's acceleration, the object's fall when the table goes), which a static limit "
@@ -589,16 +604,18 @@ std::string CalibrationMarkdown(const nlohmann::json& r) {
      << r["pad_model"].get<std::string>() << ", grip " << FormatNumber(r["grip_force_N"].get<double>())
      << " N; " << r["folds"].get<int>() << "-fold validation by object; prior τmax "
      << r["prior"]["tau_max_Nm"].dump() << " N·m (" << r["prior"]["source"].get<std::string>() << "); "
-     << Fixed(r["wall_s"].get<double>(), 0) << " s.\n\n";
+     << Fixed(r["wall_s"].get<double>(), 0) << " s for " << r["run_now"]["rollouts"].get<int>()
+     << " rollouts and " << r["run_now"]["probed_grasps"].get<int>() << " probes run now (the rest were on disk).\n\n";
 
   md << "| figure | value | target | met | what the thesis' model leaves out |\n|---|---|---|---|---|\n";
-  for (const auto& a : r["axes"]) {
+  for (size_t k = 0; k < r["axes"].size(); ++k) {
+    const nlohmann::json& a = r["axes"][k];
     const bool ok = a["within_25_percent"].get<bool>();
     md << "| τmax " << a["axis"].get<std::string>() << ": calibrated / probe [N·m] | "
        << Fixed(Num(a["calibrated_Nm"]), 3) << " / " << Fixed(Num(a["probe_Nm"]), 3) << " ("
        << Percent(Num(a["relative_to_probe"])) << ") | within 25 % | " << (ok ? "yes" : "no") << " | "
-       << (ok ? (a["identified"].get<bool>() ? "" : "(met, but the axis is not identified by the rollouts: " + AxisNote(a) + ")")
-              : AxisNote(a))
+       << (ok ? (a["identified"].get<bool>() ? "" : "(met, but not identified by the rollouts) " + AxisNote(a, r, k))
+              : AxisNote(a, r, k))
        << " |\n";
   }
   for (const char* test : {"lift", "slide"}) {

@@ -47,7 +47,7 @@ inline const Eigen::Vector3d kThesisOrderTauMax_Nm{0.5, 0.1, 1.0};
 struct CalibrationExperimentOptions {
   std::string out_dir;                  // DIR
   std::vector<std::string> objects;     // built-in names or object files (default: all built-ins)
-  int count = 24;                       // grasps proposed per object [-]
+  int count = 40;                       // grasps proposed per object [-]
   int threads = 2;                      // worker threads (results do not depend on it)
   std::uint64_t seed = 1;               // proposer and rollout seed
   int slide_directions = 8;             // K slide rollouts per grasp, θ_k = 2πk/K
