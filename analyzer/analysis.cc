@@ -8,6 +8,7 @@
 #include <unordered_map>
 
 #include "analyzer/error.h"
+#include "analyzer/geometry.h"
 #include "analyzer/json_util.h"
 
 namespace graspscore {
@@ -76,8 +77,8 @@ namespace {
 
 // Ranks cluster representatives by margin(g); writes rank and recommended via the setters.
 template <typename MarginOf, typename SetRank>
-void RankBy(std::vector<GraspAnalysis>& grasps, int num_clusters, const RankingParams& ranking,
-            MarginOf margin_of, SetRank set_rank) {
+void RankBy(std::vector<GraspAnalysis>& grasps, int num_clusters, int recommended_count,
+            double margin_threshold, MarginOf margin_of, SetRank set_rank) {
   std::vector<int> best(static_cast<size_t>(num_clusters), -1);
   for (size_t i = 0; i < grasps.size(); ++i) {
     int& b = best[static_cast<size_t>(grasps[i].cluster)];
@@ -89,8 +90,8 @@ void RankBy(std::vector<GraspAnalysis>& grasps, int num_clusters, const RankingP
   });
   for (size_t r = 0; r < best.size(); ++r) {
     GraspAnalysis& g = grasps[static_cast<size_t>(best[r])];
-    const bool recommended = static_cast<int>(r) < ranking.recommended_count &&
-                             margin_of(g) <= ranking.margin_threshold;
+    const bool recommended = static_cast<int>(r) < recommended_count &&
+                             margin_of(g) <= margin_threshold;
     set_rank(g, static_cast<int>(r) + 1, recommended);
   }
 }
@@ -109,19 +110,46 @@ void RankAndRecommend(std::vector<GraspAnalysis>& grasps, const GripperSpec& gri
     grasps[i].recommended_lift = grasps[i].recommended_slide = false;
     num_clusters = std::max(num_clusters, cluster[i] + 1);
   }
-  RankBy(grasps, num_clusters, gripper.ranking,
+  const RankingParams& rp = gripper.ranking;
+  RankBy(grasps, num_clusters, rp.recommended_count, rp.margin_threshold,
          [](const GraspAnalysis& g) { return g.lift.margin; },
          [](GraspAnalysis& g, int rank, bool rec) {
            g.rank_lift = rank;
            g.recommended_lift = rec;
          });
-  RankBy(grasps, num_clusters, gripper.ranking,
+  RankBy(grasps, num_clusters, rp.recommended_count, rp.slide_margin_threshold,
          [](const GraspAnalysis& g) { return g.slide.margin; },
          [](GraspAnalysis& g, int rank, bool rec) {
            g.rank_slide = rank;
            g.recommended_slide = rec;
          });
 }
+
+std::string SettleReport::Message(const std::string& object) const {
+  if (ok()) return "";
+  constexpr double kDeg = 180 / std::numbers::pi;
+  std::string m = object + (at_rest ? " came to rest" : " did not come to rest within " +
+                                                            FormatShort(time_s) + " s of settling");
+  if (moved_m > tolerance_m || turned_rad > tolerance_rad)
+    m += std::string(at_rest ? "" : ",") + " after moving " + FormatShort(1e3 * moved_m) +
+         " mm and turning " + FormatShort(turned_rad * kDeg) + "° from its modelled pose (tolerance " +
+         FormatShort(1e3 * tolerance_m) + " mm, " + FormatShort(tolerance_rad * kDeg) + "°)";
+  return m + ": grasps are analysed at the pose it settled in, and rollouts start from it";
+}
+
+namespace {
+
+// Analyses one grasp whose contacts are known.
+void AnalyzeOne(const TorqueScene& scene, const AnalysisOptions& options, GraspAnalysis& g) {
+  const GraspLoadPoint lp = LoadPointOf(g);
+  g.tau_max_G = GraspLimits(scene.model, scene.params, g.features);
+  g.lift = AnalyzeLift(scene, g.grasp.X_OG, lp);
+  g.slide = AnalyzeSlide(scene, g.grasp.X_OG, lp, options.per_direction ? &g.slide_per_direction : nullptr);
+}
+
+}  // namespace
+
+GraspLoadPoint LoadPointOf(const GraspAnalysis& g) { return {g.contacts.pivot_G, g.features}; }
 
 Analysis AnalyzeGrasps(const ObjectModel& object, const GripperSpec& gripper,
                        const std::vector<Grasp>& grasps, const AnalysisOptions& options) {
@@ -130,18 +158,32 @@ Analysis AnalyzeGrasps(const ObjectModel& object, const GripperSpec& gripper,
   a.mass_kg = object.props_O.mass_kg;
   a.com_O = object.props_O.com_m;
   a.X_WO = object.X_WO;
+  a.pad_friction = object.friction;
+  a.support = SupportOf(object, object.X_WO);
   a.gripper = gripper;
   a.options = options;
+  a.options.model = a.model();
   const TorqueScene scene = SceneOf(a);
+  const std::vector<PartBound> bounds = PartBounds(object);
   a.grasps.resize(grasps.size());
   for (size_t i = 0; i < grasps.size(); ++i) {
     GraspAnalysis& g = a.grasps[i];
     g.grasp = grasps[i];
-    g.lift = AnalyzeLift(scene, g.grasp.X_OG);
-    g.slide = AnalyzeSlide(scene, g.grasp.X_OG,
-                           options.per_direction ? &g.slide_per_direction_tau_G : nullptr);
+    g.contacts = FindContacts(object, gripper, g.grasp.X_OG, g.grasp.width_m, &bounds);
+    g.features = {gripper.grip_force_N, object.friction, g.contacts.separation_m};
+    AnalyzeOne(scene, a.options, g);
   }
   RankAndRecommend(a.grasps, gripper);
+  return a;
+}
+
+Analysis Reanalyze(const Analysis& analysis, TorqueModel model, const ModelParams& params) {
+  Analysis a = analysis;
+  a.options.model = model;
+  a.gripper.params = params;
+  const TorqueScene scene = SceneOf(a);
+  for (GraspAnalysis& g : a.grasps) AnalyzeOne(scene, a.options, g);
+  RankAndRecommend(a.grasps, a.gripper);
   return a;
 }
 
@@ -151,64 +193,184 @@ TorqueScene SceneOf(const Analysis& a) {
   s.p_OC = a.com_O;
   s.mass_kg = a.mass_kg;
   s.table_friction = a.options.table_friction;
-  s.tau_max_Nm = a.gripper.tau_max_Nm;
   s.slide_directions = a.options.slide_directions;
+  s.model = a.model();
+  s.params = a.gripper.params;
+  s.support = a.support;
   return s;
 }
+
+nlohmann::json ModelParamsToJson(const ModelParams& p) {
+  return {{"tau_max_Nm", Vec3ToJson(p.tau_max_Nm)},
+          {"contact_lever_m", Vec3ToJson(p.contact_lever_m)},
+          {"wedge_factor", p.wedge_factor}};
+}
+
+nlohmann::json SupportToJson(const SupportRegion& s) {
+  nlohmann::json hull = nlohmann::json::array();
+  for (const Eigen::Vector2d& p : s.hull_W) hull.push_back({p.x(), p.y()});
+  return {{"z_m", s.z_W}, {"hull_xy_m", std::move(hull)}};
+}
+
+nlohmann::json SettleToJson(const SettleReport& s) {
+  return {{"at_rest", s.at_rest},        {"time_s", s.time_s},
+          {"moved_m", s.moved_m},        {"turned_rad", s.turned_rad},
+          {"tolerance_m", s.tolerance_m}, {"tolerance_rad", s.tolerance_rad},
+          {"ok", s.ok()}};
+}
+
+namespace {
+
+nlohmann::json ContactsToJson(const GraspContacts& c) {
+  if (!c.found) return {{"found", false}, {"why_not", c.why_not}};
+  return {{"found", true},
+          {"plus_G", Vec3ToJson(c.plus_G)},
+          {"minus_G", Vec3ToJson(c.minus_G)},
+          {"separation_m", c.separation_m}};
+}
+
+nlohmann::json SlideToJson(const GraspAnalysis& g, double deg_per_step) {
+  nlohmann::json slide = {{"tau_G", Vec3ToJson(g.slide.tau_G)},
+                          {"worst_direction_deg", g.slide.worst_direction * deg_per_step},
+                          {"margin", FiniteOrNull(g.slide.margin)},
+                          {"stable", g.slide.stable},
+                          {"jammed", g.slide.jammed}};
+  if (g.slide_per_direction.empty()) return slide;
+  nlohmann::json per = nlohmann::json::array();
+  for (size_t k = 0; k < g.slide_per_direction.size(); ++k) {
+    const SlideDirection& d = g.slide_per_direction[k];
+    per.push_back({{"direction_deg", static_cast<double>(k) * deg_per_step},
+                   {"tau_G", Vec3ToJson(d.tau_G)},
+                   {"normal_force_N", d.normal_force_N},
+                   {"critical_friction", FiniteOrNull(d.critical_friction)},
+                   {"margin", FiniteOrNull(d.margin)}});
+  }
+  slide["per_direction"] = std::move(per);
+  return slide;
+}
+
+}  // namespace
 
 nlohmann::json AnalysisToJson(const Analysis& a) {
   const double deg_per_step = 360.0 / a.options.slide_directions;
   nlohmann::json grasps = nlohmann::json::array();
   for (const GraspAnalysis& g : a.grasps) {
-    nlohmann::json slide = {{"tau_G", Vec3ToJson(g.slide.tau_G)},
-                            {"worst_direction_deg", g.slide.worst_direction * deg_per_step},
-                            {"margin", g.slide.margin},
-                            {"stable", g.slide.stable}};
-    if (!g.slide_per_direction_tau_G.empty()) {
-      nlohmann::json per = nlohmann::json::array();
-      for (size_t k = 0; k < g.slide_per_direction_tau_G.size(); ++k)
-        per.push_back({{"direction_deg", static_cast<double>(k) * deg_per_step},
-                       {"tau_G", Vec3ToJson(g.slide_per_direction_tau_G[k])}});
-      slide["per_direction"] = std::move(per);
-    }
     grasps.push_back({{"id", g.grasp.id},
                       {"X_OG", PoseToJson(g.grasp.X_OG)},
                       {"width", g.grasp.width_m},
                       {"score", g.grasp.score},
+                      {"pivot_G", Vec3ToJson(g.contacts.pivot_G)},
+                      {"contacts", ContactsToJson(g.contacts)},
+                      {"tau_max_G", Vec3ToJson(g.tau_max_G)},
                       {"lift",
                        {{"tau_G", Vec3ToJson(g.lift.tau_G)},
-                        {"margin", g.lift.margin},
+                        {"margin", FiniteOrNull(g.lift.margin)},
                         {"stable", g.lift.stable}}},
-                      {"slide", std::move(slide)},
+                      {"slide", SlideToJson(g, deg_per_step)},
                       {"cluster", g.cluster},
                       {"rank", {{"lift", g.rank_lift}, {"slide", g.rank_slide}}},
                       {"recommended_lift", g.recommended_lift},
                       {"recommended_slide", g.recommended_slide}});
   }
   const GripperSpec& gs = a.gripper;
-  return {{"schema", "graspscore.analysis/1"},
-          {"object",
-           {{"name", a.object_name},
-            {"mass", a.mass_kg},
-            {"com_O", Vec3ToJson(a.com_O)},
-            {"X_WO", PoseToJson(a.X_WO)}}},
-          {"gripper",
-           {{"name", gs.name},
-            {"tau_max", Vec3ToJson(gs.tau_max_Nm)},
-            {"tau_max_source", gs.tau_max_source},
-            {"max_opening_m", gs.max_opening_m},
-            {"grip_force_N", gs.grip_force_N},
-            {"clustering",
-             {{"position_threshold_m", gs.clustering.position_threshold_m},
-              {"angle_threshold_rad", gs.clustering.angle_threshold_rad}}},
-            {"ranking",
-             {{"margin_threshold", gs.ranking.margin_threshold},
-              {"recommended_count", gs.ranking.recommended_count}}}}},
-          {"table_friction", a.options.table_friction},
-          {"slide_directions", a.options.slide_directions},
-          {"gravity", kGravity},
-          {"grasps", std::move(grasps)}};
+  nlohmann::json doc = {
+      {"schema", "graspscore.analysis/1"},
+      {"model", TorqueModelName(a.model())},
+      {"model_params", ModelParamsToJson(gs.params)},
+      {"object",
+       {{"name", a.object_name},
+        {"mass", a.mass_kg},
+        {"com_O", Vec3ToJson(a.com_O)},
+        {"X_WO", PoseToJson(a.X_WO)},
+        {"pad_friction", a.pad_friction},
+        {"support", SupportToJson(a.support)}}},
+      {"gripper",
+       {{"name", gs.name},
+        {"tau_max", Vec3ToJson(gs.params.tau_max_Nm)},
+        {"tau_max_source", gs.tau_max_source},
+        {"max_opening_m", gs.max_opening_m},
+        {"grip_force_N", gs.grip_force_N},
+        {"clustering",
+         {{"position_threshold_m", gs.clustering.position_threshold_m},
+          {"angle_threshold_rad", gs.clustering.angle_threshold_rad}}},
+        {"ranking",
+         {{"margin_threshold", gs.ranking.margin_threshold},
+          {"slide_margin_threshold", gs.ranking.slide_margin_threshold},
+          {"recommended_count", gs.ranking.recommended_count}}}}},
+      {"table_friction", a.options.table_friction},
+      {"slide_directions", a.options.slide_directions},
+      {"gravity", kGravity},
+      {"grasps", std::move(grasps)}};
+  if (a.settle) doc["settle"] = SettleToJson(*a.settle);
+  return doc;
 }
+
+namespace {
+
+SupportRegion SupportFromJson(const nlohmann::json& j, const std::string& path) {
+  SupportRegion s;
+  s.z_W = Number(j, "z_m", path + ": object.support", 0.0);
+  const auto& hull = Require(j, "hull_xy_m", path, "object.support");
+  if (!hull.is_array()) ThrowInput(path, "object.support.hull_xy_m", "expected an array of [x, y]");
+  for (size_t i = 0; i < hull.size(); ++i) {
+    const auto& p = hull[i];
+    const std::string field = "object.support.hull_xy_m[" + std::to_string(i) + "]";
+    if (!p.is_array() || p.size() != 2 || !p[0].is_number() || !p[1].is_number())
+      ThrowInput(path, field, "expected [x, y], got " + p.dump());
+    s.hull_W.emplace_back(p[0].get<double>(), p[1].get<double>());
+    if (!s.hull_W.back().allFinite()) ThrowInput(path, field, "must be finite, got " + p.dump());
+  }
+  return s;
+}
+
+GraspContacts ContactsFromJson(const nlohmann::json& e, const std::string& path,
+                               const std::string& prefix) {
+  GraspContacts c;
+  if (e.contains("pivot_G")) c.pivot_G = Vec3FromJson(e["pivot_G"], path, prefix + ".pivot_G");
+  if (!e.contains("contacts")) return c;
+  const auto& j = e["contacts"];
+  const std::string where = prefix + ".contacts";
+  c.found = j.value("found", false);
+  c.why_not = j.value("why_not", "");
+  if (!c.found) return c;
+  c.plus_G = Vec3FromJson(Require(j, "plus_G", path, where), path, where + ".plus_G");
+  c.minus_G = Vec3FromJson(Require(j, "minus_G", path, where), path, where + ".minus_G");
+  c.separation_m = Number(j, "separation_m", path + ": " + where, 0.0);
+  if (c.separation_m < 0)
+    ThrowInput(path, where + ".separation_m", "must be ≥ 0, got " + FormatNumber(c.separation_m));
+  return c;
+}
+
+void ReadGripperSection(const nlohmann::json& gr, const std::string& path, GripperSpec& g) {
+  g.name = gr.value("name", g.name);
+  g.params.tau_max_Nm = Vec3FromJson(Require(gr, "tau_max", path, "gripper"), path, "gripper.tau_max");
+  for (int i = 0; i < 3; ++i)
+    if (!(g.params.tau_max_Nm[i] > 0))
+      ThrowInput(path, "gripper.tau_max[" + std::to_string(i) + "]",
+                 "must be > 0, got " + FormatNumber(g.params.tau_max_Nm[i]));
+  g.tau_max_source = gr.value("tau_max_source", g.tau_max_source);
+  g.max_opening_m = PositiveNumber(gr, "max_opening_m", path + ": gripper", g.max_opening_m);
+  g.grip_force_N = PositiveNumber(gr, "grip_force_N", path + ": gripper", g.grip_force_N);
+  if (gr.contains("clustering")) {
+    const auto& c = gr["clustering"];
+    const std::string where = path + ": gripper.clustering";
+    g.clustering.position_threshold_m =
+        PositiveNumber(c, "position_threshold_m", where, g.clustering.position_threshold_m);
+    g.clustering.angle_threshold_rad =
+        PositiveNumber(c, "angle_threshold_rad", where, g.clustering.angle_threshold_rad);
+  }
+  if (gr.contains("ranking")) {
+    const auto& r = gr["ranking"];
+    const std::string where = path + ": gripper.ranking";
+    g.ranking.margin_threshold = PositiveNumber(r, "margin_threshold", where, g.ranking.margin_threshold);
+    g.ranking.slide_margin_threshold =
+        PositiveNumber(r, "slide_margin_threshold", where, g.ranking.margin_threshold);
+    g.ranking.recommended_count =
+        static_cast<int>(PositiveNumber(r, "recommended_count", where, g.ranking.recommended_count));
+  }
+}
+
+}  // namespace
 
 Analysis ReadAnalysis(const std::string& path) {
   const nlohmann::json j = ReadJsonFile(path);
@@ -219,31 +381,20 @@ Analysis ReadAnalysis(const std::string& path) {
   a.mass_kg = PositiveNumber(obj, "mass", path + ": object", 0.0);
   a.com_O = Vec3FromJson(Require(obj, "com_O", path, "object"), path, "object.com_O");
   a.X_WO = PoseFromJson(Require(obj, "X_WO", path, "object"), path, "object.X_WO");
-  const auto& gr = Require(j, "gripper", path, "");
-  a.gripper.name = gr.value("name", a.gripper.name);
-  a.gripper.tau_max_Nm = Vec3FromJson(Require(gr, "tau_max", path, "gripper"), path,
-                                      "gripper.tau_max");
-  a.gripper.tau_max_source = gr.value("tau_max_source", a.gripper.tau_max_source);
-  a.gripper.max_opening_m = PositiveNumber(gr, "max_opening_m", path + ": gripper",
-                                           a.gripper.max_opening_m);
-  a.gripper.grip_force_N = PositiveNumber(gr, "grip_force_N", path + ": gripper",
-                                          a.gripper.grip_force_N);
-  if (gr.contains("clustering")) {
-    a.gripper.clustering.position_threshold_m = PositiveNumber(
-        gr["clustering"], "position_threshold_m", path + ": gripper.clustering",
-        a.gripper.clustering.position_threshold_m);
-    a.gripper.clustering.angle_threshold_rad = PositiveNumber(
-        gr["clustering"], "angle_threshold_rad", path + ": gripper.clustering",
-        a.gripper.clustering.angle_threshold_rad);
+  a.pad_friction = PositiveNumber(obj, "pad_friction", path + ": object", a.pad_friction);
+  if (obj.contains("support")) a.support = SupportFromJson(obj["support"], path);
+  ReadGripperSection(Require(j, "gripper", path, ""), path, a.gripper);
+  if (j.contains("model_params")) ReadModelParams(j["model_params"], path + ": model_params", a.gripper);
+  a.options.model = TorqueModel::kThesis;  // files without "model" predate the other models
+  if (j.contains("model")) {
+    const auto& m = j["model"];
+    const auto model = m.is_string() ? ParseTorqueModel(m.get<std::string>()) : std::nullopt;
+    if (!model) ThrowInput(path, "model", "expected \"thesis\", \"table\" or \"contact\", got " + m.dump());
+    a.options.model = *model;
   }
-  if (gr.contains("ranking")) {
-    a.gripper.ranking.margin_threshold = PositiveNumber(
-        gr["ranking"], "margin_threshold", path + ": gripper.ranking",
-        a.gripper.ranking.margin_threshold);
-    a.gripper.ranking.recommended_count = static_cast<int>(PositiveNumber(
-        gr["ranking"], "recommended_count", path + ": gripper.ranking",
-        a.gripper.ranking.recommended_count));
-  }
+  if (KnowsTheTable(*a.options.model) && a.support.hull_W.empty())
+    ThrowInput(path, "object.support", "missing: the " + std::string(TorqueModelName(*a.options.model)) +
+                                           " model needs the object's support region");
   a.options.table_friction = PositiveNumber(j, "table_friction", path, 0.5);
   a.options.slide_directions = static_cast<int>(PositiveNumber(j, "slide_directions", path, 16));
   const auto& arr = Require(j, "grasps", path, "");
@@ -259,9 +410,10 @@ Analysis ReadAnalysis(const std::string& path) {
     g.grasp.width_m = Number(e, "width", path + ": " + prefix, 0.0);
     g.grasp.score = Number(e, "score", path + ": " + prefix, 0.0);
     CheckGrasp(g.grasp, &a.gripper, path, prefix);
+    g.contacts = ContactsFromJson(e, path, prefix);
+    g.features = {a.gripper.grip_force_N, a.pad_friction, g.contacts.separation_m};
     // Torques are recomputed from the file's own scene so that they are always consistent.
-    g.lift = AnalyzeLift(scene, g.grasp.X_OG);
-    g.slide = AnalyzeSlide(scene, g.grasp.X_OG);
+    AnalyzeOne(scene, a.options, g);
     g.cluster = e.value("cluster", -1);
     if (e.contains("rank")) {
       g.rank_lift = e["rank"].value("lift", 0);
@@ -270,6 +422,17 @@ Analysis ReadAnalysis(const std::string& path) {
     g.recommended_lift = e.value("recommended_lift", false);
     g.recommended_slide = e.value("recommended_slide", false);
     a.grasps.push_back(std::move(g));
+  }
+  if (j.contains("settle")) {
+    const auto& st = j["settle"];
+    SettleReport r;
+    r.at_rest = st.value("at_rest", true);
+    r.time_s = Number(st, "time_s", path + ": settle", 0.0);
+    r.moved_m = Number(st, "moved_m", path + ": settle", 0.0);
+    r.turned_rad = Number(st, "turned_rad", path + ": settle", 0.0);
+    r.tolerance_m = Number(st, "tolerance_m", path + ": settle", r.tolerance_m);
+    r.tolerance_rad = Number(st, "tolerance_rad", path + ": settle", r.tolerance_rad);
+    a.settle = r;
   }
   return a;
 }

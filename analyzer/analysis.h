@@ -3,6 +3,7 @@
 #pragma once
 
 #include <nlohmann/json_fwd.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -16,14 +17,33 @@ namespace graspscore {
 struct AnalysisOptions {
   double table_friction = 0.5;  // μ_t between object and table [-]
   int slide_directions = 16;    // K, directions θ_k = 2πk/K
-  bool per_direction = false;   // keep τ_G of every slide direction
+  bool per_direction = false;   // keep every slide direction
+  std::optional<TorqueModel> model;  // default: the gripper spec's model
+};
+
+// How the object came to rest in simulation before it was analysed (graspscore run and the
+// experiments analyse at the settled pose); absent for analyses of a modelled pose.
+struct SettleReport {
+  bool at_rest = true;          // came to rest within the settle time
+  double time_s = 0.0;          // simulated settling time [s]
+  double moved_m = 0.0;         // CoM displacement from the modelled pose [m]
+  double turned_rad = 0.0;      // rotation from the modelled pose [rad]
+  double tolerance_m = 0.005;   // moved more than this: reported [m]
+  double tolerance_rad = 0.0873;  // turned more than this (5°): reported [rad]
+  // True when the object came to rest within the tolerances.
+  bool ok() const { return at_rest && moved_m <= tolerance_m && turned_rad <= tolerance_rad; }
+  // What went wrong, in one sentence ("" when ok()).
+  std::string Message(const std::string& object) const;
 };
 
 struct GraspAnalysis {
   Grasp grasp;
+  GraspContacts contacts;          // where the pads hold the object (pivot_G)
+  GraspFeatures features;          // grip force, pad friction, contact separation
+  Eigen::Vector3d tau_max_G = Eigen::Vector3d::Zero();  // the grasp's limits under the model [N·m]
   LiftResult lift;
   SlideResult slide;
-  std::vector<Eigen::Vector3d> slide_per_direction_tau_G;  // filled when per_direction
+  std::vector<SlideDirection> slide_per_direction;  // filled when per_direction
   int cluster = -1;           // 0-based cluster index
   int rank_lift = 0;          // 1-based rank among lift cluster representatives; 0 if none
   int rank_slide = 0;         // 1-based rank among slide cluster representatives; 0 if none
@@ -36,9 +56,14 @@ struct Analysis {
   double mass_kg = 0.0;
   Eigen::Vector3d com_O = Eigen::Vector3d::Zero();
   Pose X_WO = Pose::Identity();
+  double pad_friction = 0.8;       // the object's surface friction (pads) [-]
+  SupportRegion support;           // the object's support on the table at X_WO
+  std::optional<SettleReport> settle;
   GripperSpec gripper;
-  AnalysisOptions options;
+  AnalysisOptions options;         // options.model is always set in an analysis
   std::vector<GraspAnalysis> grasps;
+
+  TorqueModel model() const { return options.model.value_or(gripper.model); }
 };
 
 // Orientation distance [rad] between two grasp frames, treating G and G rotated by π about
@@ -57,8 +82,23 @@ void RankAndRecommend(std::vector<GraspAnalysis>& grasps, const GripperSpec& gri
 Analysis AnalyzeGrasps(const ObjectModel& object, const GripperSpec& gripper,
                        const std::vector<Grasp>& grasps, const AnalysisOptions& options);
 
+// Re-analyses an analysis' grasps (contacts kept) under another model or other parameters.
+Analysis Reanalyze(const Analysis& analysis, TorqueModel model, const ModelParams& params);
+
 // The TorqueScene an analysis was computed in.
 TorqueScene SceneOf(const Analysis& analysis);
+
+// The load point (pivot, features) of an analysed grasp.
+GraspLoadPoint LoadPointOf(const GraspAnalysis& g);
+
+// {tau_max_Nm, contact_lever_m, wedge_factor}.
+nlohmann::json ModelParamsToJson(const ModelParams& params);
+
+// {z_m, hull_xy_m: [[x, y], ...]}.
+nlohmann::json SupportToJson(const SupportRegion& support);
+
+// {at_rest, time_s, moved_m, turned_rad, tolerance_m, tolerance_rad, ok}.
+nlohmann::json SettleToJson(const SettleReport& settle);
 
 // graspscore.analysis/1 document.
 nlohmann::json AnalysisToJson(const Analysis& analysis);

@@ -4,11 +4,14 @@
 #include <cmath>
 #include <limits>
 #include <nlohmann/json.hpp>
+#include <random>
 #include <set>
 
 #include "analyzer/error.h"
+#include "analyzer/gripper.h"
 #include "analyzer/json_util.h"
 #include "analyzer/pose.h"
+#include "analyzer/torque.h"
 
 namespace graspscore {
 
@@ -28,12 +31,32 @@ std::optional<TestKind> ParseTestKind(std::string_view name) {
   return std::nullopt;
 }
 
-bool PredictStable(const Eigen::Vector3d& tau_G, const Eigen::Vector3d& tau_max_Nm) {
-  return (tau_G.cwiseAbs().array() <= tau_max_Nm.array()).all();
+const char* CensoringName(Censoring c) {
+  switch (c) {
+    case Censoring::kNone: return "none";
+    case Censoring::kHeld: return "held";
+    case Censoring::kBelow: return "below";
+  }
+  return "?";
 }
 
-bool PredictRecommended(const Eigen::Vector3d& tau_G, const Limits& limits) {
-  return PredictStable(tau_G, limits.margin_threshold * limits.tau_max_Nm);
+std::optional<Censoring> ParseCensoring(std::string_view name) {
+  for (Censoring c : {Censoring::kNone, Censoring::kHeld, Censoring::kBelow})
+    if (name == CensoringName(c)) return c;
+  return std::nullopt;
+}
+
+double ExampleMargin(const LabelledExample& e, const Limits& limits) {
+  double m = TorqueMargin(e.tau_G, GraspLimits(limits.model, limits.params, e.features));
+  if (e.test == TestKind::kSlide && KnowsTheTable(limits.model))
+    m = std::max(m, JamIndex(e.table_friction, e.critical_friction, limits.params.wedge_factor));
+  return m;
+}
+
+bool PredictStable(const LabelledExample& e, const Limits& limits) { return ExampleMargin(e, limits) <= 1.0; }
+
+bool PredictRecommended(const LabelledExample& e, const Limits& limits) {
+  return ExampleMargin(e, limits) <= limits.ThresholdFor(e.test);
 }
 
 void ConfusionMatrix::Add(bool predicted_stable, const LabelledExample& e) {
@@ -80,21 +103,24 @@ void AgreementReport::Add(bool predicted_stable, const LabelledExample& e) {
   by_object[e.object].Add(predicted_stable, e);
 }
 
-AgreementReport Agreement(const std::vector<LabelledExample>& examples,
-                          const Eigen::Vector3d& tau_max_Nm) {
+AgreementReport Agreement(const std::vector<LabelledExample>& examples, const Limits& limits) {
   AgreementReport r;
-  for (const auto& e : examples) r.Add(PredictStable(e.tau_G, tau_max_Nm), e);
+  for (const auto& e : examples) r.Add(PredictStable(e, limits), e);
   return r;
 }
 
 AgreementReport AgreementRecommended(const std::vector<LabelledExample>& examples,
                                      const Limits& limits) {
   AgreementReport r;
-  for (const auto& e : examples) r.Add(PredictRecommended(e.tau_G, limits), e);
+  for (const auto& e : examples) r.Add(PredictRecommended(e, limits), e);
   return r;
 }
 
 namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr const char* kAxisNames[3] = {"x", "y", "z"};
+constexpr double kInformative = 4.0;  // bounds within this factor of the fit bracket it
 
 // A threshold strictly inside the gap (lower, upper]: the geometric midpoint, or half of
 // upper when lower is 0.
@@ -102,151 +128,343 @@ double GapMidpoint(double lower, double upper) {
   return lower > 0 ? std::sqrt(lower * upper) : 0.5 * upper;
 }
 
-// The training set in the form the fit works on.
-struct FitData {
-  std::vector<Eigen::Vector3d> abs_tau;  // |τ_G| per example
-  std::vector<char> stable;
-  long long P = 0;  // stable examples
-  long long N = 0;  // unstable examples
+// ---- Censored log-normal fit of one axis ----------------------------------------------
+
+// One piece of evidence: the grasp's limit L lies in (lower, upper] [N·m]; the model's
+// limit of that grasp is alpha·θ + beta.
+struct Evidence {
+  int grasp = 0;     // index of the grasp (for the bootstrap)
+  double lower = 0;  // 0: unbounded below
+  double upper = kInf;
+  double alpha = 1, beta = 0;
+  bool critical = false;
 };
 
-FitData MakeFitData(const std::vector<LabelledExample>& examples) {
-  FitData d;
-  d.abs_tau.reserve(examples.size());
-  d.stable.reserve(examples.size());
-  for (const auto& e : examples) {
-    d.abs_tau.push_back(e.tau_G.cwiseAbs());
-    d.stable.push_back(e.stable ? 1 : 0);
-    (e.stable ? d.P : d.N) += 1;
+// log P(L ∈ (lower, upper]) for log L ~ N(log mean, σ²).
+double LogIntervalProbability(const Evidence& e, double mean, double sigma) {
+  const double lm = std::log(mean);
+  const double za = e.lower > 0 ? (std::log(e.lower) - lm) / sigma : -kInf;
+  const double zb = std::isfinite(e.upper) ? (std::log(e.upper) - lm) / sigma : kInf;
+  // Φ(zb) − Φ(za), from whichever tail keeps the difference accurate.
+  double p;
+  if (za > 0) p = 0.5 * (std::erfc(za / std::sqrt(2.0)) - std::erfc(zb / std::sqrt(2.0)));
+  else p = 0.5 * (std::erfc(-zb / std::sqrt(2.0)) - std::erfc(-za / std::sqrt(2.0)));
+  return std::log(std::max(p, 1e-300));
+}
+
+struct AxisEstimate {
+  double theta = 0, sigma = 0, loglik = -kInf;
+};
+
+double LogLikelihood(const std::vector<Evidence>& ev, const std::vector<double>& weight,
+                     double theta, double sigma) {
+  double s = 0;
+  for (size_t k = 0; k < ev.size(); ++k) {
+    if (weight[k] == 0) continue;
+    const double mean = ev[k].alpha * theta + ev[k].beta;
+    if (!(mean > 0)) return -kInf;
+    s += weight[k] * LogIntervalProbability(ev[k], mean, sigma);
   }
-  return d;
+  return s;
 }
 
-// Example i passes every axis except `skip` (−1: every axis).
-bool Passes(const FitData& d, size_t i, const Eigen::Vector3d& t, int skip) {
-  for (int a = 0; a < 3; ++a)
-    if (a != skip && d.abs_tau[i][a] > t[a]) return false;
-  return true;
+// Maximises f over [lo, hi] by golden-section search (f unimodal there).
+template <typename F>
+double GoldenMax(F f, double lo, double hi, int iterations) {
+  const double r = 0.5 * (std::sqrt(5.0) - 1);
+  double a = lo, b = hi, c = b - r * (b - a), d = a + r * (b - a);
+  double fc = f(c), fd = f(d);
+  for (int i = 0; i < iterations; ++i) {
+    if (fc >= fd) {
+      b = d, d = c, fd = fc, c = b - r * (b - a), fc = f(c);
+    } else {
+      a = c, c = d, fc = fd, d = a + r * (b - a), fd = f(d);
+    }
+  }
+  return fc >= fd ? c : d;
 }
 
-// BA·2PN − PN = TP·N − FP·P: the balanced accuracy as an exact integer score.
-long long Score(const FitData& d, const Eigen::Vector3d& t) {
-  long long tp = 0, fp = 0;
-  for (size_t i = 0; i < d.stable.size(); ++i)
-    if (Passes(d, i, t, -1)) (d.stable[i] ? tp : fp) += 1;
-  return tp * d.N - fp * d.P;
+// The best σ for a θ, and the log-likelihood there.
+AxisEstimate ProfileSigma(const std::vector<Evidence>& ev, const std::vector<double>& w, double theta) {
+  const auto f = [&](double log_sigma) { return LogLikelihood(ev, w, theta, std::exp(log_sigma)); };
+  const double ls = GoldenMax(f, std::log(0.01), std::log(3.0), 30);
+  return {theta, std::exp(ls), f(ls)};
 }
 
-// The best cut on one axis with the other two held.
-struct AxisCut {
-  double threshold = 0.0;
-  long long score = 0;  // Score() with this threshold
+// θ ↔ search coordinate s: log θ for limits through the origin (beta = 0 everywhere), θ
+// itself otherwise (contact levers may be 0).
+struct ThetaSpace {
+  bool log_space = true;
+  double lo = 0, hi = 1;
+  double Theta(double s) const { return log_space ? std::exp(s) : s; }
 };
 
-// The best threshold on `axis` with the other two held at t (see the header comment).
-AxisCut BestAxisCut(const FitData& d, const Eigen::Vector3d& t, int axis, double prior) {
-  std::vector<std::pair<double, char>> v;
-  for (size_t i = 0; i < d.stable.size(); ++i)
-    if (Passes(d, i, t, axis)) v.emplace_back(d.abs_tau[i][axis], d.stable[i]);
-  if (v.empty()) return {t[axis], 0};  // the axis decides nothing here
-  std::sort(v.begin(), v.end());
-  // Distinct values and the counts admitted by the cut after each group.
+ThetaSpace SpaceOf(const std::vector<Evidence>& ev) {
+  ThetaSpace sp;
+  double hi = 0, lo = kInf;
+  for (const Evidence& e : ev) {
+    sp.log_space &= e.beta == 0;
+    for (double b : {e.lower, e.upper})
+      if (b > 0 && std::isfinite(b)) {
+        const double t = (b - e.beta) / e.alpha;
+        if (t > 0) hi = std::max(hi, t), lo = std::min(lo, t);
+      }
+  }
+  if (!(hi > 0)) hi = lo = 1;
+  if (sp.log_space) {
+    sp.lo = std::log(lo / 10);
+    sp.hi = std::log(hi * 10);
+  } else {
+    sp.lo = 0;
+    sp.hi = 3 * hi;
+  }
+  return sp;
+}
+
+// The maximum-likelihood θ and σ (grid over θ, then golden refinement around the best).
+AxisEstimate FitAxisEvidence(const std::vector<Evidence>& ev, const std::vector<double>& w,
+                             const ThetaSpace& sp, int grid) {
+  AxisEstimate best;
+  double best_s = sp.lo;
+  const double step = (sp.hi - sp.lo) / grid;
+  for (int i = 0; i <= grid; ++i) {
+    const double s = sp.lo + i * step;
+    const AxisEstimate e = ProfileSigma(ev, w, sp.Theta(s));
+    if (e.loglik > best.loglik) best = e, best_s = s;
+  }
+  const double s = GoldenMax([&](double x) { return ProfileSigma(ev, w, sp.Theta(x)).loglik; },
+                             std::max(sp.lo, best_s - step), std::min(sp.hi, best_s + step), 30);
+  const AxisEstimate refined = ProfileSigma(ev, w, sp.Theta(s));
+  return refined.loglik >= best.loglik ? refined : best;
+}
+
+// ---- Evidence from the data --------------------------------------------------------
+
+// Grasp keys ("object/grasp_id") → index.
+struct GraspIndex {
+  std::map<std::string, int> index;
+  int Of(const std::string& object, const std::string& grasp) {
+    return index.emplace(object + "/" + grasp, static_cast<int>(index.size())).first->second;
+  }
+};
+
+// alpha, beta of the grasp's limit about `axis`: L = alpha·θ + beta.
+std::pair<double, double> LimitForm(TorqueModel model, int axis, const GraspFeatures& f) {
+  if (model != TorqueModel::kContact) return {1.0, 0.0};
+  if (axis == 1) return {f.grip_force_N * f.pad_friction, 0.0};
+  return {f.grip_force_N, f.grip_force_N * f.pad_friction * f.separation_m};
+}
+
+// The axis a failure at load τ is put down to: the one loaded most relative to its limit.
+int FailingAxis(const Eigen::Vector3d& tau_G, const Limits& limits, const GraspFeatures& f) {
+  const Eigen::Vector3d ratio = tau_G.cwiseAbs().cwiseQuotient(GraspLimits(limits.model, limits.params, f));
+  int a = 0;
+  ratio.maxCoeff(&a);
+  return a;
+}
+
+// Every piece of evidence on `axis`, with failures attributed under `limits`.
+std::vector<Evidence> AxisEvidence(const CalibrationData& data, const Limits& limits, int axis,
+                                   GraspIndex& grasps) {
+  std::vector<Evidence> ev;
+  const auto add = [&](const std::string& obj, const std::string& id, const GraspFeatures& f,
+                       double lower, double upper, bool critical) {
+    const auto [alpha, beta] = LimitForm(limits.model, axis, f);
+    ev.push_back({grasps.Of(obj, id), lower, upper, alpha, beta, critical});
+  };
+  for (const LabelledExample& e : data.examples) {
+    if (e.test == TestKind::kSlide || e.slipped) continue;
+    const double load = std::abs(e.tau_G[axis]);
+    if (e.stable) {
+      if (load > 0) add(e.object, e.grasp_id, e.features, load, kInf, false);
+    } else if (FailingAxis(e.tau_G, limits, e.features) == axis && load > 0) {
+      add(e.object, e.grasp_id, e.features, 0.0, load, false);
+    }
+  }
+  for (const CriticalLoad& c : data.loads) {
+    if (c.slipped) continue;
+    const int failing = c.axis >= 0 && c.censoring == Censoring::kNone ? c.axis
+                                                                       : FailingAxis(c.tau_G, limits, c.features);
+    const double load = std::abs(c.tau_G[axis]), prev = std::abs(c.tau_prev_G[axis]);
+    switch (c.censoring) {
+      case Censoring::kNone:
+        if (failing == axis && load > 0) add(c.object, c.grasp_id, c.features, std::min(prev, 0.999 * load), load, true);
+        else if (failing != axis && load > 0) add(c.object, c.grasp_id, c.features, load, kInf, true);
+        break;
+      case Censoring::kHeld:
+        if (load > 0) add(c.object, c.grasp_id, c.features, load, kInf, true);
+        break;
+      case Censoring::kBelow:
+        if (failing == axis && load > 0) add(c.object, c.grasp_id, c.features, 0.0, load, true);
+        break;
+    }
+  }
+  return ev;
+}
+
+// Counts of evidence bounding θ from below and above within kInformative of the fit.
+void CountBrackets(const std::vector<Evidence>& ev, double theta, ParamFit& f) {
+  f.n_lower = f.n_upper = f.n_critical = 0;
+  for (const Evidence& e : ev) {
+    const double mean = e.alpha * theta + e.beta;
+    const bool lower = e.lower > 0 && e.lower >= mean / kInformative;
+    const bool upper = std::isfinite(e.upper) && e.upper <= mean * kInformative;
+    f.n_lower += lower;
+    f.n_upper += upper;
+    f.n_critical += e.critical && (lower || upper);
+  }
+}
+
+// Bootstrap interval of θ: grasps resampled with replacement.
+void BootstrapAxis(const std::vector<Evidence>& ev, const ThetaSpace& sp, const AxisEstimate& fit,
+                   const CalibrationParams& params, int axis, ParamFit& f) {
+  int n_grasps = 0;
+  for (const Evidence& e : ev) n_grasps = std::max(n_grasps, e.grasp + 1);
+  std::mt19937_64 rng(params.seed * 1000003ULL + static_cast<std::uint64_t>(axis));
+  std::vector<double> thetas;
+  ThetaSpace local = sp;  // search near the full-data fit
+  const double s0 = sp.log_space ? std::log(fit.theta) : fit.theta;
+  local.lo = sp.log_space ? s0 - std::log(4.0) : std::max(0.0, s0 - 3 * (sp.hi - sp.lo) / 40);
+  local.hi = sp.log_space ? s0 + std::log(4.0) : s0 + 3 * (sp.hi - sp.lo) / 40;
+  for (int b = 0; b < params.bootstrap; ++b) {
+    std::vector<double> count(static_cast<size_t>(n_grasps), 0.0);
+    for (int i = 0; i < n_grasps; ++i) count[rng() % static_cast<std::uint64_t>(n_grasps)] += 1;
+    std::vector<double> w(ev.size());
+    for (size_t k = 0; k < ev.size(); ++k) w[k] = count[static_cast<size_t>(ev[k].grasp)];
+    thetas.push_back(FitAxisEvidence(ev, w, local, 12).theta);
+  }
+  std::sort(thetas.begin(), thetas.end());
+  const auto at = [&](double q) {
+    const double pos = q * static_cast<double>(thetas.size() - 1);
+    const size_t i = static_cast<size_t>(pos);
+    const double t = pos - static_cast<double>(i);
+    return i + 1 < thetas.size() ? thetas[i] * (1 - t) + thetas[i + 1] * t : thetas[i];
+  };
+  f.interval_lo = at(0.5 - 0.5 * params.interval);
+  f.interval_hi = at(0.5 + 0.5 * params.interval);
+}
+
+double& ParamOf(Limits& l, int axis) {
+  return l.model == TorqueModel::kContact ? l.params.contact_lever_m[axis] : l.params.tau_max_Nm[axis];
+}
+
+const char* ParamName(TorqueModel m) { return m == TorqueModel::kContact ? "contact_lever_m" : "tau_max_Nm"; }
+
+// Fits one axis given the attributions implied by `limits`; writes θ into `limits` when
+// identified.
+ParamFit FitAxis(const CalibrationData& data, Limits& limits, double prior, int axis,
+                 const CalibrationParams& params, bool with_interval) {
+  GraspIndex grasps;
+  const std::vector<Evidence> ev = AxisEvidence(data, limits, axis, grasps);
+  ParamFit f;
+  f.prior = prior;
+  f.value = prior;
+  const std::string name = std::string(ParamName(limits.model)) + "[" + kAxisNames[axis] + "]";
+  int upper = 0;
+  for (const Evidence& e : ev) upper += std::isfinite(e.upper);
+  if (upper == 0) {
+    CountBrackets(ev, prior, f);
+    f.why = "kept the prior: no rollout or critical load failed about " + std::string(kAxisNames[axis]) +
+            ", so the data bound " + name + " from below only";
+    return f;
+  }
+  const ThetaSpace sp = SpaceOf(ev);
+  const AxisEstimate est = FitAxisEvidence(ev, std::vector<double>(ev.size(), 1.0), sp, 60);
+  CountBrackets(ev, est.theta, f);
+  if (f.n_lower < params.min_bracketing || f.n_upper < params.min_bracketing) {
+    CountBrackets(ev, prior, f);
+    f.why = "kept the prior: " + std::to_string(f.n_lower) + " examples bound " + name + " from below and " +
+            std::to_string(f.n_upper) + " from above within a factor " + FormatShort(kInformative) + " (" +
+            std::to_string(params.min_bracketing) + " of each needed)";
+    return f;
+  }
+  f.identified = true;
+  f.value = est.theta;
+  f.spread = est.sigma;
+  f.why = "identified: " + std::to_string(f.n_lower) + " examples bound it from below and " +
+          std::to_string(f.n_upper) + " from above (" + std::to_string(f.n_critical) + " of them critical loads)";
+  ParamOf(limits, axis) = est.theta;
+  if (with_interval && params.bootstrap > 0) BootstrapAxis(ev, sp, est, params, axis, f);
+  return f;
+}
+
+// ---- The wedge factor ------------------------------------------------------------------
+
+ParamFit FitWedge(const std::vector<LabelledExample>& examples, Limits& limits) {
+  ParamFit f;
+  f.prior = f.value = limits.params.wedge_factor;
+  if (!KnowsTheTable(limits.model)) {
+    f.why = "not used: the thesis model's slides do not know the table";
+    return f;
+  }
+  // Each slide held by its torque flips to unstable once κ ≥ κ_k = μ*/μ_t.
+  std::vector<std::pair<double, char>> cut;
+  long long P = 0, N = 0;
+  for (const LabelledExample& e : examples) {
+    if (e.test != TestKind::kSlide) continue;
+    (e.stable ? P : N) += 1;
+    const double torque = TorqueMargin(e.tau_G, GraspLimits(limits.model, limits.params, e.features));
+    if (torque > 1) continue;
+    const double k = std::isfinite(e.critical_friction) && e.table_friction > 0
+                         ? e.critical_friction / e.table_friction : kInf;
+    if (std::isfinite(k)) cut.emplace_back(k, e.stable ? 1 : 0);
+  }
+  if (P == 0 || N == 0 || cut.empty()) {
+    f.why = "kept the prior: the slides hold one class only, or none can jam";
+    return f;
+  }
+  std::sort(cut.begin(), cut.end());
+  // Cut j: the first j values jam. Predicted stable: the rest (and the never-jamming ones,
+  // which add the same to every cut). Score = TP·N − FP·P.
   std::vector<double> values;
-  std::vector<long long> score{0};  // score[c]: cut admitting the first c groups
+  std::vector<long long> score;
   long long tp = 0, fp = 0;
-  for (size_t i = 0; i < v.size(); ++i) {
-    (v[i].second ? tp : fp) += 1;
-    if (i + 1 == v.size() || v[i + 1].first != v[i].first) {
-      values.push_back(v[i].first);
-      score.push_back(tp * d.N - fp * d.P);
-    }
+  for (const auto& c : cut) (c.second ? tp : fp) += 1;
+  values.push_back(0);
+  score.push_back(tp * N - fp * P);
+  for (size_t i = 0; i < cut.size(); ++i) {
+    (cut[i].second ? tp : fp) -= 1;
+    if (i + 1 < cut.size() && cut[i + 1].first == cut[i].first) continue;
+    values.push_back(cut[i].first);
+    score.push_back(tp * N - fp * P);
   }
-  const size_t G = values.size();
-  // Cut 0 admits nothing, which a positive threshold cannot do when the smallest value is 0.
-  const size_t first = values[0] > 0 ? 0 : 1;
-  const long long best = *std::max_element(score.begin() + static_cast<long>(first), score.end());
-  std::vector<size_t> tied;
-  for (size_t c = first; c <= G; ++c)
-    if (score[c] == best) tied.push_back(c);
-  const size_t c = tied[(tied.size() - 1) / 2];
-  if (c == G) return {prior >= values[G - 1] ? prior : values[G - 1], best};
-  if (c == 0) return {prior < values[0] ? prior : 0.5 * values[0], best};
-  return {GapMidpoint(values[c - 1], values[c]), best};
+  const long long best = *std::max_element(score.begin(), score.end());
+  std::vector<size_t> ties;
+  for (size_t j = 0; j < score.size(); ++j)
+    if (score[j] == best) ties.push_back(j);
+  const size_t j = ties[ties.size() / 2];
+  const size_t m = values.size() - 1;
+  f.n_upper = 0;
+  f.n_lower = 0;
+  for (const auto& c : cut) (c.first <= values[j] ? f.n_upper : f.n_lower) += 1;
+  if (j == 0 || j == m) {
+    f.why = std::string("kept the prior: the best cut lies ") + (j == 0 ? "below" : "above") +
+            " every slide's jamming point, so the data bound it from one side only";
+    return f;
+  }
+  f.identified = true;
+  f.value = j < m ? GapMidpoint(values[j], values[j + 1]) : values[j];
+  f.why = "identified: " + std::to_string(f.n_upper) + " slides jam below it and " + std::to_string(f.n_lower) +
+          " above (maximum slide balanced accuracy)";
+  limits.params.wedge_factor = f.value;
+  return f;
 }
 
-struct DescentResult {
-  Eigen::Vector3d t;
-  long long score = 0;
-  int steps = 0;
-  bool converged = false;
-};
-
-// Greedy coordinate ascent: each step moves the one axis whose best cut raises the score
-// most; at a local optimum every axis is centred among its tied cuts, and the ascent goes
-// on if that opened a better cut.
-DescentResult CoordinateDescent(const FitData& d, const Eigen::Vector3d& start,
-                                const Eigen::Vector3d& prior, int max_steps) {
-  DescentResult r;
-  r.t = start;
-  long long score = Score(d, r.t);
-  for (int step = 1; step <= max_steps; ++step) {
-    r.steps = step;
-    std::array<AxisCut, 3> cuts;
-    int best = -1;
-    for (int a = 0; a < 3; ++a) {
-      cuts[static_cast<size_t>(a)] = BestAxisCut(d, r.t, a, prior[a]);
-      const long long s = cuts[static_cast<size_t>(a)].score;
-      if (s > score && (best < 0 || s > cuts[static_cast<size_t>(best)].score)) best = a;
-    }
-    if (best >= 0) {
-      r.t[best] = cuts[static_cast<size_t>(best)].threshold;
-      score = cuts[static_cast<size_t>(best)].score;
-      continue;
-    }
-    bool moved = false;
-    for (int a = 0; a < 3; ++a) {
-      const double centred = BestAxisCut(d, r.t, a, prior[a]).threshold;
-      moved |= centred != r.t[a];
-      r.t[a] = centred;
-    }
-    if (!moved) {
-      r.converged = true;
-      break;
-    }
-    score = Score(d, r.t);
-  }
-  r.score = score;
-  return r;
-}
-
-// The data's bracket around each axis' threshold among the examples passing the others.
-std::array<AxisFit, 3> DescribeAxes(const FitData& d, const Eigen::Vector3d& t,
-                                    const Eigen::Vector3d& prior) {
-  std::array<AxisFit, 3> axes;
-  for (int a = 0; a < 3; ++a) {
-    AxisFit& f = axes[static_cast<size_t>(a)];
-    for (size_t i = 0; i < d.stable.size(); ++i) {
-      if (!Passes(d, i, t, a)) continue;
-      const double x = d.abs_tau[i][a];
-      if (x <= t[a])
-        f.lower_Nm = std::max(f.lower_Nm, x);
-      else if (!f.upper_Nm || x < *f.upper_Nm)
-        f.upper_Nm = x;
-    }
-    f.kept_prior = t[a] == prior[a];
-  }
-  return axes;
+std::vector<LabelledExample> OfTest(const std::vector<LabelledExample>& examples, TestKind test) {
+  std::vector<LabelledExample> out;
+  for (const auto& e : examples)
+    if ((test == TestKind::kSlide) == (e.test == TestKind::kSlide)) out.push_back(e);
+  return out;
 }
 
 }  // namespace
 
-double FitMarginThreshold(const std::vector<LabelledExample>& examples,
-                          const Eigen::Vector3d& tau_max_Nm, double prior_threshold,
-                          double recall_floor) {
+double FitMarginThreshold(const std::vector<LabelledExample>& examples, const Limits& limits,
+                          TestKind test, double prior_threshold, double recall_floor) {
   std::vector<std::pair<double, char>> v;
   long long P = 0;
-  for (const auto& e : examples) {
-    v.emplace_back(e.tau_G.cwiseAbs().cwiseQuotient(tau_max_Nm).maxCoeff(), e.stable ? 1 : 0);
+  for (const auto& e : OfTest(examples, test)) {
+    v.emplace_back(ExampleMargin(e, limits), e.stable ? 1 : 0);
     P += e.stable;
   }
   if (P == 0) return prior_threshold;
@@ -259,7 +477,7 @@ double FitMarginThreshold(const std::vector<LabelledExample>& examples,
     (v[i].second ? tp : fp) += 1;
     if (i + 1 < v.size() && v[i + 1].first == v[i].first) continue;
     values.push_back(v[i].first);
-    if (tp < need || values.back() <= 0) continue;
+    if (tp < need || values.back() <= 0 || !std::isfinite(values.back())) continue;
     // Precision tp/(tp+fp) ≥ best: ties go to the larger cut.
     if (best_c == 0 || tp * (best_tp + best_fp) >= best_tp * (tp + fp)) {
       best_c = values.size();
@@ -268,48 +486,48 @@ double FitMarginThreshold(const std::vector<LabelledExample>& examples,
     }
   }
   const size_t G = values.size();
-  if (best_c == 0) return prior_threshold;  // every margin is 0
-  if (best_c == G) return prior_threshold >= values[G - 1] ? prior_threshold : values[G - 1];
+  if (best_c == 0) return prior_threshold;  // every margin is 0 or infinite
+  if (best_c == G || !std::isfinite(values[best_c]))
+    return prior_threshold >= values[best_c - 1] ? prior_threshold : values[best_c - 1];
   return GapMidpoint(values[best_c - 1], values[best_c]);
 }
 
-FitResult FitLimits(const std::vector<LabelledExample>& examples, const Limits& prior,
-                    const CalibrationParams& params) {
-  const FitData d = MakeFitData(examples);
+FitResult FitLimits(const CalibrationData& data, const Limits& prior, const CalibrationParams& params,
+                    bool with_intervals) {
   FitResult r;
   r.limits = prior;
-  if (d.P == 0 || d.N == 0) {
-    r.balanced_accuracy = std::numeric_limits<double>::quiet_NaN();
-    r.warnings.push_back(
-        std::string("the ") + std::to_string(examples.size()) + " training examples are all " +
-        (d.P == 0 ? "unstable" : "stable") +
-        ": balanced accuracy is undefined and the prior limits are kept");
-    r.axes = DescribeAxes(d, prior.tau_max_Nm, prior.tau_max_Nm);
-    return r;
+  const auto fit_axes = [&](bool intervals) {
+    for (int a = 0; a < 3; ++a) {
+      Limits p = prior;
+      r.axes[static_cast<size_t>(a)] = FitAxis(data, r.limits, ParamOf(p, a), a, params, intervals);
+    }
+  };
+  // Failures are attributed to the axis they load most under the current fit: fit, re-attribute,
+  // fit again until nothing moves.
+  for (int round = 0; round < params.attribution_rounds; ++round) {
+    const ModelParams before = r.limits.params;
+    fit_axes(false);
+    if (before.tau_max_Nm == r.limits.params.tau_max_Nm &&
+        before.contact_lever_m == r.limits.params.contact_lever_m)
+      break;
   }
-  Eigen::Vector3d open = Eigen::Vector3d::Zero();
-  for (const auto& a : d.abs_tau) open = open.cwiseMax(a);
+  fit_axes(with_intervals);
   for (int a = 0; a < 3; ++a)
-    if (!(open[a] > 0)) open[a] = prior.tau_max_Nm[a];
-  const int steps = std::max(1, params.max_steps);
-  const DescentResult from_prior = CoordinateDescent(d, prior.tau_max_Nm, prior.tau_max_Nm, steps);
-  const DescentResult from_open = CoordinateDescent(d, open, prior.tau_max_Nm, steps);
-  const DescentResult& best = from_open.score > from_prior.score ? from_open : from_prior;
-  if (!best.converged)
-    r.warnings.push_back("coordinate ascent did not settle within " + std::to_string(steps) +
-                         " steps");
-  r.limits.tau_max_Nm = best.t;
-  r.steps = best.steps;
-  r.axes = DescribeAxes(d, best.t, prior.tau_max_Nm);
-  r.balanced_accuracy = BalancedAccuracy(Agreement(examples, best.t).all);
-  r.limits.margin_threshold =
-      FitMarginThreshold(examples, best.t, prior.margin_threshold, params.recall_floor);
+    if (!r.axes[static_cast<size_t>(a)].identified)
+      r.warnings.push_back(std::string(kAxisNames[a]) + ": " + r.axes[static_cast<size_t>(a)].why);
+  r.wedge = FitWedge(data.examples, r.limits);
+  r.limits.margin_threshold = FitMarginThreshold(data.examples, r.limits, TestKind::kLift,
+                                                 prior.margin_threshold, params.recall_floor);
+  r.limits.slide_margin_threshold = FitMarginThreshold(data.examples, r.limits, TestKind::kSlide,
+                                                       prior.slide_margin_threshold, params.recall_floor);
   return r;
 }
 
-std::map<std::string, int> AssignFolds(const std::vector<LabelledExample>& examples, int folds) {
+std::map<std::string, int> AssignFolds(const CalibrationData& data, int folds) {
   std::set<std::string> names;
-  for (const auto& e : examples) names.insert(e.object);
+  for (const auto& e : data.examples) names.insert(e.object);
+  for (const auto& c : data.loads) names.insert(c.object);
+  for (const auto& c : data.slides) names.insert(c.object);
   const int k = std::max(1, std::min(folds, static_cast<int>(names.size())));
   std::map<std::string, int> fold;
   int i = 0;
@@ -317,10 +535,23 @@ std::map<std::string, int> AssignFolds(const std::vector<LabelledExample>& examp
   return fold;
 }
 
-CrossValidation CrossValidate(const std::vector<LabelledExample>& examples, const Limits& prior,
+CalibrationData SelectFolds(const CalibrationData& data, const std::map<std::string, int>& fold_of,
+                            int fold, bool keep_fold) {
+  CalibrationData out;
+  const auto keep = [&](const std::string& o) { return (fold_of.at(o) == fold) == keep_fold; };
+  for (const auto& e : data.examples)
+    if (keep(e.object)) out.examples.push_back(e);
+  for (const auto& c : data.loads)
+    if (keep(c.object)) out.loads.push_back(c);
+  for (const auto& c : data.slides)
+    if (keep(c.object)) out.slides.push_back(c);
+  return out;
+}
+
+CrossValidation CrossValidate(const CalibrationData& data, const Limits& prior,
                               const CalibrationParams& params) {
   CrossValidation cv;
-  const std::map<std::string, int> fold = AssignFolds(examples, params.folds);
+  const std::map<std::string, int> fold = AssignFolds(data, params.folds);
   const int n_objects = static_cast<int>(fold.size());
   if (params.folds < 2 || n_objects < 2) {
     cv.warnings.push_back("k-fold validation by object needs at least 2 objects and 2 folds (got " +
@@ -335,53 +566,111 @@ CrossValidation CrossValidate(const std::vector<LabelledExample>& examples, cons
     FoldResult fr;
     for (const auto& [name, k] : fold)
       if (k == f) fr.held_out_objects.push_back(name);
-    std::vector<LabelledExample> train, test;
-    for (const auto& e : examples) (fold.at(e.object) == f ? test : train).push_back(e);
-    fr.fit = FitLimits(train, prior, params);
+    const CalibrationData train = SelectFolds(data, fold, f, false);
+    const CalibrationData test = SelectFolds(data, fold, f, true);
+    fr.fit = FitLimits(train, prior, params, false);
     for (const auto& w : fr.fit.warnings) cv.warnings.push_back("fold " + std::to_string(f) + ": " + w);
-    for (const auto& e : test) {
-      cv.before.Add(PredictStable(e.tau_G, prior.tau_max_Nm), e);
-      cv.after.Add(PredictStable(e.tau_G, fr.fit.limits.tau_max_Nm), e);
-      cv.before_recommended.Add(PredictRecommended(e.tau_G, prior), e);
-      cv.after_recommended.Add(PredictRecommended(e.tau_G, fr.fit.limits), e);
+    for (const auto& e : test.examples) {
+      cv.before.Add(PredictStable(e, prior), e);
+      cv.after.Add(PredictStable(e, fr.fit.limits), e);
+      cv.before_recommended.Add(PredictRecommended(e, prior), e);
+      cv.after_recommended.Add(PredictRecommended(e, fr.fit.limits), e);
     }
     cv.per_fold.push_back(std::move(fr));
   }
   return cv;
 }
 
-Calibration Calibrate(const std::vector<LabelledExample>& examples, const Limits& prior,
-                      const CalibrationParams& params) {
-  if (examples.empty()) ThrowInput("calibration", "", "no labelled examples");
-  for (int a = 0; a < 3; ++a)
-    if (!(prior.tau_max_Nm[a] > 0) || !std::isfinite(prior.tau_max_Nm[a]))
-      ThrowInput("calibration", "prior tau_max_Nm[" + std::to_string(a) + "]",
-                 "must be finite and > 0, got " + FormatNumber(prior.tau_max_Nm[a]));
-  if (!(prior.margin_threshold > 0))
-    ThrowInput("calibration", "prior margin_threshold",
-               "must be > 0, got " + FormatNumber(prior.margin_threshold));
+Calibration Calibrate(const CalibrationData& data, const Limits& prior, const CalibrationParams& params) {
+  if (data.examples.empty() && data.loads.empty())
+    ThrowInput("calibration", "", "no labelled examples and no critical loads");
+  for (int a = 0; a < 3; ++a) {
+    for (const auto& [v, name] : {std::pair{prior.params.tau_max_Nm[a], "tau_max_Nm"},
+                                  std::pair{prior.params.contact_lever_m[a], "contact_lever_m"}})
+      if (!(v > 0) || !std::isfinite(v))
+        ThrowInput("calibration", std::string("prior ") + name + "[" + std::to_string(a) + "]",
+                   "must be finite and > 0, got " + FormatNumber(v));
+  }
+  for (const auto& [v, name] : {std::pair{prior.margin_threshold, "margin_threshold"},
+                                std::pair{prior.slide_margin_threshold, "slide_margin_threshold"},
+                                std::pair{prior.params.wedge_factor, "wedge_factor"}})
+    if (!(v > 0) || !std::isfinite(v))
+      ThrowInput("calibration", std::string("prior ") + name, "must be finite and > 0, got " + FormatNumber(v));
   if (!(params.recall_floor >= 0 && params.recall_floor <= 1))
-    ThrowInput("calibration", "recall_floor",
-               "must be in [0, 1], got " + FormatNumber(params.recall_floor));
+    ThrowInput("calibration", "recall_floor", "must be in [0, 1], got " + FormatNumber(params.recall_floor));
   Calibration c;
   c.prior = prior;
   c.params = params;
-  for (const auto& e : examples) ++c.n_examples[static_cast<size_t>(e.test)];
-  c.n_objects = static_cast<int>(AssignFolds(examples, 1).size());
-  c.fit = FitLimits(examples, prior, params);
-  c.cross_validation = CrossValidate(examples, prior, params);
-  c.prior_agreement = Agreement(examples, prior.tau_max_Nm);
-  c.fitted_agreement = Agreement(examples, c.fit.limits.tau_max_Nm);
-  c.prior_recommended = AgreementRecommended(examples, prior);
-  c.fitted_recommended = AgreementRecommended(examples, c.fit.limits);
+  for (const auto& e : data.examples) ++c.n_examples[static_cast<size_t>(e.test)];
+  c.n_critical_loads = static_cast<int>(data.loads.size());
+  c.n_critical_slides = static_cast<int>(data.slides.size());
+  c.n_objects = static_cast<int>(AssignFolds(data, 1).size());
+  c.reference = ReferenceFeatures(data);
+  c.fit = FitLimits(data, prior, params, true);
+  c.cross_validation = CrossValidate(data, prior, params);
+  c.prior_agreement = Agreement(data.examples, prior);
+  c.fitted_agreement = Agreement(data.examples, c.fit.limits);
+  c.prior_recommended = AgreementRecommended(data.examples, prior);
+  c.fitted_recommended = AgreementRecommended(data.examples, c.fit.limits);
   return c;
 }
 
+Limits LimitsOf(const GripperSpec& spec) {
+  Limits l;
+  l.model = spec.model;
+  l.params = spec.params;
+  l.margin_threshold = spec.ranking.margin_threshold;
+  l.slide_margin_threshold = spec.ranking.slide_margin_threshold;
+  return l;
+}
+
+GraspFeatures ReferenceFeatures(const CalibrationData& data) {
+  std::vector<double> F, mu, w;
+  const auto add = [&](const GraspFeatures& f) {
+    F.push_back(f.grip_force_N);
+    mu.push_back(f.pad_friction);
+    w.push_back(f.separation_m);
+  };
+  for (const auto& e : data.examples) add(e.features);
+  for (const auto& c : data.loads) add(c.features);
+  GraspFeatures ref;
+  const auto median = [](std::vector<double> v, double fallback) {
+    if (v.empty()) return fallback;
+    std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
+    return v[v.size() / 2];
+  };
+  ref.grip_force_N = median(F, ref.grip_force_N);
+  ref.pad_friction = median(mu, ref.pad_friction);
+  ref.separation_m = median(w, ref.separation_m);
+  return ref;
+}
+
+std::vector<std::string> IdentificationNotes(const FitResult& fit) {
+  std::vector<std::string> notes;
+  const bool contact = fit.limits.model == TorqueModel::kContact;
+  for (int a = 0; a < 3; ++a) {
+    const ParamFit& f = fit.axes[static_cast<size_t>(a)];
+    const std::string unit = contact ? " m" : " N·m";
+    notes.push_back(std::string(kAxisNames[a]) + ": " +
+                    (f.identified ? "identified, " + FormatShort(f.value) + unit +
+                                        (std::isfinite(f.interval_lo)
+                                             ? " (" + FormatShort(f.interval_lo) + "–" + FormatShort(f.interval_hi) + ")"
+                                             : std::string())
+                                  : "kept the prior " + FormatShort(f.prior) + unit) +
+                    ": " + f.why);
+  }
+  if (KnowsTheTable(fit.limits.model))
+    notes.push_back("wedge factor: " + std::string(fit.wedge.identified ? "identified, " : "kept the prior ") +
+                    FormatShort(fit.wedge.value) + ": " + fit.wedge.why);
+  return notes;
+}
+
+// ---- JSON -------------------------------------------------------------------------------
+
 namespace {
 
-nlohmann::json Ratio(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
+nlohmann::json Ratio(double v) { return FiniteOrNull(v); }
 
-// {all, lift, hold, slide} of one figure of a report.
 template <typename Figure>
 nlohmann::json PerTest(const AgreementReport& r, Figure figure) {
   nlohmann::json j = {{"all", Ratio(figure(r.all))}};
@@ -390,8 +679,18 @@ nlohmann::json PerTest(const AgreementReport& r, Figure figure) {
   return j;
 }
 
-nlohmann::json LimitsJson(const Limits& l) {
-  return {{"tau_max_Nm", Vec3ToJson(l.tau_max_Nm)}, {"margin_threshold", l.margin_threshold}};
+nlohmann::json ParamFitToJson(const ParamFit& f) {
+  return {{"value", f.value},
+          {"prior", f.prior},
+          {"identified", f.identified},
+          {"why", f.why},
+          {"interval", f.identified && std::isfinite(f.interval_lo)
+                           ? nlohmann::json{f.interval_lo, f.interval_hi} : nlohmann::json(nullptr)},
+          {"n_bracketing", std::min(f.n_lower, f.n_upper)},
+          {"n_lower", f.n_lower},
+          {"n_upper", f.n_upper},
+          {"n_critical", f.n_critical},
+          {"spread", Ratio(f.spread)}};
 }
 
 }  // namespace
@@ -418,6 +717,44 @@ nlohmann::json AgreementToJson(const AgreementReport& r) {
   return j;
 }
 
+nlohmann::json LimitsParamsToJson(const Limits& l) {
+  return {{"model", TorqueModelName(l.model)},
+          {"tau_max_Nm", Vec3ToJson(l.params.tau_max_Nm)},
+          {"contact_lever_m", Vec3ToJson(l.params.contact_lever_m)},
+          {"wedge_factor", l.params.wedge_factor},
+          {"margin_threshold", l.margin_threshold},
+          {"slide_margin_threshold", l.slide_margin_threshold}};
+}
+
+nlohmann::json ParamFitsToJson(const FitResult& fit, const GraspFeatures& reference) {
+  nlohmann::json axes = nlohmann::json::array();
+  const Limits& l = fit.limits;
+  for (int a = 0; a < 3; ++a) {
+    const ParamFit& f = fit.axes[static_cast<size_t>(a)];
+    nlohmann::json j = ParamFitToJson(f);
+    j["axis"] = kAxisNames[a];
+    j["parameter"] = ParamName(l.model);
+    // The interval as a limit in N·m (for the contact model at the reference grasp).
+    nlohmann::json interval_Nm = nullptr;
+    if (j["interval"].is_array()) {
+      Limits lo = l, hi = l;
+      ParamOf(lo, a) = f.interval_lo;
+      ParamOf(hi, a) = f.interval_hi;
+      interval_Nm = {GraspLimits(l.model, lo.params, reference)[a], GraspLimits(l.model, hi.params, reference)[a]};
+    }
+    j["interval_Nm"] = std::move(interval_Nm);
+    j["limit_Nm"] = GraspLimits(l.model, l.params, reference)[a];
+    axes.push_back(std::move(j));
+  }
+  nlohmann::json wedge = ParamFitToJson(fit.wedge);
+  return {{"axes", std::move(axes)},
+          {"wedge_factor", std::move(wedge)},
+          {"reference_grasp",
+           {{"grip_force_N", reference.grip_force_N},
+            {"pad_friction", reference.pad_friction},
+            {"separation_m", reference.separation_m}}}};
+}
+
 nlohmann::json CalibrationToJson(const Calibration& c) {
   nlohmann::json n_examples = nlohmann::json::object();
   int total = 0;
@@ -426,15 +763,8 @@ nlohmann::json CalibrationToJson(const Calibration& c) {
     total += c.n_examples[static_cast<size_t>(t)];
   }
   n_examples["total"] = total;
-  nlohmann::json axes = nlohmann::json::array();
-  const char* names[3] = {"x", "y", "z"};
-  for (size_t a = 0; a < 3; ++a) {
-    const AxisFit& f = c.fit.axes[a];
-    axes.push_back({{"axis", names[a]},
-                    {"lower_Nm", f.lower_Nm},
-                    {"upper_Nm", f.upper_Nm ? nlohmann::json(*f.upper_Nm) : nlohmann::json()},
-                    {"kept_prior", f.kept_prior}});
-  }
+  n_examples["critical_loads"] = c.n_critical_loads;
+  n_examples["critical_slides"] = c.n_critical_slides;
   const CrossValidation& cv = c.cross_validation;
   nlohmann::json held_out;  // null without folds
   nlohmann::json fold_objects = nlohmann::json::array();
@@ -442,9 +772,11 @@ nlohmann::json CalibrationToJson(const Calibration& c) {
   if (cv.folds > 0) {
     for (const auto& f : cv.per_fold) {
       fold_objects.push_back(f.held_out_objects);
-      nlohmann::json pf = LimitsJson(f.fit.limits);
+      nlohmann::json pf = LimitsParamsToJson(f.fit.limits);
       pf["held_out_objects"] = f.held_out_objects;
-      pf["training_balanced_accuracy"] = Ratio(f.fit.balanced_accuracy);
+      nlohmann::json identified = nlohmann::json::array();
+      for (const ParamFit& a : f.fit.axes) identified.push_back(a.identified);
+      pf["identified"] = std::move(identified);
       per_fold.push_back(std::move(pf));
     }
     held_out = {
@@ -463,23 +795,24 @@ nlohmann::json CalibrationToJson(const Calibration& c) {
   for (const auto& w : cv.warnings) warnings.push_back(w);
   return {
       {"objective",
-       "tau_max: maximise balanced accuracy 1/2 (TP/(TP+FN) + TN/(TN+FP)) over the pooled "
-       "training examples, stable = positive, predicted stable iff |tau_G,i| <= tau_max_i for "
-       "every axis; greedy coordinate ascent (each step moves the axis whose best cut gains "
-       "most) over thresholds at geometric midpoints of neighbouring sorted |tau_G,i|, ties "
-       "to the median cut, from the prior and from all-open limits (the better kept)"},
+       "limits: censored maximum likelihood per axis, each grasp's limit log-normal about the model's; "
+       "evidence: critical loads (onset interval, held above, failed below) and lift/hold labels "
+       "(stable: above the load; rotated/dropped: below the load of the axis loaded most); slides "
+       "and slips excluded; fitted only when bracketed from both sides, else the prior"},
+      {"wedge_objective",
+       "wedge_factor: maximise slide balanced accuracy over the cut at which each slide's jam index "
+       "reaches 1 (ties to the median cut, geometric midpoints); fitted only when bracketed"},
       {"margin_objective",
-       "margin_threshold: maximise the precision of recommended (max_i |tau_G,i|/tau_max_i <= "
-       "m, fitted tau_max) subject to recall of stable examples >= recall_floor; ties to the "
+       "margin thresholds (lift from lift and hold, slide from slides): maximise the precision of "
+       "recommended (margin <= m) subject to recall of stable examples >= recall_floor; ties to the "
        "largest m"},
       {"recall_floor", c.params.recall_floor},
+      {"min_bracketing", c.params.min_bracketing},
+      {"bootstrap", c.params.bootstrap},
+      {"interval_share", c.params.interval},
       {"n_examples", std::move(n_examples)},
       {"n_objects", c.n_objects},
-      {"prior", LimitsJson(c.prior)},
-      {"training",
-       {{"balanced_accuracy", Ratio(c.fit.balanced_accuracy)},
-        {"steps", c.fit.steps},
-        {"axes", std::move(axes)}}},
+      {"prior", LimitsParamsToJson(c.prior)},
       {"folds", cv.folds},
       {"fold_objects", std::move(fold_objects)},
       {"per_fold", std::move(per_fold)},
@@ -493,11 +826,12 @@ nlohmann::json CalibrationToJson(const Calibration& c) {
 }
 
 nlohmann::json LimitsToJson(const Calibration& c, const std::string& source) {
-  return {{"schema", "graspscore.limits/1"},
-          {"tau_max_Nm", Vec3ToJson(c.fit.limits.tau_max_Nm)},
-          {"margin_threshold", c.fit.limits.margin_threshold},
-          {"source", source},
-          {"fitted", CalibrationToJson(c)}};
+  nlohmann::json doc = LimitsParamsToJson(c.fit.limits);
+  doc["schema"] = "graspscore.limits/1";
+  doc["source"] = source;
+  doc["fit"] = ParamFitsToJson(c.fit, c.reference);
+  doc["fitted"] = CalibrationToJson(c);
+  return doc;
 }
 
 }  // namespace graspscore

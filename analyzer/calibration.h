@@ -1,42 +1,44 @@
-// Calibration of the gripper's per-axis torque limits τmax and of the ranking margin
-// threshold from labelled examples (MuJoCo rollouts or real robot trials), with k-fold
-// validation by object. Pure math: no simulator is involved.
+// Calibration of a torque model's parameters (per-axis limits, the slide model's wedge
+// factor) and of the ranking margin thresholds from labelled outcomes and critical loads
+// (MuJoCo rollouts or real robot trials), with k-fold validation by object. Pure math: no
+// simulator is involved. analyzer/CALIBRATION.md gives the objectives and why.
 //
-// Prediction: an example is predicted stable iff |τ_G,i| ≤ τmax_i for i = x, y, z.
-// "Stable" is the positive class of every confusion matrix.
+// Prediction (per example): margin = max(max_i |τ_G,i| / L_i, jam index) where L are the
+// grasp's limits under the model (torque.h GraspLimits) and the jam index is
+// wedge_factor·μ_t/μ* (slides of the table-aware models); stable iff margin ≤ 1,
+// recommended iff margin ≤ the test's margin threshold. "Stable" is the positive class.
 //
-// Objective for τmax: maximise the balanced accuracy
-//   BA = ½ (TP / (TP + FN) + TN / (TN + FP))
-// over the pooled training examples (all tests together: one gripper, one τmax). It is
-// maximised by greedy coordinate ascent over the three axes: for one axis, with the other
-// two held, the examples that pass the other axes are sorted by |τ_i| and every cut between
-// neighbouring distinct values is scored exactly (in integers, TP·N − FP·P); each step
-// moves the axis whose best cut gains most (a fixed x, y, z order gets stuck when the first
-// axis grabs what another axis explains). The best cut of an axis is the median of its tied
-// best cuts, and the threshold sits at the geometric midpoint of the gap around the cut
-// (the most central value, the largest relative margin to both neighbours). At a local
-// optimum every axis is centred so among its ties. Two starts are run, the prior τmax and
-// "every axis open" (each τmax_i at the largest |τ_i|), and the better (the prior on a
-// tie) is kept. Where the best cut lies above every value (or below every value) the data
-// bound τmax_i from one side only: the prior is kept when it lies on that side, else the
-// bounding value is used.
+// Limits (per axis): a censored maximum-likelihood fit. Each grasp's limit about an axis is
+// modelled as log-normal around the model's L_i(θ) (θ: τmax_i, or the contact lever c_i);
+// each piece of evidence says the grasp's limit lies in an interval: a critical load's onset
+// between the ramp's last two steps, a ramp that held to its maximum above it, a stable
+// lift or hold above its load, a rotated or dropped one below the load of the axis it
+// loaded most (relative to the current fit). Slides never set the limits. An axis is fitted
+// only when at least min_bracketing pieces of evidence bound it from each side; otherwise
+// it keeps its prior and says why. Fitted values carry a bootstrap interval (grasps
+// resampled).
 //
-// Objective for the margin threshold m (recommended iff max_i |τ_i| / τmax_i ≤ m, with the
-// fitted τmax): maximise the precision of "recommended" subject to its recall of the
-// stable examples ≥ recall_floor; ties go to the largest m (more recommended grasps).
+// Wedge factor: maximise the slide balanced accuracy over the cut κ at which each slide's
+// jam index reaches 1 (exact cuts, ties to the median cut, geometric midpoints), fitted
+// only when failed and held slides lie on both sides of it.
 //
-// When the labels hold one class only, BA is undefined (NaN, written as null): the fit
-// keeps the prior limits and says so in `warnings`.
+// Margin thresholds (lift: lift and hold examples; slide: slides): maximise the precision
+// of "recommended" subject to its recall of the stable examples ≥ recall_floor; ties go to
+// the largest threshold.
 #pragma once
 
 #include <Eigen/Core>
 #include <array>
+#include <cstdint>
+#include <limits>
 #include <map>
 #include <nlohmann/json_fwd.hpp>
 #include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
+
+#include "analyzer/model.h"
 
 namespace graspscore {
 
@@ -50,29 +52,81 @@ const char* TestKindName(TestKind test);
 // The TestKind named by `name`, or nullopt.
 std::optional<TestKind> ParseTestKind(std::string_view name);
 
-// One labelled example: the analytic torque of one (grasp, test, slide direction) and
-// whether the grasp held in that test.
+// One labelled example: the model's load in one (grasp, test, slide direction) and whether
+// the grasp held in that test.
 struct LabelledExample {
   std::string object;                               // fold key: an object is never split
   TestKind test = TestKind::kLift;
-  Eigen::Vector3d tau_G = Eigen::Vector3d::Zero();  // analytic torque in G [N·m]
+  Eigen::Vector3d tau_G = Eigen::Vector3d::Zero();  // the model's load on the grasp, in G [N·m]
+  GraspFeatures features;                           // what the contact model's limits use
+  double table_friction = 0.0;                      // slides: μ_t [-]
+  double critical_friction = std::numeric_limits<double>::infinity();  // slides: μ* [-]
   bool stable = false;                              // observed label
   bool slipped = false;  // unstable because the object slipped (outside the torque model)
   std::string grasp_id;                             // for reports
   double direction_deg = 0.0;                       // slide direction θ (slide only) [deg]
 };
 
-// Gripper limits as calibrated: τmax and the ranking margin threshold.
-struct Limits {
-  Eigen::Vector3d tau_max_Nm{1, 1, 1};  // max static torque about G's x, y, z [N·m]
-  double margin_threshold = 1.0;        // recommended iff margin ≤ this (unitless)
+// Whether a critical load's onset was seen, or the ramp held (or failed) throughout.
+enum class Censoring {
+  kNone = 0,   // the onset lies between the ramp's last two steps
+  kHeld = 1,   // held to the ramp's maximum: the limit is above the last load
+  kBelow = 2,  // failed at the ramp's first step: the limit is below the first load
 };
 
-// |τ_G,i| ≤ τmax_i for every axis.
-bool PredictStable(const Eigen::Vector3d& tau_G, const Eigen::Vector3d& tau_max_Nm);
+// "none" | "held" | "below".
+const char* CensoringName(Censoring c);
+std::optional<Censoring> ParseCensoring(std::string_view name);
 
-// max_i |τ_G,i| / τmax_i ≤ m, i.e. PredictStable with τmax scaled by m.
-bool PredictRecommended(const Eigen::Vector3d& tau_G, const Limits& limits);
+// The load at which one grasp failed under a ramped weight or couple (validator `critical`).
+struct CriticalLoad {
+  std::string object;
+  std::string grasp_id;
+  int axis = -1;                                         // couple about ±axis of G; −1: the weight ramp
+  Eigen::Vector3d tau_G = Eigen::Vector3d::Zero();       // about the pivot at onset (or last) [N·m]
+  Eigen::Vector3d tau_prev_G = Eigen::Vector3d::Zero();  // one ramp step before [N·m]
+  Censoring censoring = Censoring::kNone;
+  bool slipped = false;  // the onset was a slip of the grasp, not a rotation
+  GraspFeatures features;
+};
+
+// The table friction at which one slide direction failed (validator `critical`).
+struct CriticalSlide {
+  std::string object;
+  std::string grasp_id;
+  double direction_deg = 0.0;
+  double friction = 0.0;       // μ_t at onset (or the last) [-]
+  double friction_prev = 0.0;  // one ramp step before [-]
+  Censoring censoring = Censoring::kNone;
+  double critical_friction = std::numeric_limits<double>::infinity();  // the model's μ*
+};
+
+// Everything a calibration learns from.
+struct CalibrationData {
+  std::vector<LabelledExample> examples;
+  std::vector<CriticalLoad> loads;
+  std::vector<CriticalSlide> slides;
+};
+
+// A model with its parameters and the ranking thresholds.
+struct Limits {
+  TorqueModel model = TorqueModel::kThesis;
+  ModelParams params;
+  double margin_threshold = 1.0;        // lift (and hold): recommended iff margin ≤ this
+  double slide_margin_threshold = 1.0;  // slide: recommended iff margin ≤ this
+  double ThresholdFor(TestKind t) const {
+    return t == TestKind::kSlide ? slide_margin_threshold : margin_threshold;
+  }
+};
+
+// The example's margin under the limits (see the header comment).
+double ExampleMargin(const LabelledExample& e, const Limits& limits);
+
+// ExampleMargin ≤ 1.
+bool PredictStable(const LabelledExample& e, const Limits& limits);
+
+// ExampleMargin ≤ the test's margin threshold.
+bool PredictRecommended(const LabelledExample& e, const Limits& limits);
 
 // Counts with "stable" as the positive class.
 struct ConfusionMatrix {
@@ -107,51 +161,61 @@ struct AgreementReport {
   void Add(bool predicted_stable, const LabelledExample& e);
 };
 
-// Agreement of "stable iff |τ_i| ≤ τmax_i" with the labels.
-AgreementReport Agreement(const std::vector<LabelledExample>& examples,
-                          const Eigen::Vector3d& tau_max_Nm);
+// Agreement of "stable iff margin ≤ 1" with the labels.
+AgreementReport Agreement(const std::vector<LabelledExample>& examples, const Limits& limits);
 
-// Agreement of "recommended iff margin ≤ m" with the labels (its precision is the
+// Agreement of "recommended iff margin ≤ threshold" with the labels (its precision is the
 // precision of recommended grasps).
 AgreementReport AgreementRecommended(const std::vector<LabelledExample>& examples,
                                      const Limits& limits);
 
 struct CalibrationParams {
   int folds = 5;              // k of k-fold by object (capped at the number of objects)
-  int max_steps = 100;        // coordinate-ascent steps per start
-  double recall_floor = 0.5;  // margin threshold: recall of stable examples ≥ this [0, 1]
+  double recall_floor = 0.5;  // margin thresholds: recall of stable examples ≥ this [0, 1]
+  int min_bracketing = 3;     // evidence needed on each side of a parameter to fit it [-]
+  int bootstrap = 100;        // bootstrap resamples for the intervals (0: none) [-]
+  double interval = 0.90;     // central share of the bootstrap distribution reported [-]
+  std::uint64_t seed = 1;     // bootstrap resampling
+  int attribution_rounds = 4; // refits after re-attributing failures to axes [-]
 };
 
-// What the data say about one axis of the fit.
-struct AxisFit {
-  double lower_Nm = 0.0;  // largest |τ_i| admitted below the threshold (0 if none)
-  std::optional<double> upper_Nm;  // smallest |τ_i| rejected above it; none if unbounded
-  bool kept_prior = false;         // the data did not contradict the prior on this axis
+// What the data say about one fitted parameter.
+struct ParamFit {
+  bool identified = false;   // bracketed from both sides: fitted; else the prior is kept
+  std::string why;           // one sentence: what identified it, or why the prior was kept
+  double value = 0.0;        // the fitted value (the prior when not identified)
+  double prior = 0.0;
+  double interval_lo = std::nan(""), interval_hi = std::nan("");  // bootstrap interval
+  double spread = std::nan("");  // σ of the grasps' log-limits (axes only) [-]
+  int n_lower = 0;           // evidence bounding it from below
+  int n_upper = 0;           // evidence bounding it from above
+  int n_critical = 0;        // of those, critical loads (the rest: labels)
 };
 
-// A fit of τmax and m to labelled examples.
+// A fit of a model's parameters and the margin thresholds.
 struct FitResult {
   Limits limits;
-  std::array<AxisFit, 3> axes;
-  double balanced_accuracy = 0.0;  // training BA at the fitted τmax; NaN for one class
-  int steps = 0;                   // coordinate-ascent steps of the winning start
+  std::array<ParamFit, 3> axes;  // τmax_i (thesis, table) or the contact lever c_i (contact)
+  ParamFit wedge;                // wedge factor (table models; not identified for thesis)
   std::vector<std::string> warnings;
 };
 
-// Fits τmax (max balanced accuracy) and m (max precision subject to the recall floor),
-// starting from `prior`; see the header comment for the algorithm and tie-breaking.
-FitResult FitLimits(const std::vector<LabelledExample>& examples, const Limits& prior,
-                    const CalibrationParams& params);
+// Fits the model of `prior` (its parameters start there) on the data; see the header
+// comment. Bootstrap intervals only when `with_intervals`.
+FitResult FitLimits(const CalibrationData& data, const Limits& prior, const CalibrationParams& params,
+                    bool with_intervals = true);
 
-// Fits only m for given τmax: precision of margin ≤ m maximised subject to recall ≥
-// recall_floor; `prior_threshold` is kept when no example is stable or the best cut is
-// above every margin and the prior is too.
-double FitMarginThreshold(const std::vector<LabelledExample>& examples,
-                          const Eigen::Vector3d& tau_max_Nm, double prior_threshold,
-                          double recall_floor);
+// Fits only the margin threshold of one test for given limits (examples of other tests are
+// ignored; hold counts as lift); `prior_threshold` is kept without stable examples.
+double FitMarginThreshold(const std::vector<LabelledExample>& examples, const Limits& limits,
+                          TestKind test, double prior_threshold, double recall_floor);
 
 // Fold of each object: names sorted, assigned round-robin to min(folds, #objects) folds.
-std::map<std::string, int> AssignFolds(const std::vector<LabelledExample>& examples, int folds);
+std::map<std::string, int> AssignFolds(const CalibrationData& data, int folds);
+
+// The data of the objects for which keep(fold) is true.
+CalibrationData SelectFolds(const CalibrationData& data, const std::map<std::string, int>& fold_of,
+                            int fold, bool keep_fold);
 
 // One fold of a cross-validation.
 struct FoldResult {
@@ -163,34 +227,36 @@ struct FoldResult {
 struct CrossValidation {
   int folds = 0;  // 0 when fewer than two objects (no held-out figures)
   std::vector<FoldResult> per_fold;
-  AgreementReport before;              // held-out, prior τmax
-  AgreementReport after;               // held-out, each fold's fitted τmax
-  AgreementReport before_recommended;  // held-out, prior τmax and m
-  AgreementReport after_recommended;   // held-out, fitted τmax and m
+  AgreementReport before;              // held-out, prior limits
+  AgreementReport after;               // held-out, each fold's fitted limits
+  AgreementReport before_recommended;  // held-out, prior limits and thresholds
+  AgreementReport after_recommended;   // held-out, fitted limits and thresholds
   std::vector<std::string> warnings;
 };
 
 // Runs k-fold validation by object (folds from AssignFolds).
-CrossValidation CrossValidate(const std::vector<LabelledExample>& examples, const Limits& prior,
+CrossValidation CrossValidate(const CalibrationData& data, const Limits& prior,
                               const CalibrationParams& params);
 
-// A full calibration: the final fit on all examples and its cross-validation.
+// A full calibration: the final fit on all data and its cross-validation.
 struct Calibration {
   Limits prior;
   CalibrationParams params;
-  FitResult fit;                        // on all examples: the limits to ship
+  FitResult fit;                        // on all data: the limits to ship
   CrossValidation cross_validation;
-  AgreementReport prior_agreement;      // in-sample, prior τmax
-  AgreementReport fitted_agreement;     // in-sample, fitted τmax
-  AgreementReport prior_recommended;    // in-sample, prior τmax and m
-  AgreementReport fitted_recommended;   // in-sample, fitted τmax and m
+  AgreementReport prior_agreement;      // in-sample, prior limits
+  AgreementReport fitted_agreement;     // in-sample, fitted limits
+  AgreementReport prior_recommended;    // in-sample, prior limits and thresholds
+  AgreementReport fitted_recommended;   // in-sample, fitted limits and thresholds
   std::array<int, kNumTestKinds> n_examples{};  // by TestKind
+  int n_critical_loads = 0;
+  int n_critical_slides = 0;
   int n_objects = 0;
+  GraspFeatures reference;              // where the contact model's limits are quoted in N·m
 };
 
-// Fits on all examples and cross-validates. Throws InputError when there are no examples.
-Calibration Calibrate(const std::vector<LabelledExample>& examples, const Limits& prior,
-                      const CalibrationParams& params);
+// Fits on all data and cross-validates. Throws InputError when there is no data at all.
+Calibration Calibrate(const CalibrationData& data, const Limits& prior, const CalibrationParams& params);
 
 // {tp, fp, tn, fn, fp_slipped, n, balanced_accuracy, precision_stable, recall_stable};
 // undefined ratios are null.
@@ -199,11 +265,30 @@ nlohmann::json ConfusionToJson(const ConfusionMatrix& c);
 // {all, lift, hold, slide, by_object: {name: ...}} of ConfusionToJson.
 nlohmann::json AgreementToJson(const AgreementReport& r);
 
-// The "fitted" section of a graspscore.limits/1 file: objectives, example counts, folds,
-// held-out and in-sample agreement, warnings.
+// {model, tau_max_Nm, contact_lever_m, wedge_factor, margin_threshold, slide_margin_threshold}.
+nlohmann::json LimitsParamsToJson(const Limits& l);
+
+// Per fitted parameter: {axis, parameter, value, prior, identified, why, interval,
+// interval_Nm, n_bracketing, n_lower, n_upper, n_critical, spread}; `reference` gives the
+// features at which the contact model's limits are quoted in N·m.
+nlohmann::json ParamFitsToJson(const FitResult& fit, const GraspFeatures& reference);
+
+// The "fitted" section of a graspscore.limits/1 file: objectives, counts, folds, held-out
+// and in-sample agreement, warnings.
 nlohmann::json CalibrationToJson(const Calibration& c);
+
+// The grasp features the contact model's limits are quoted at: the data's median.
+GraspFeatures ReferenceFeatures(const CalibrationData& data);
+
+// One sentence per fitted parameter: "x: identified, 0.12 N·m (0.11–0.13): ..." or
+// "x: kept the prior 2.5 N·m: ..., because ...".
+std::vector<std::string> IdentificationNotes(const FitResult& fit);
 
 // A complete graspscore.limits/1 document (readable by ApplyLimits).
 nlohmann::json LimitsToJson(const Calibration& c, const std::string& source);
+
+// The limits a gripper spec ships: its model, parameters and thresholds.
+struct GripperSpec;
+Limits LimitsOf(const GripperSpec& spec);
 
 }  // namespace graspscore

@@ -50,11 +50,8 @@ GripperSpec GripperSpecFromJson(const nlohmann::json& j, const std::string& wher
   s.mjcf = j.value("mjcf", s.mjcf);
   s.max_opening_m = PositiveNumber(j, "max_opening_m", where, s.max_opening_m);
   s.grip_force_N = PositiveNumber(j, "grip_force_N", where, s.grip_force_N);
-  s.tau_max_Nm = Vec3FromJson(Require(j, "tau_max_Nm", where, ""), where, "tau_max_Nm");
-  for (int i = 0; i < 3; ++i)
-    if (s.tau_max_Nm[i] <= 0)
-      ThrowInput(where, "tau_max_Nm[" + std::to_string(i) + "]",
-                 "must be > 0, got " + FormatNumber(s.tau_max_Nm[i]));
+  if (!j.contains("tau_max_Nm")) ThrowInput(where, "tau_max_Nm", "missing");
+  ReadModelParams(j, where, s);
   s.tau_max_source = j.value("tau_max_source", s.tau_max_source);
   if (j.contains("clustering")) {
     const auto& c = j["clustering"];
@@ -68,6 +65,8 @@ GripperSpec GripperSpecFromJson(const nlohmann::json& j, const std::string& wher
     const auto& r = j["ranking"];
     s.ranking.margin_threshold =
         PositiveNumber(r, "margin_threshold", where + ": ranking", s.ranking.margin_threshold);
+    s.ranking.slide_margin_threshold = PositiveNumber(
+        r, "slide_margin_threshold", where + ": ranking", s.ranking.margin_threshold);
     s.ranking.recommended_count = static_cast<int>(PositiveNumber(
         r, "recommended_count", where + ": ranking", s.ranking.recommended_count));
   }
@@ -101,18 +100,47 @@ GripperSpec DefaultGripperSpec() {
   return ReadGripperSpec((std::filesystem::path(DataDir()) / "mjcf" / "fetch_gripper.json").string());
 }
 
-void ApplyLimits(const std::string& path, GripperSpec& spec) {
-  const nlohmann::json j = ReadJsonFile(path);
-  CheckSchema(j, "graspscore.limits/1", path);
-  spec.tau_max_Nm = Vec3FromJson(Require(j, "tau_max_Nm", path, ""), path, "tau_max_Nm");
+namespace {
+
+Eigen::Vector3d PositiveVec3(const nlohmann::json& j, const char* key, const std::string& where) {
+  const Eigen::Vector3d v = Vec3FromJson(j[key], where, key);
   for (int i = 0; i < 3; ++i)
-    if (spec.tau_max_Nm[i] <= 0)
-      ThrowInput(path, "tau_max_Nm[" + std::to_string(i) + "]",
-                 "must be > 0, got " + FormatNumber(spec.tau_max_Nm[i]));
+    if (!(v[i] > 0))
+      ThrowInput(where, std::string(key) + "[" + std::to_string(i) + "]",
+                 "must be > 0, got " + FormatNumber(v[i]));
+  return v;
+}
+
+}  // namespace
+
+void ReadModelParams(const nlohmann::json& j, const std::string& where, GripperSpec& spec) {
+  if (j.contains("tau_max_Nm")) spec.params.tau_max_Nm = PositiveVec3(j, "tau_max_Nm", where);
+  if (j.contains("contact_lever_m"))
+    spec.params.contact_lever_m = PositiveVec3(j, "contact_lever_m", where);
+  spec.params.wedge_factor = PositiveNumber(j, "wedge_factor", where, spec.params.wedge_factor);
+  if (j.contains("model")) {
+    const auto& m = j["model"];
+    const auto model = m.is_string() ? ParseTorqueModel(m.get<std::string>()) : std::nullopt;
+    if (!model)
+      ThrowInput(where, "model", "expected \"thesis\", \"table\" or \"contact\", got " + m.dump());
+    spec.model = *model;
+  }
+}
+
+void ApplyLimits(const std::string& path, GripperSpec& spec) {
+  ApplyLimitsJson(ReadJsonFile(path), path, spec);
   spec.tau_max_source = "limits file " + path;
+}
+
+void ApplyLimitsJson(const nlohmann::json& j, const std::string& path, GripperSpec& spec) {
+  CheckSchema(j, "graspscore.limits/1", path);
+  if (!j.contains("tau_max_Nm")) ThrowInput(path, "tau_max_Nm", "missing");
+  ReadModelParams(j, path, spec);
   if (j.contains("margin_threshold"))
     spec.ranking.margin_threshold =
         PositiveNumber(j, "margin_threshold", path, spec.ranking.margin_threshold);
+  spec.ranking.slide_margin_threshold = PositiveNumber(j, "slide_margin_threshold", path,
+                                                       spec.ranking.margin_threshold);
 }
 
 }  // namespace graspscore

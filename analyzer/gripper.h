@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "analyzer/model.h"
 #include "analyzer/pose.h"
 
 namespace graspscore {
@@ -25,16 +26,18 @@ struct ClusteringParams {
 
 // Ranking of cluster representatives by margin.
 struct RankingParams {
-  double margin_threshold = 1.0;  // recommended only if margin ≤ this (unitless)
-  int recommended_count = 5;      // at most this many recommended per test
+  double margin_threshold = 1.0;        // lift: recommended only if margin ≤ this (unitless)
+  double slide_margin_threshold = 1.0;  // slide: recommended only if margin ≤ this (unitless)
+  int recommended_count = 5;            // at most this many recommended per test
 };
 
 struct GripperSpec {
   std::string name = "fetch";
   double max_opening_m = 0.10;              // widest finger opening [m]
   double grip_force_N = 100.0;              // squeeze force on the object [N]
-  Eigen::Vector3d tau_max_Nm{1, 1, 1};      // max static torque about G's x, y, z [N·m]
-  std::string tau_max_source = "default";   // how tau_max was obtained
+  TorqueModel model = TorqueModel::kThesis; // the torque model analyses use by default
+  ModelParams params;                       // its limits: τmax, contact levers, wedge factor
+  std::string tau_max_source = "default";   // how the limits were obtained
   ClusteringParams clustering;
   RankingParams ranking;
   std::string mjcf;                         // MJCF file of this gripper (relative to the spec)
@@ -58,8 +61,16 @@ GripperSpec GripperSpecFromJson(const nlohmann::json& j, const std::string& wher
 // The shipped Fetch spec, mjcf/fetch_gripper.json.
 GripperSpec DefaultGripperSpec();
 
-// Applies a graspscore.limits/1 file (tau_max and ranking thresholds) to a spec.
+// Applies a graspscore.limits/1 file (model, its parameters and the ranking thresholds) to
+// a spec.
 void ApplyLimits(const std::string& path, GripperSpec& spec);
+
+// ApplyLimits of a parsed document (`where` names it in errors).
+void ApplyLimitsJson(const nlohmann::json& j, const std::string& where, GripperSpec& spec);
+
+// Reads the model parameters present in j (tau_max_Nm, contact_lever_m, wedge_factor, model)
+// into spec, checking each (> 0, finite); `where` names the file in errors.
+void ReadModelParams(const nlohmann::json& j, const std::string& where, GripperSpec& spec);
 
 // Root of the built-in data (GRASPSCORE_DATA_DIR, else the source tree).
 std::string DataDir();

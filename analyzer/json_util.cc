@@ -9,7 +9,16 @@
 
 namespace graspscore {
 
+void CheckRegularFile(const std::string& path) {
+  std::error_code ec;
+  const auto st = std::filesystem::status(path, ec);
+  if (ec || !std::filesystem::exists(st)) ThrowInput(path, "", "no such file");
+  if (std::filesystem::is_directory(st)) ThrowInput(path, "", "is a directory, expected a file");
+  if (!std::filesystem::is_regular_file(st)) ThrowInput(path, "", "is not a regular file");
+}
+
 nlohmann::json ReadJsonFile(const std::string& path) {
+  CheckRegularFile(path);
   std::ifstream in(path);
   if (!in) ThrowInput(path, "", "cannot open file");
   try {
@@ -70,5 +79,14 @@ std::string FormatNumber(double v) {
   s << v;
   return s.str();
 }
+
+std::string FormatShort(double v, int significant) {
+  std::ostringstream s;
+  s.precision(significant);
+  s << v;
+  return s.str();
+}
+
+nlohmann::json FiniteOrNull(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
 }  // namespace graspscore

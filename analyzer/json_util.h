@@ -6,6 +6,9 @@
 
 namespace graspscore {
 
+// Throws InputError naming the path when it is missing, a directory or not a regular file.
+void CheckRegularFile(const std::string& path);
+
 // Parses a JSON file; throws InputError naming the file for a missing file or bad JSON.
 nlohmann::json ReadJsonFile(const std::string& path);
 
@@ -29,5 +32,11 @@ double PositiveNumber(const nlohmann::json& j, const std::string& key, const std
 
 // A number printed for messages (10 significant digits).
 std::string FormatNumber(double v);
+
+// A number printed for people: `significant` digits (12.3 mm, 0.0417 N·m).
+std::string FormatShort(double v, int significant = 3);
+
+// v, or null when it is not finite (NaN, ±∞).
+nlohmann::json FiniteOrNull(double v);
 
 }  // namespace graspscore

@@ -12,6 +12,7 @@
 
 #include "analyzer/analysis.h"
 #include "analyzer/error.h"
+#include "analyzer/feasibility.h"
 #include "analyzer/geometry.h"
 #include "analyzer/json_util.h"
 
@@ -37,8 +38,11 @@ void CheckParams(const ProposerParams& p) {
   require(p.pool_factor >= 1, "pool_factor", "must be ≥ 1", p.pool_factor);
   require(p.clearance_m >= 0, "clearance_m", "must be ≥ 0", p.clearance_m);
   require(p.min_width_m >= 0, "min_width_m", "must be ≥ 0", p.min_width_m);
-  require(p.penetration_tolerance_m >= 0, "penetration_tolerance_m", "must be ≥ 0",
-          p.penetration_tolerance_m);
+  require(p.approach.penetration_m >= 0, "approach.penetration_m", "must be ≥ 0",
+          p.approach.penetration_m);
+  require(p.approach.clearance_m >= 0, "approach.clearance_m", "must be ≥ 0", p.approach.clearance_m);
+  require(p.approach.distance_m >= 0, "approach.distance_m", "must be ≥ 0", p.approach.distance_m);
+  require(p.approach.checks >= 0, "approach.checks", "must be ≥ 0", p.approach.checks);
   require(p.outer_surface_depth_m >= 0, "outer_surface_depth_m", "must be ≥ 0",
           p.outer_surface_depth_m);
   require(p.dedup_position_m >= 0, "dedup_position_m", "must be ≥ 0", p.dedup_position_m);
@@ -76,24 +80,6 @@ Eigen::Vector3d PerpendicularTowards(const Eigen::Vector3d& y, const Eigen::Vect
     if (a.norm() > 0.5) return a.normalized();
   }
   return Eigen::Vector3d::UnitX();  // unreachable for a unit y
-}
-
-// True when any gripper box at X_OG reaches below the table or into the object.
-enum class Collision { kNone, kTable, kObject };
-
-Collision CheckGripper(const ObjectModel& object, const std::vector<PartBound>& bounds,
-                       const std::vector<GripperBox>& boxes, const Pose& X_OG,
-                       double tolerance_m) {
-  for (const GripperBox& b : boxes) {
-    const OrientedBox box_O{X_OG * b.X_GB, b.half_extents_m};
-    if (BoxBelowTable({object.X_WO * box_O.X_AB, b.half_extents_m}, tolerance_m))
-      return Collision::kTable;
-  }
-  for (const GripperBox& b : boxes) {
-    const OrientedBox box_O{X_OG * b.X_GB, b.half_extents_m};
-    if (BoxPenetratesObject(box_O, object, bounds, tolerance_m) >= 0) return Collision::kObject;
-  }
-  return Collision::kNone;
 }
 
 // q_support: share of a 5 × 3 grid over both pad faces with the object's surface within
@@ -246,7 +232,6 @@ Proposal ProposeGrasps(const ObjectModel& object, const GripperSpec& gripper,
       const Eigen::Vector3d a = PerpendicularTowards(u, down_O);
       const Eigen::Vector3d b = a.cross(u);
       const double offset = params.rotation_jitter * (Uniform01(rng) - 0.5);
-      const std::vector<GripperBox> boxes = GripperBoxesAt(gripper, width);
       const double q_align = 1.0 - worst_rad / cone_rad;
       for (int k = 0; k < params.rotations_per_pair; ++k) {
         const double theta = (k + offset) * step_rad;
@@ -256,20 +241,16 @@ Proposal ProposeGrasps(const ObjectModel& object, const GripperSpec& gripper,
         X_OG.linear().col(1) = u;
         X_OG.linear().col(2) = x.cross(u);
         ++st.poses;
-        Collision collision = Collision::kNone;
+        Feasibility feasible;
         double x_c = 0.0;
         for (const double f : params.contact_offsets) {
           x_c = f * x_tip;
           X_OG.translation() = midpoint - x_c * x;
-          collision = CheckGripper(object, bounds, boxes, X_OG, params.penetration_tolerance_m);
-          if (collision == Collision::kNone) break;
+          feasible = CheckApproach(object, bounds, gripper, X_OG, width, params.approach);
+          if (feasible.feasible) break;
         }
-        if (collision == Collision::kTable) {
-          ++st.table_collisions;
-          continue;
-        }
-        if (collision == Collision::kObject) {
-          ++st.object_collisions;
+        if (!feasible.feasible) {
+          ++(feasible.reason.find("table") != std::string::npos ? st.table_collisions : st.object_collisions);
           continue;
         }
         ++st.collision_free;
@@ -339,7 +320,7 @@ std::string ShortfallMessage(const Proposal& proposal, const ProposerParams& par
     << " m opening, " << st.outside_cone << " outside the friction cone of mu = "
     << Short(params.friction) << ", " << st.pairs << " antipodal pairs; of their "
     << st.poses << " poses " << st.table_collisions << " reach below the table, "
-    << st.object_collisions << " collide with the object, "
+    << st.object_collisions << " collide with the object (at the grasp or along the approach), "
     << (st.collision_free - st.distinct) << " duplicate others)";
   return s.str();
 }

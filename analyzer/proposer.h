@@ -16,9 +16,11 @@
 //     the midpoint, the pads centred on the contacts; when the gripper collides there it
 //     backs off along −x so that the contacts move towards the fingertips, which is what
 //     lets it take an object lower than its fingers are long from the table;
-//  4. a pose collides when any gripper box at the opening width = d + clearance (palm
-//     and both fingers, GripperBoxesAt) penetrates a part by more than
-//     penetration_tolerance_m, or reaches below the table top z = 0 at X_WO;
+//  4. a pose is kept only when the validator can execute it: the shared feasibility check
+//     (analyzer/feasibility.h) with the validator's approach (fingers at the approach
+//     opening d + clearance + 2 × approach.clearance_m, the grasp pose and the approach
+//     path back along −x), every gripper box (palm and both fingers, GripperBoxesAt)
+//     clear of every part and of the table top z = 0 at X_WO;
 //  5. deduplicate: best score first, a pose is dropped when a kept one lies within
 //     dedup_position_m and dedup_angle_rad of it (ClusterGrasps' leaders; the π-turn
 //     about x that swaps the fingers counts as the same orientation), then
@@ -45,6 +47,7 @@
 #include <string>
 #include <vector>
 
+#include "analyzer/feasibility.h"
 #include "analyzer/grasp.h"
 #include "analyzer/gripper.h"
 #include "analyzer/object.h"
@@ -61,7 +64,7 @@ struct ProposerParams {
   int pool_factor = 8;                     // stop once pool_factor × count poses passed [-]
   double clearance_m = 0.002;              // opening beyond the contact distance [m]
   double min_width_m = 0.001;              // thinner contact pairs are ignored [m]
-  double penetration_tolerance_m = 1e-4;   // allowed gripper–object / table overlap [m]
+  ApproachParams approach;                 // the validator's approach, checked for collisions
   double outer_surface_depth_m = 1e-6;     // a sample this deep in another part is inside [m]
   double dedup_position_m = 0.005;         // duplicates: centres this close [m] (0: off) ...
   double dedup_angle_rad = 0.2;            // ... and orientations this close [rad]
@@ -100,8 +103,8 @@ struct ProposalStats {
   int outside_cone = 0;          // a normal outside the friction cone
   int pairs = 0;                 // antipodal pairs that fit the opening
   int poses = 0;                 // poses tried (pairs × rotations)
-  int table_collisions = 0;      // rejected poses: at the last offset below the table top
-  int object_collisions = 0;     // rejected poses: at the last offset in the object
+  int table_collisions = 0;      // rejected poses: at the last offset in the table (grasp or approach)
+  int object_collisions = 0;     // rejected poses: at the last offset in the object (grasp or approach)
   int collision_free = 0;        // poses that passed
   int distinct = 0;              // collision-free poses left after deduplication
 };

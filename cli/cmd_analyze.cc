@@ -20,6 +20,7 @@ struct AnalyzeArgs {
   double table_friction = 0.5;
   int slide_directions = 16;
   bool per_direction = false;
+  std::string model;
   std::string out;
 };
 
@@ -31,6 +32,7 @@ int RunAnalyze(const AnalyzeArgs& args) {
   options.table_friction = args.table_friction;
   options.slide_directions = args.slide_directions;
   options.per_direction = args.per_direction;
+  options.model = ParseModelArg(args.model);
   const Analysis analysis = AnalyzeGrasps(object, gripper, grasps, options);
   WriteJsonFile(args.out, AnalysisToJson(analysis));
   int lift = 0, slide = 0, both = 0;
@@ -41,9 +43,8 @@ int RunAnalyze(const AnalyzeArgs& args) {
   }
   std::cout << "analyzed " << analysis.grasps.size() << " grasps on " << object.name << " ("
             << object.props_O.mass_kg << " kg): " << lift << " stable for lifting, " << slide
-            << " for sliding, " << both << " for both; tau_max = ["
-            << gripper.tau_max_Nm.transpose() << "] N·m (" << gripper.tau_max_source
-            << "); wrote " << args.out << '\n';
+            << " for sliding, " << both << " for both; model " << TorqueModelName(analysis.model())
+            << ", limits from " << gripper.tau_max_source << "; wrote " << args.out << '\n';
   return 0;
 }
 
@@ -64,6 +65,7 @@ void AddAnalyze(CLI::App& app, Runner& run) {
                   "number K of slide directions 2πk/K (default 16)")
       ->check(CLI::Range(1, 3600));
   cmd->add_flag("--per-direction", args->per_direction, "write τ_G of every slide direction");
+  cmd->add_option("--model", args->model, ModelHelp());
   cmd->add_option("--out", args->out, "analysis file to write (graspscore.analysis/1)")
       ->required();
   cmd->callback([args, &run] { run = [args] { return RunAnalyze(*args); }; });

@@ -10,6 +10,7 @@
 #include "analyzer/error.h"
 #include "analyzer/json_util.h"
 #include "cli/command.h"
+#include "cli/common.h"
 
 namespace graspscore::cli {
 namespace {
@@ -19,7 +20,9 @@ struct CalibrateArgs {
   std::vector<std::string> rollouts;
   int folds = 5;
   std::string prior;
+  std::string model;
   double recall_floor = 0.5;
+  int bootstrap = 100;
   bool exclude_slipped = false;
   std::string out;
 };
@@ -39,7 +42,14 @@ Limits ReadPrior(const std::string& path) {
                "expected \"graspscore.limits/1\" or \"graspscore.gripper/1\", got " +
                    (it != j.end() ? it->dump() : std::string("none")));
   }
-  return Limits{spec.tau_max_Nm, spec.ranking.margin_threshold};
+  return LimitsOf(spec);
+}
+
+// The limits an analysis was made with.
+Limits LimitsOfAnalysis(const Analysis& a) {
+  Limits l = LimitsOf(a.gripper);
+  l.model = a.model();
+  return l;
 }
 
 std::string Fixed(double v) {
@@ -48,10 +58,6 @@ std::string Fixed(double v) {
   s.precision(3);
   s << std::fixed << v;
   return s.str();
-}
-
-std::string Vec(const Eigen::Vector3d& v) {
-  return "[" + FormatNumber(v.x()) + ", " + FormatNumber(v.y()) + ", " + FormatNumber(v.z()) + "]";
 }
 
 // "all a → b, lift a → b, ..." of one figure before and after.
@@ -73,54 +79,61 @@ int RunCalibrate(const CalibrateArgs& args) {
     ThrowInput("--rollouts", "",
                "expected one rollouts file per --analysis (" + std::to_string(args.analyses.size()) +
                    "), got " + std::to_string(args.rollouts.size()));
+  for (const auto& in : {args.analyses, args.rollouts})
+    for (const std::string& f : in) CheckNotSameFile(args.out, f, "--out");
+  const std::optional<TorqueModel> model = ParseModelArg(args.model);
   PairingOptions pairing;
   pairing.slipped_is_unstable = !args.exclude_slipped;
-  std::vector<LabelledExample> examples;
+  CalibrationData data;
   nlohmann::json inputs = nlohmann::json::array();
   std::vector<std::string> warnings;
   Limits prior;
   std::string prior_source;
   int excluded = 0;
-  for (size_t i = 0; i < args.analyses.size(); ++i) {
-    const Analysis analysis = ReadAnalysis(args.analyses[i]);
-    const Limits from_analysis{analysis.gripper.tau_max_Nm, analysis.gripper.ranking.margin_threshold};
-    if (i == 0) {
-      prior = from_analysis;
-      prior_source = "the limits of " + args.analyses[0] + " (" + analysis.gripper.tau_max_source + ")";
-    } else if (args.prior.empty() && (from_analysis.tau_max_Nm != prior.tau_max_Nm ||
-                                      from_analysis.margin_threshold != prior.margin_threshold)) {
-      warnings.push_back(args.analyses[i] + " was analysed with other limits than " +
-                         args.analyses[0] + "; the prior is the latter's");
-    }
-    const Pairing p = PairRollouts(analysis, args.analyses[i], ReadRollouts(args.rollouts[i]),
-                                   args.rollouts[i], pairing);
-    excluded += p.excluded;
-    inputs.push_back({{"analysis", args.analyses[i]},
-                      {"rollouts", args.rollouts[i]},
-                      {"object", p.examples.empty() ? analysis.object_name : p.examples[0].object},
-                      {"n_examples", p.examples.size()},
-                      {"excluded", p.excluded},
-                      {"outcomes", OutcomeCountsToJson(p.outcomes)}});
-    examples.insert(examples.end(), p.examples.begin(), p.examples.end());
-  }
   if (!args.prior.empty()) {
     prior = ReadPrior(args.prior);
     prior_source = args.prior;
   }
-  if (examples.empty())
+  for (size_t i = 0; i < args.analyses.size(); ++i) {
+    Analysis analysis = ReadAnalysis(args.analyses[i]);
+    const Limits from_analysis = LimitsOfAnalysis(analysis);
+    if (i == 0 && args.prior.empty()) {
+      prior = from_analysis;
+      prior_source = "the limits of " + args.analyses[0] + " (" + analysis.gripper.tau_max_source + ")";
+    } else if (args.prior.empty() && (from_analysis.params.tau_max_Nm != prior.params.tau_max_Nm ||
+                                      from_analysis.model != prior.model)) {
+      warnings.push_back(args.analyses[i] + " was analysed with other limits than " + args.analyses[0] +
+                         "; the prior is the latter's");
+    }
+    if (model) prior.model = *model;
+    // The loads of the model being calibrated.
+    if (analysis.model() != prior.model) analysis = Reanalyze(analysis, prior.model, prior.params);
+    const Pairing p = PairRollouts(analysis, args.analyses[i], ReadRolloutFile(args.rollouts[i]),
+                                   args.rollouts[i], pairing);
+    excluded += p.excluded;
+    inputs.push_back({{"analysis", args.analyses[i]},
+                      {"rollouts", args.rollouts[i]},
+                      {"object", analysis.object_name},
+                      {"n_examples", p.data.examples.size()},
+                      {"n_critical_loads", p.data.loads.size()},
+                      {"excluded", p.excluded},
+                      {"outcomes", OutcomeCountsToJson(p.outcomes)}});
+    Append(data, p.data);
+  }
+  if (data.examples.empty() && data.loads.empty())
     ThrowInput(args.rollouts.empty() ? "--rollouts" : args.rollouts[0], "",
-               "no labelled examples (every rollout infeasible, sim_error or excluded)");
+               "no labelled examples and no critical loads (every rollout infeasible, sim_error or excluded)");
   CalibrationParams params;
   params.folds = args.folds;
   params.recall_floor = args.recall_floor;
-  const Calibration c = Calibrate(examples, prior, params);
+  params.bootstrap = args.bootstrap;
+  const Calibration c = Calibrate(data, prior, params);
 
   std::ostringstream source;
-  source << "graspscore calibrate: " << examples.size() << " labelled examples (lift "
-         << c.n_examples[0] << ", hold " << c.n_examples[1] << ", slide " << c.n_examples[2]
-         << ") on " << c.n_objects << " objects, " << c.cross_validation.folds
-         << "-fold validation by object; prior " << Vec(prior.tau_max_Nm) << " N·m, margin "
-         << FormatNumber(prior.margin_threshold) << " from " << prior_source;
+  source << "graspscore calibrate (" << TorqueModelName(prior.model) << " model): " << data.examples.size()
+         << " labelled examples (lift " << c.n_examples[0] << ", hold " << c.n_examples[1] << ", slide "
+         << c.n_examples[2] << ") and " << data.loads.size() << " critical loads on " << c.n_objects
+         << " objects, " << c.cross_validation.folds << "-fold validation by object; prior from " << prior_source;
   nlohmann::json doc = LimitsToJson(c, source.str());
   nlohmann::json& fitted = doc["fitted"];
   fitted["inputs"] = std::move(inputs);
@@ -131,13 +144,13 @@ int RunCalibrate(const CalibrateArgs& args) {
   WriteJsonFile(args.out, doc);
 
   for (const auto& w : fitted["warnings"]) std::cerr << "graspscore: warning: " << w.get<std::string>() << '\n';
-  std::cout << "calibrated on " << examples.size() << " examples (lift " << c.n_examples[0]
-            << ", hold " << c.n_examples[1] << ", slide " << c.n_examples[2] << ") from "
-            << c.n_objects << " objects; " << excluded << " rollouts excluded\n"
-            << "tau_max = " << Vec(c.fit.limits.tau_max_Nm) << " N·m (prior "
-            << Vec(prior.tau_max_Nm) << "), margin_threshold = "
-            << FormatNumber(c.fit.limits.margin_threshold) << " (prior "
-            << FormatNumber(prior.margin_threshold) << ")\n";
+  std::cout << "calibrated the " << TorqueModelName(prior.model) << " model on " << data.examples.size()
+            << " examples (lift " << c.n_examples[0] << ", hold " << c.n_examples[1] << ", slide "
+            << c.n_examples[2] << ") and " << data.loads.size() << " critical loads from " << c.n_objects
+            << " objects; " << excluded << " rollouts excluded\n";
+  for (const std::string& n : IdentificationNotes(c.fit)) std::cout << "  " << n << '\n';
+  std::cout << "margin thresholds: lift " << FormatShort(c.fit.limits.margin_threshold, 4) << ", slide "
+            << FormatShort(c.fit.limits.slide_margin_threshold, 4) << '\n';
   const CrossValidation& cv = c.cross_validation;
   if (cv.folds > 0) {
     std::cout << "held-out (" << cv.folds << " folds by object), prior -> fitted:\n"
@@ -154,8 +167,8 @@ void AddCalibrate(CLI::App& app, Runner& run) {
   auto args = std::make_shared<CalibrateArgs>();
   CLI::App* cmd = app.add_subcommand(
       "calibrate",
-      "Fit the per-axis torque limits and the ranking margin threshold to rollout outcomes "
-      "(max balanced accuracy, k-fold validation by object)");
+      "Fit a torque model's limits (censored fit on critical loads and lift/hold outcomes), its wedge "
+      "factor (slides) and the ranking margin thresholds; k-fold validation by object");
   cmd->add_option("--analysis", args->analyses,
                   "graspscore.analysis/1 file; repeat with one --rollouts each (one per object)")
       ->required();
@@ -171,6 +184,9 @@ void AddCalibrate(CLI::App& app, Runner& run) {
                   "margin threshold: least recall of stable examples among recommended "
                   "(default 0.5)")
       ->check(CLI::Range(0.0, 1.0));
+  cmd->add_option("--model", args->model, ModelHelp() + " (default: the prior's)");
+  cmd->add_option("--bootstrap", args->bootstrap, "bootstrap resamples for the parameters' intervals (default 100)")
+      ->check(CLI::Range(0, 100000));
   cmd->add_flag("--exclude-slipped", args->exclude_slipped,
                 "leave slipped rollouts out instead of labelling them unstable");
   cmd->add_option("--out", args->out, "limits file to write (graspscore.limits/1)")->required();

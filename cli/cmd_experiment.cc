@@ -23,32 +23,16 @@ struct CalibrationArgs {
   int threads = 2;
   std::uint64_t seed = 1;
   int slide_directions = 8;
+  std::string tests = "lift,hold,slide,critical";
   int folds = CalibrationExperimentOptions{}.folds;
   double recall_floor = 0.5;
+  int bootstrap = 100;
   std::string gripper;
-  std::string prior;
   std::string pad_model;
   std::string scene;
   std::string params;
-  std::string probe_params;
   std::string command;
 };
-
-// The prior limits from a graspscore.limits/1 or graspscore.gripper/1 file.
-Limits ReadPriorFile(const std::string& path) {
-  const nlohmann::json j = ReadJsonFile(path);
-  const auto it = j.is_object() ? j.find("schema") : j.end();
-  const std::string schema = it != j.end() && it->is_string() ? it->get<std::string>() : "";
-  GripperSpec spec;
-  if (schema == "graspscore.gripper/1")
-    spec = GripperSpecFromJson(j, path);
-  else if (schema == "graspscore.limits/1")
-    ApplyLimits(path, spec);
-  else
-    ThrowInput(path, "schema", "expected \"graspscore.limits/1\" or \"graspscore.gripper/1\", got " +
-                                   (it != j.end() ? it->dump() : std::string("none")));
-  return Limits{spec.tau_max_Nm, spec.ranking.margin_threshold};
-}
 
 std::string Fixed(const nlohmann::json& v) {
   if (!v.is_number()) return "n/a";
@@ -65,19 +49,14 @@ int RunCalibration(const CalibrationArgs& args) {
   o.count = args.count;
   o.threads = args.threads;
   o.seed = args.seed;
-  o.slide_directions = args.slide_directions;
+  o.tests = ParseTests(args.tests, args.slide_directions, "--tests");
   o.folds = args.folds;
-  o.recall_floor = args.recall_floor;
+  o.calibration.recall_floor = args.recall_floor;
+  o.calibration.bootstrap = args.bootstrap;
   o.gripper = LoadGripperArg(args.gripper, "");
-  if (!args.prior.empty()) {
-    o.prior = ReadPriorFile(args.prior);
-    o.prior_source = args.prior;
-  }
   if (!args.scene.empty()) o.scene = SceneOptionsFromJson(ReadJsonFile(args.scene), args.scene);
   if (!args.pad_model.empty()) o.scene.pad.model = PadModelFromName(args.pad_model, "--pad-model", "");
   if (!args.params.empty()) o.validator = ValidatorParamsFromJson(ReadJsonFile(args.params), args.params);
-  if (!args.probe_params.empty())
-    o.probe = ProbeParamsFromJson(ReadJsonFile(args.probe_params), args.probe_params);
   o.command = args.command;
   const bool terminal = StderrIsTerminal();
   if (terminal) o.progress = [](const std::string& s) { std::cerr << "\r\033[K" << s << std::flush; };
@@ -87,14 +66,17 @@ int RunCalibration(const CalibrationArgs& args) {
   };
 
   const nlohmann::json r = RunCalibrationExperiment(o);
-  std::cout << "tau_max probe      [" << Fixed(r["tau_max_probe"][0]) << ", " << Fixed(r["tau_max_probe"][1])
-            << ", " << Fixed(r["tau_max_probe"][2]) << "] N·m\n"
-            << "tau_max calibrated [" << Fixed(r["tau_max_calibrated"][0]) << ", "
-            << Fixed(r["tau_max_calibrated"][1]) << ", " << Fixed(r["tau_max_calibrated"][2]) << "] N·m\n";
-  for (const char* test : {"lift", "slide"})
-    std::cout << test << ": held-out balanced accuracy " << Fixed(r[test]["balanced_accuracy_before"]) << " -> "
-              << Fixed(r[test]["balanced_accuracy_after"]) << ", precision of recommended "
-              << Fixed(r[test]["precision_recommended"]) << '\n';
+  if (terminal) std::cerr << "\r\033[K";
+  const nlohmann::json& s = r["summary"];
+  std::cout << "tau_max probe (same criterion) [" << Fixed(s["tau_max_probe_Nm"][0]) << ", "
+            << Fixed(s["tau_max_probe_Nm"][1]) << ", " << Fixed(s["tau_max_probe_Nm"][2]) << "] N·m\n"
+            << "tau_max calibrated             [" << Fixed(s["tau_max_calibrated_Nm"][0]) << ", "
+            << Fixed(s["tau_max_calibrated_Nm"][1]) << ", " << Fixed(s["tau_max_calibrated_Nm"][2]) << "] N·m\n";
+  for (const auto& [model, tests] : s["held_out"].items())
+    for (const char* test : {"lift", "hold", "slide"})
+      std::cout << model << " " << test << ": held-out balanced accuracy " << Fixed(tests[test]["balanced_accuracy_prior"])
+                << " (prior) -> " << Fixed(tests[test]["balanced_accuracy"]) << ", precision of recommended "
+                << Fixed(tests[test]["precision_recommended"]) << '\n';
   std::cout << "wrote " << args.out << "/calibration.json, calibration.md, limits.json\n";
   return 0;
 }
@@ -105,36 +87,37 @@ void AddExperiment(CLI::App& app, Runner& run) {
   auto args = std::make_shared<CalibrationArgs>();
   CLI::App* cal = cmd->add_subcommand(
       "calibration",
-      "On the built-in objects: propose, analyze, validate (lift, hold, slides), probe, and "
-      "calibrate tau_max and the margin threshold on folds of objects; writes "
-      "DIR/calibration.json and DIR/calibration.md. Rollouts and probes are written as they "
-      "finish; rerunning the same command resumes.");
+      "On the built-in objects (or others): settle, propose, analyze, validate (lift, hold, slides, "
+      "critical loads), then calibrate every torque model on folds of objects and compare it held out "
+      "with the shipped parameters; writes DIR/calibration.json and DIR/calibration.md. Rollouts are "
+      "written as they finish; rerunning the same command resumes.");
   cal->add_option("--out", args->out, "output folder DIR")->required();
-  cal->add_option("--objects", args->objects, "objects, comma-separated (default: the 12 built-ins)")
+  cal->add_option("--objects", args->objects,
+                  "objects, comma-separated: built-in names, object or URDF files, or shared-ycb "
+                  "(the YCB objects of ../shared/data/ycb); default: the 12 built-ins")
       ->delimiter(',');
-  cal->add_option("--count", args->count,
-                  "grasps proposed per object (default " + std::to_string(args->count) + ")")
+  cal->add_option("--count", args->count, "grasps proposed per object (default " + std::to_string(args->count) + ")")
       ->check(CLI::Range(1, 100000));
   cal->add_option("--threads", args->threads, "worker threads (default 2); results do not depend on it")
       ->check(CLI::Range(1, 1024));
   cal->add_option("--seed", args->seed, "seed of the proposer and the rollouts (default 1)");
   cal->add_option("--slide-directions", args->slide_directions, "slide rollouts per grasp (default 8)")
       ->check(CLI::Range(1, 360));
-  cal->add_option("--folds", args->folds, "k of k-fold validation by object (default " +
-                                              std::to_string(args->folds) + ")")
+  cal->add_option("--tests", args->tests, "rollouts per grasp (default lift,hold,slide,critical)");
+  cal->add_option("--folds", args->folds, "k of k-fold validation by object (default " + std::to_string(args->folds) + ")")
       ->check(CLI::Range(2, 1000));
   cal->add_option("--recall-floor", args->recall_floor,
-                  "margin threshold: least recall of stable examples among recommended (default 0.5)")
+                  "margin thresholds: least recall of stable examples among recommended (default 0.5)")
       ->check(CLI::Range(0.0, 1.0));
-  cal->add_option("--gripper", args->gripper, "graspscore.gripper/1 spec (default: shipped Fetch)");
-  cal->add_option("--prior", args->prior,
-                  "limits the fit starts from: a graspscore.limits/1 or graspscore.gripper/1 file "
-                  "(default: the thesis-order provisional limits [0.5, 0.1, 1.0] N·m, independent of the probe)");
+  cal->add_option("--bootstrap", args->bootstrap, "bootstrap resamples of the fitted parameters (default 100)")
+      ->check(CLI::Range(0, 100000));
+  cal->add_option("--gripper", args->gripper,
+                  "graspscore.gripper/1 spec (default: shipped Fetch); its model is the default and its "
+                  "parameters are every model's prior");
   cal->add_option("--pad-model", args->pad_model, "pad contact model: dome, box or grid (default: the scene's)")
       ->check(CLI::IsMember({"dome", "box", "grid"}));
   cal->add_option("--scene", args->scene, "scene options JSON (see mjcf/README.md)");
   cal->add_option("--params", args->params, "validator parameters JSON (see validator/README.md)");
-  cal->add_option("--probe-params", args->probe_params, "probe parameters JSON (see validator/probe.h)");
   cal->callback([args, &run, cal] {
     // The command as given (for the reports).
     std::string command = "graspscore experiment calibration";

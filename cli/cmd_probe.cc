@@ -34,6 +34,7 @@ struct ProbeArgs {
   std::optional<bool> multiccd;
   std::string scene;
   std::string params;
+  std::string validator_params;
   std::optional<double> time_constant_s;
   std::optional<double> onset_deg;
   int threads = 0;
@@ -60,52 +61,59 @@ int RunProbe(const ProbeArgs& args) {
   if (!args.pad_model.empty()) scene_options.pad.model = PadModelFromName(args.pad_model, "--pad-model", "");
   if (args.condim) scene_options.pad.condim = *args.condim;
   if (args.multiccd) scene_options.pad.multiccd = *args.multiccd;
-  ProbeParams params =
+  const ProbeParams params =
       args.params.empty() ? ProbeParams{} : ProbeParamsFromJson(ReadJsonFile(args.params), args.params);
-  if (args.time_constant_s) params.ramp_time_constant_s = *args.time_constant_s;
-  if (args.onset_deg) params.onset_rad = *args.onset_deg * kDegree;
-  CheckProbeParams(params, "probe parameters");
+  ValidatorParams vp = args.validator_params.empty()
+                           ? ValidatorParams{}
+                           : ValidatorParamsFromJson(ReadJsonFile(args.validator_params), args.validator_params);
+  if (args.time_constant_s) vp.critical_time_constant_s = *args.time_constant_s;
+  if (args.onset_deg) vp.rotated_rad = *args.onset_deg * kDegree;
+  CheckValidatorParams(vp, "validator parameters");
   const int threads = args.threads > 0 ? args.threads
                                        : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
 
   // What to probe: boxes of the given widths, named objects on proposed grasps; by default
   // every built-in object.
-  std::vector<std::pair<ObjectModel, std::vector<Grasp>>> targets;
+  struct Target {
+    Scene scene;
+    std::vector<Grasp> grasps;
+  };
+  std::vector<Target> targets;
   for (double w : args.widths_m) {
     if (!(w > 0 && w + 0.002 <= gripper.max_opening_m))
       ThrowInput("--widths", "", "each width must be in (0, " + FormatNumber(gripper.max_opening_m - 0.002) +
                                      "] m, got " + FormatNumber(w));
-    targets.push_back({ProbeBox(w, args.box_friction), {ProbeBoxGrasp(w)}});
+    targets.push_back({BuildScene(ProbeBox(w, args.box_friction), gripper, scene_options), {ProbeBoxGrasp(w)}});
   }
   std::vector<std::string> names = args.objects;
   if (names.empty() && args.widths_m.empty()) names = BuiltinObjectNames();
   for (const std::string& name : names) {
     ObjectModel object = LoadObjectArg(name, std::nullopt);
+    Scene scene = BuildScene(object, gripper, scene_options);
+    object.X_WO = scene.X_WO_settled;  // proposed where it came to rest, as the pipeline does
     ProposerParams pp;
     pp.count = args.grasps;
     pp.seed = args.seed;
+    pp.approach = vp.Approach();
     std::vector<Grasp> grasps = ProposalGrasps(ProposeGrasps(object, gripper, pp));
-    targets.push_back({std::move(object), std::move(grasps)});
+    targets.push_back({std::move(scene), std::move(grasps)});
   }
 
   const bool terminal = StderrIsTerminal();
   std::vector<GraspProbe> probes;
   int total = 0, done = 0;
-  for (const auto& t : targets) total += static_cast<int>(t.second.size());
-  for (const auto& [object, grasps] : targets) {
-    const Scene scene = BuildScene(object, gripper, scene_options);
-    ProbeGrasps(scene, ValidatorParams{}, params, grasps, threads, args.seed, {},
-                [&](const GraspProbe& p) {
-                  probes.push_back(p);
-                  ++done;
-                  if (terminal)
-                    std::cerr << "\rprobe: " << done << "/" << total << " grasps (" << object.name << ")   "
-                              << std::flush;
-                });
+  for (const auto& t : targets) total += static_cast<int>(t.grasps.size());
+  for (const Target& t : targets) {
+    ProbeGrasps(t.scene, vp, params, t.grasps, threads, args.seed, {}, [&](const GraspProbe& p) {
+      probes.push_back(p);
+      ++done;
+      if (terminal)
+        std::cerr << "\rprobe: " << done << "/" << total << " grasps (" << t.scene.object.name << ")   " << std::flush;
+    });
   }
   if (terminal) std::cerr << '\n';
 
-  nlohmann::json report = ProbeReportToJson(probes, gripper, scene_options, params);
+  nlohmann::json report = ProbeReportToJson(probes, gripper, scene_options, vp, params);
   report["seed"] = args.seed;
   WriteJsonFile(args.out, report);
 
@@ -114,16 +122,16 @@ int RunProbe(const ProbeArgs& args) {
   std::cout << "probed " << feasible << " of " << probes.size() << " grasps on " << targets.size()
             << " objects (pad model " << PadModelName(scene_options.pad.model) << ", condim "
             << scene_options.pad.condim << (scene_options.pad.multiccd ? ", multiccd" : "")
-            << ", grip " << FormatNumber(gripper.grip_force_N) << " N, ramp time constant "
-            << FormatNumber(params.ramp_time_constant_s) << " s, onset "
-            << FormatNumber(params.onset_rad / kDegree) << "°)\n";
+            << ", grip " << FormatNumber(gripper.grip_force_N) << " N, gravity on, ramp time constant "
+            << FormatNumber(vp.critical_time_constant_s) << " s, onset "
+            << FormatNumber(vp.rotated_rad / kDegree) << "°)\n";
   const std::array<AxisSummary, 3> s = SummarizeProbes(probes);
-  std::cout << "axis  ramps  censored  median   min      q1       q3       max  [N·m]\n";
+  std::cout << "axis  ramps  censored  excluded  median   min      q1       q3       max  [N·m]\n";
   for (int a = 0; a < 3; ++a) {
     const AxisSummary& x = s[static_cast<size_t>(a)];
     char line[160];
-    std::snprintf(line, sizeof line, "%-4s  %5d  %8d  %-7s  %-7s  %-7s  %-7s  %-7s\n", a == 0 ? "x" : a == 1 ? "y" : "z",
-                  x.n, x.censored, Fixed(x.median_Nm).c_str(), Fixed(x.min_Nm).c_str(),
+    std::snprintf(line, sizeof line, "%-4s  %5d  %8d  %8d  %-7s  %-7s  %-7s  %-7s  %-7s\n", a == 0 ? "x" : a == 1 ? "y" : "z",
+                  x.n, x.censored, x.excluded, Fixed(x.median_Nm).c_str(), Fixed(x.min_Nm).c_str(),
                   Fixed(x.q1_Nm).c_str(), Fixed(x.q3_Nm).c_str(), Fixed(x.max_Nm).c_str());
     std::cout << line;
   }
@@ -135,9 +143,10 @@ void AddProbe(CLI::App& app, Runner& run) {
   auto args = std::make_shared<ProbeArgs>();
   CLI::App* cmd = app.add_subcommand(
       "probe",
-      "Measure the simulated gripper's maximum static torque per axis: grasp, switch gravity "
-      "off, remove the table, ramp a torque about each gripper axis (both signs) until the "
-      "object turns in the fingers");
+      "Measure the simulated gripper's maximum static torque per axis with the rollouts' failure "
+      "criterion: grasp, remove the table (gravity on, the weight brought onto the grasp gradually), "
+      "ramp a couple about each gripper axis (both signs) until the object has turned by the "
+      "validator's rotated threshold (5°) in the fingers");
   cmd->add_option("--object", args->objects,
                   ObjectHelp() + "; repeat or separate by commas; probed on --grasps proposed "
                                  "grasps each (default: every built-in object unless --widths is given)")
@@ -159,11 +168,14 @@ void AddProbe(CLI::App& app, Runner& run) {
       ->check(CLI::IsMember({3, 4, 6}));
   cmd->add_option("--multiccd", args->multiccd, "MuJoCo's multi-point convex collision: true or false");
   cmd->add_option("--scene", args->scene, "scene options JSON (see mjcf/README.md)");
-  cmd->add_option("--params", args->params, "probe parameters JSON (see validator/probe.h)");
+  cmd->add_option("--params", args->params, "probe parameters JSON: axes, both_signs (see validator/probe.h)");
+  cmd->add_option("--validator-params", args->validator_params,
+                  "validator parameters JSON: the ramps (critical_*) and the onset (rotated_rad)");
   cmd->add_option("--time-constant", args->time_constant_s,
-                  "ramp time constant T [s]: the torque grows by e every T, i.e. at τ/T N·m/s (default 1)")
-      ->check(CLI::PositiveNumber);
-  cmd->add_option("--onset-deg", args->onset_deg, "onset angle [deg] (default 1)")->check(CLI::PositiveNumber);
+                  "ramp time constant T [s]: the couple grows by e every T, i.e. at τ/T N·m/s (default 1)")
+      ->check(CLI::Range(1e-3, 100.0));
+  cmd->add_option("--onset-deg", args->onset_deg,
+                  "onset angle [deg] (default: the validator's rotated threshold, 5)")->check(CLI::Range(0.01, 90.0));
   cmd->add_option("--threads", args->threads, "worker threads (default: all cores); results do not depend on it")
       ->check(CLI::Range(1, 1024));
   cmd->add_option("--seed", args->seed, "seed of the grasp proposer (default 1)");

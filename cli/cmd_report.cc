@@ -76,7 +76,8 @@ int RunReport(const ReportArgs& args) {
   if (!args.params.empty()) params = ValidatorParamsFromJson(ReadJsonFile(args.params), args.params);
   if (object && !args.no_images) {
     GripperSpec gripper = LoadGripperArg(args.gripper, "");
-    gripper.tau_max_Nm = analysis.gripper.tau_max_Nm;
+    gripper.params = analysis.gripper.params;
+    gripper.model = analysis.gripper.model;
     gripper.tau_max_source = analysis.gripper.tau_max_source;
     gripper.max_opening_m = analysis.gripper.max_opening_m;
     gripper.grip_force_N = analysis.gripper.grip_force_N;

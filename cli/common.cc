@@ -30,6 +30,27 @@ GripperSpec LoadGripperArg(const std::string& gripper_path, const std::string& l
   return spec;
 }
 
+std::optional<TorqueModel> ParseModelArg(const std::string& name) {
+  if (name.empty()) return std::nullopt;
+  const auto m = ParseTorqueModel(name);
+  if (!m) ThrowInput("--model", "", "expected thesis, table or contact, got \"" + name + "\"");
+  return m;
+}
+
+void CheckNotSameFile(const std::string& out, const std::string& input, const std::string& flag) {
+  std::error_code ec;
+  const bool same = std::filesystem::equivalent(out, input, ec);
+  if ((!ec && same) || std::filesystem::weakly_canonical(out, ec) == std::filesystem::weakly_canonical(input, ec))
+    ThrowInput(flag, "", "\"" + out + "\" is an input of this command (" + input + "); choose another output");
+}
+
+std::string ModelHelp() {
+  return "torque model: thesis (constant limits, friction at the CoM's projection), table (the "
+         "thesis' limits, slides on the support with jamming) or contact (limits from the contacts, "
+         "slides as table); default: the gripper spec's (" +
+         std::string(TorqueModelName(DefaultGripperSpec().model)) + ")";
+}
+
 std::string ObjectHelp() {
   std::string names;
   for (const auto& n : BuiltinObjectNames()) names += (names.empty() ? "" : ", ") + n;

@@ -18,4 +18,13 @@ GripperSpec LoadGripperArg(const std::string& gripper_path, const std::string& l
 // Help text listing the built-in objects.
 std::string ObjectHelp();
 
+// --model: "thesis", "table" or "contact"; nullopt for "" (the gripper spec's model).
+std::optional<TorqueModel> ParseModelArg(const std::string& name);
+
+// Throws InputError (naming `flag`) when `out` is the same file as `input`.
+void CheckNotSameFile(const std::string& out, const std::string& input, const std::string& flag);
+
+// The help text of --model.
+std::string ModelHelp();
+
 }  // namespace graspscore::cli

@@ -290,7 +290,8 @@ SceneOptions SceneOptionsFromJson(const nlohmann::json& j, const std::string& wh
   if (!j.is_object()) ThrowInput(where, "", "expected a JSON object, got " + j.dump());
   static const std::set<std::string> keys = {
       "pad",           "table_friction", "timestep_s",     "settle_max_time_s", "settle_min_time_s",
-      "rest_speed_mps", "rest_duration_s", "drop_height_m", "park_height_m"};
+      "rest_speed_mps", "rest_duration_s", "drop_height_m", "park_height_m", "settle_tolerance_m",
+      "settle_tolerance_rad"};
   for (const auto& [k, v] : j.items())
     if (!keys.count(k)) ThrowInput(where, k, "unknown scene option");
   if (j.contains("pad")) {
@@ -316,6 +317,8 @@ SceneOptions SceneOptionsFromJson(const nlohmann::json& j, const std::string& wh
   o.table_friction = Number(j, "table_friction", where, o.table_friction);
   o.timestep_s = PositiveNumber(j, "timestep_s", where, o.timestep_s);
   o.settle_max_time_s = PositiveNumber(j, "settle_max_time_s", where, o.settle_max_time_s);
+  o.settle_tolerance_m = PositiveNumber(j, "settle_tolerance_m", where, o.settle_tolerance_m);
+  o.settle_tolerance_rad = PositiveNumber(j, "settle_tolerance_rad", where, o.settle_tolerance_rad);
   o.settle_min_time_s = Number(j, "settle_min_time_s", where, o.settle_min_time_s);
   o.rest_speed_mps = PositiveNumber(j, "rest_speed_mps", where, o.rest_speed_mps);
   o.rest_duration_s = Number(j, "rest_duration_s", where, o.rest_duration_s);
@@ -335,6 +338,8 @@ nlohmann::json SceneOptionsToJson(const SceneOptions& o) {
           {"table_friction", o.table_friction},
           {"timestep_s", o.timestep_s},
           {"settle_max_time_s", o.settle_max_time_s},
+          {"settle_tolerance_m", o.settle_tolerance_m},
+          {"settle_tolerance_rad", o.settle_tolerance_rad},
           {"settle_min_time_s", o.settle_min_time_s},
           {"rest_speed_mps", o.rest_speed_mps},
           {"rest_duration_s", o.rest_duration_s},
@@ -539,6 +544,12 @@ Scene BuildScene(const ObjectModel& object, const GripperSpec& gripper,
   scene.X_WO_settled = BodyPose(d, scene.ids.object_body);
   if (scene.X_WO_settled.translation().z() < object.X_WO.translation().z() - 0.5)
     ThrowInput(where, "", "the object falls through the table while settling");
+  scene.settle.at_rest = scene.settled;
+  scene.settle.time_s = scene.settle_time_s;
+  scene.settle.moved_m = (scene.X_WO_settled * object.props_O.com_m - object.X_WO * object.props_O.com_m).norm();
+  scene.settle.turned_rad = RotationAngle(object.X_WO.linear(), scene.X_WO_settled.linear());
+  scene.settle.tolerance_m = options.settle_tolerance_m;
+  scene.settle.tolerance_rad = options.settle_tolerance_rad;
   scene.qpos_settled.assign(d->qpos, d->qpos + m->nq);
   return scene;
 }

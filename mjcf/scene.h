@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "analyzer/analysis.h"
 #include "analyzer/gripper.h"
 #include "analyzer/object.h"
 #include "analyzer/pose.h"
@@ -58,6 +59,8 @@ struct SceneOptions {
   double rest_duration_s = 0.1;        // ... over a window this long [s]
   double drop_height_m = 0.0005;       // the object starts this far above its resting pose [m]
   double park_height_m = 1.0;          // the open hand waits this high above the table [m]
+  double settle_tolerance_m = 0.005;   // settling that moves the CoM farther is reported [m]
+  double settle_tolerance_rad = 0.0873;  // ... or turns the object more (5°) [rad]
 };
 
 // Reads SceneOptions from JSON (fields as in the struct, all optional; pad model by name).
@@ -98,6 +101,7 @@ struct Scene {
   Pose X_WO_settled = Pose::Identity();  // object pose at rest on the table
   double settle_time_s = 0.0;        // simulated time it took to come to rest [s]
   bool settled = false;              // came to rest within settle_max_time_s
+  SettleReport settle;               // how it came to rest, against the modelled pose
   std::string mjcf;                  // the composed scene file (for inspection)
 };
 

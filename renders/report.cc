@@ -278,7 +278,9 @@ ReportSummary WriteReport(const ReportInput& input, const ReportOptions& options
   summary.index_html = (dir / "index.html").string();
 
   const ObjectModel* object = input.object ? input.object : input.scene ? &input.scene->object : nullptr;
-  const Eigen::Vector3d& tau_max = analysis.gripper.tau_max_Nm;
+  Limits limits = LimitsOf(analysis.gripper);
+  limits.model = analysis.model();
+  const Eigen::Vector3d& tau_max = analysis.gripper.params.tau_max_Nm;
   const ValidatorParams protocol = input.validator ? *input.validator : ValidatorParams{};
   std::unordered_map<std::string, int> grasp_index;
   for (size_t i = 0; i < analysis.grasps.size(); ++i)
@@ -292,10 +294,10 @@ ReportSummary WriteReport(const ReportInput& input, const ReportOptions& options
   std::vector<Disagreement> false_stable, false_unstable;
   if (input.rollouts) {
     pairing = PairRollouts(analysis, input.analysis_source.empty() ? "analysis" : input.analysis_source,
-                           *input.rollouts,
+                           RolloutFile{*input.rollouts, {}},
                            input.rollouts_source.empty() ? "rollouts" : input.rollouts_source,
                            PairingOptions{});
-    for (const LabelledExample& e : pairing->examples)
+    for (const LabelledExample& e : pairing->data.examples)
       example_of.emplace(RolloutKey(e.grasp_id, e.test, e.direction_deg), &e);
     for (const RolloutRecord& r : *input.rollouts) {
       const auto gi = grasp_index.find(r.grasp_id);
@@ -307,8 +309,8 @@ ReportSummary WriteReport(const ReportInput& input, const ReportOptions& options
       d.example = ex->second;
       d.record = &r;
       d.grasp_index = gi->second;
-      d.margin = TorqueMargin(d.example->tau_G, tau_max);
-      d.predicted_stable = PredictStable(d.example->tau_G, tau_max);
+      d.margin = ExampleMargin(*d.example, limits);
+      d.predicted_stable = d.margin <= 1.0;
       if (d.predicted_stable && !d.example->stable) false_stable.push_back(d);
       if (!d.predicted_stable && d.example->stable) false_unstable.push_back(d);
     }
@@ -487,7 +489,12 @@ ReportSummary WriteReport(const ReportInput& input, const ReportOptions& options
   about += "<tr><th>name</th><td>" + Esc(gs.name) + "</td></tr>";
   about += "<tr><th>max opening</th><td>" + FormatSig(gs.max_opening_m, 3) + " m</td></tr>";
   about += "<tr><th>grip force</th><td>" + FormatSig(gs.grip_force_N, 4) + " N</td></tr>";
-  about += "<tr><th>τmax (x approach, y closing, z)</th><td>" + Vec3Text(tau_max, 4) + " N·m</td></tr>";
+  about += "<tr><th>torque model</th><td>" + std::string(TorqueModelName(limits.model)) + "</td></tr>";
+  if (limits.model == TorqueModel::kContact)
+    about += "<tr><th>contact levers c (x, y, z)</th><td>" + Vec3Text(gs.params.contact_lever_m, 4) +
+             " m: limits F·(c_x + μw), F·μ·c_y, F·(c_z + μw)</td></tr>";
+  else
+    about += "<tr><th>τmax (x approach, y closing, z)</th><td>" + Vec3Text(tau_max, 4) + " N·m</td></tr>";
   about += "<tr><th>source of the limits</th><td>" + Esc(gs.tau_max_source) + "</td></tr>";
   about += "<tr><th>recommendation</th><td>margin ≤ " + FormatSig(gs.ranking.margin_threshold, 3) +
        ", at most " + std::to_string(gs.ranking.recommended_count) + " per test</td></tr>";
@@ -503,6 +510,16 @@ ReportSummary WriteReport(const ReportInput& input, const ReportOptions& options
     ++class_count[static_cast<size_t>(ClassOf(g))];
     rec_lift += g.recommended_lift;
     rec_slide += g.recommended_slide;
+  }
+  std::vector<std::string> notes = input.notes;
+  if (analysis.settle && !analysis.settle->ok()) {
+    const std::string m = analysis.settle->Message(analysis.object_name);
+    if (std::find(notes.begin(), notes.end(), m) == notes.end()) notes.insert(notes.begin(), m);
+  }
+  if (!notes.empty()) {
+    h += "<div class=\"note\"><ul>";
+    for (const std::string& n : notes) h += "<li>" + Esc(n) + "</li>";
+    h += "</ul></div>\n";
   }
   h += "<h2>Grasps at a glance</h2>\n<p>" + std::to_string(analysis.grasps.size()) + " grasps in " +
        std::to_string(analysis.options.slide_directions) + " slide directions; " +
@@ -560,17 +577,18 @@ ReportSummary WriteReport(const ReportInput& input, const ReportOptions& options
          "unstable; infeasible and sim_error are left out (" + std::to_string(pairing->excluded) +
          " rollouts). Each slide rollout is compared with the analytic torque at its own "
          "direction; hold uses the lift torque.</p>\n";
-    if (pairing->examples.empty()) {
+    if (pairing->data.examples.empty()) {
       h += "<p class=\"note\">No rollout could be labelled.</p>\n";
     } else {
-      h += AgreementHtml(AgreementToJson(Agreement(pairing->examples, tau_max)),
-                         "analysis τmax");
-      if (input.limits && input.limits->contains("tau_max_Nm")) {
+      h += AgreementHtml(AgreementToJson(Agreement(pairing->data.examples, limits)),
+                         std::string("the analysis' ") + TorqueModelName(limits.model) + " model");
+      if (input.limits) {
         try {
-          const Eigen::Vector3d fitted =
-              Vec3FromJson((*input.limits)["tau_max_Nm"], input.limits_source, "tau_max_Nm");
-          h += "<p>With the calibrated τmax = " + Vec3Text(fitted, 4) + " N·m:</p>" +
-               AgreementHtml(AgreementToJson(Agreement(pairing->examples, fitted)), "calibrated τmax");
+          GripperSpec fitted_spec = analysis.gripper;
+          ApplyLimitsJson(*input.limits, input.limits_source, fitted_spec);
+          Limits fitted = LimitsOf(fitted_spec);
+          h += "<p>With the calibrated limits (" + std::string(TorqueModelName(fitted.model)) + " model):</p>" +
+               AgreementHtml(AgreementToJson(Agreement(pairing->data.examples, fitted)), "calibrated limits");
         } catch (const InputError& e) {
           h += "<p class=\"note\">" + Esc(e.what()) + "</p>";
         }
@@ -581,7 +599,7 @@ ReportSummary WriteReport(const ReportInput& input, const ReportOptions& options
         ScatterPlot plot;
         plot.title = pass == 0 ? "Lift and hold: margin vs. measured rotation"
                                : "Slide: margin at the rollout's direction vs. rotation";
-        plot.x_label = "margin max_i |τ_G,i| / τmax_i (≤ 1: predicted stable)";
+        plot.x_label = "margin (≤ 1: predicted stable)";
         plot.y_label = "max ΔR of the object in the hand [°]";
         plot.x_rules = {1.0};
         plot.y_rules = {rotated_deg};
@@ -592,7 +610,7 @@ ReportSummary WriteReport(const ReportInput& input, const ReportOptions& options
           const auto ex = example_of.find(RolloutKey(r.grasp_id, r.test, r.direction_deg));
           if (ex == example_of.end() || !std::isfinite(r.max_rotation_rad)) continue;
           ScatterPoint p;
-          p.x = TorqueMargin(ex->second->tau_G, tau_max);
+          p.x = ExampleMargin(*ex->second, limits);
           p.y = r.max_rotation_rad * kRadToDeg;
           p.colour = OutcomeColour(r.outcome);
           p.shape = OutcomeShape(r.outcome);
@@ -624,8 +642,14 @@ ReportSummary WriteReport(const ReportInput& input, const ReportOptions& options
   if (input.limits) {
     const nlohmann::json& L = *input.limits;
     h += "<h2>Calibration</h2>\n<table class=\"kv\">";
+    if (L.contains("model") && L["model"].is_string())
+      h += "<tr><th>model</th><td>" + Esc(L["model"].get<std::string>()) + "</td></tr>";
     if (L.contains("tau_max_Nm") && L["tau_max_Nm"].is_array())
-      h += "<tr><th>fitted τmax</th><td>" + Esc(JsonText(L["tau_max_Nm"])) + " N·m</td></tr>";
+      h += "<tr><th>τmax</th><td>" + Esc(JsonText(L["tau_max_Nm"])) + " N·m</td></tr>";
+    if (L.value("model", std::string()) == "contact" && L.contains("contact_lever_m"))
+      h += "<tr><th>contact levers c</th><td>" + Esc(JsonText(L["contact_lever_m"])) + " m</td></tr>";
+    if (L.contains("wedge_factor") && L.value("model", std::string()) != "thesis")
+      h += "<tr><th>wedge factor</th><td>" + Esc(JsonText(L["wedge_factor"])) + "</td></tr>";
     if (L.contains("margin_threshold") && L["margin_threshold"].is_number())
       h += "<tr><th>fitted margin threshold</th><td>" + FormatSig(L["margin_threshold"].get<double>(), 4) + "</td></tr>";
     if (L.contains("source") && L["source"].is_string())
@@ -647,16 +671,27 @@ ReportSummary WriteReport(const ReportInput& input, const ReportOptions& options
     h += "</table>\n";
     if (F) {
       const nlohmann::json& f = *F;
-      if (f.contains("training") && f["training"].is_object() && f["training"].contains("axes") &&
-          f["training"]["axes"].is_array()) {
-        h += "<table><tr><th>axis</th><th>largest |τ| admitted [N·m]</th><th>smallest |τ| rejected "
-             "[N·m]</th><th>prior kept</th></tr>";
-        for (const nlohmann::json& a : f["training"]["axes"]) {
+      if (L.contains("fit") && L["fit"].is_object() && L["fit"].contains("axes") && L["fit"]["axes"].is_array()) {
+        h += "<table><tr><th>parameter</th><th>value</th><th>prior</th><th>identified</th><th>interval</th>"
+             "<th>evidence below / above</th><th>why</th></tr>";
+        std::vector<nlohmann::json> rows(L["fit"]["axes"].begin(), L["fit"]["axes"].end());
+        if (L["fit"].contains("wedge_factor")) {
+          nlohmann::json w = L["fit"]["wedge_factor"];
+          w["parameter"] = "wedge_factor";
+          rows.push_back(w);
+        }
+        for (const nlohmann::json& a : rows) {
           if (!a.is_object()) continue;
-          h += "<tr><td>" + Esc(JsonText(a.value("axis", nlohmann::json("?")))) + "</td><td class=\"num\">" +
-               Esc(JsonText(a.value("lower_Nm", nlohmann::json()))) + "</td><td class=\"num\">" +
-               Esc(JsonText(a.value("upper_Nm", nlohmann::json()))) + "</td><td>" +
-               Esc(JsonText(a.value("kept_prior", nlohmann::json()))) + "</td></tr>";
+          const bool identified = a.value("identified", false);
+          h += "<tr><td>" + Esc(a.value("parameter", std::string("?"))) +
+               (a.contains("axis") ? "[" + Esc(a.value("axis", std::string())) + "]" : std::string()) +
+               "</td><td class=\"num\">" + Esc(JsonText(a.value("value", nlohmann::json()))) +
+               "</td><td class=\"num\">" + Esc(JsonText(a.value("prior", nlohmann::json()))) + "</td><td>" +
+               (identified ? "yes" : "<b>no: prior kept</b>") + "</td><td>" +
+               Esc(JsonText(a.value("interval", nlohmann::json()))) + "</td><td class=\"num\">" +
+               Esc(JsonText(a.value("n_lower", nlohmann::json()))) + " / " +
+               Esc(JsonText(a.value("n_upper", nlohmann::json()))) + "</td><td>" +
+               Esc(a.value("why", std::string())) + "</td></tr>";
         }
         h += "</table>\n";
       }

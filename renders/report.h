@@ -32,6 +32,7 @@ struct ReportInput {
   const ObjectModel* object = nullptr;     // parts table; scene->object is used when null
   const ValidatorParams* validator = nullptr;  // protocol of the rollouts (defaults if null)
   std::uint64_t seed = 0;                  // pose-noise seed of the rollouts (filmstrips)
+  std::vector<std::string> notes;          // warnings shown at the top (settling, calibration)
 };
 
 struct ReportOptions {

@@ -250,7 +250,10 @@ Image RenderGraspView(RenderContext& context, const Scene& scene, const Analysis
       2.0 * camera.distance_m * std::tan(0.5 * rs.fovy_deg * kDeg) / rs.height_px;
   const double r = 0.5 * options.bar_px * pixel_m;
   const GlyphShape shape = GlyphShapeOf(scene.gripper);
-  const Eigen::Vector3d& tau_max = analysis.gripper.tau_max_Nm;
+  // Each grasp's own limits under the analysis' model.
+  const auto limits_of = [&](const GraspAnalysis& g) -> Eigen::Vector3d {
+    return g.tau_max_G.minCoeff() > 0 ? g.tau_max_G : analysis.gripper.params.tau_max_Nm;
+  };
   for (int i : indices) {
     const GraspAnalysis& g = analysis.grasps.at(static_cast<size_t>(i));
     const Pose X_WG = scene.X_WO_settled * g.grasp.X_OG;
@@ -262,8 +265,8 @@ Image RenderGraspView(RenderContext& context, const Scene& scene, const Analysis
         rgba = GraspClassColour(ClassOf(g));
         if (ClassOf(g) == GraspClass::kNeither) radius *= options.neither_bar_scale;
         break;
-      case GlyphColouring::kLiftTorque: rgba = TorqueColour(g.lift.tau_G, tau_max); break;
-      case GlyphColouring::kSlideTorque: rgba = TorqueColour(g.slide.tau_G, tau_max); break;
+      case GlyphColouring::kLiftTorque: rgba = TorqueColour(g.lift.tau_G, limits_of(g)); break;
+      case GlyphColouring::kSlideTorque: rgba = TorqueColour(g.slide.tau_G, limits_of(g)); break;
     }
     for (DecorGeom& bar : GraspGlyph(shape, X_WG, width, radius, rgba))
       edits.decor.push_back(std::move(bar));

@@ -35,15 +35,63 @@ std::string RecordKey(const std::string& grasp_id, TestKind test,
 }
 
 std::optional<double> DirectionDeg(const TestSpec& t) {
-  if (t.kind != TestKind::kSlide) return std::nullopt;
+  if (t.kind != TestKind::kSlide || t.directions <= 0) return std::nullopt;
   return 360.0 * t.direction_index / t.directions;
 }
 
-std::string RecordKey(const RolloutResult& r) {
-  return RecordKey(r.grasp_id, r.test.kind, DirectionDeg(r.test));
+std::string CriticalKey(const std::string& grasp_id, CriticalLoadKind load, int signed_axis,
+                        std::optional<double> direction_deg) {
+  return grasp_id + '\x1f' + "critical" + '\x1f' + CriticalLoadName(load) + '\x1f' +
+         std::to_string(signed_axis) + '\x1f' + DirectionText(direction_deg);
 }
 
+std::string TestKey(const std::string& grasp_id, const TestSpec& t) {
+  if (!t.critical) return RecordKey(grasp_id, t.kind, DirectionDeg(t));
+  const CriticalSpec& c = *t.critical;
+  return CriticalKey(grasp_id, c.load, c.load == CriticalLoadKind::kCouple ? c.sign * (c.axis + 1) : 0,
+                     c.load == CriticalLoadKind::kFriction ? DirectionDeg(t) : std::nullopt);
+}
+
+std::string RecordKey(const RolloutResult& r) { return TestKey(r.grasp_id, r.test); }
+
+namespace {
+
+constexpr const char* kSignedAxes[3][2] = {{"+x", "-x"}, {"+y", "-y"}, {"+z", "-z"}};
+
+nlohmann::json CriticalToJson(const RolloutResult& r, const RecordContext& context) {
+  const CriticalSpec& spec = *r.test.critical;
+  const CriticalResult& c = r.critical ? *r.critical : CriticalResult{};
+  nlohmann::json j;
+  j["schema"] = "graspscore.rollout/1";
+  j["grasp_id"] = r.grasp_id;
+  j["test"] = "critical";
+  j["load"] = CriticalLoadName(spec.load);
+  if (spec.load == CriticalLoadKind::kCouple) j["axis"] = kSignedAxes[spec.axis][spec.sign < 0 ? 1 : 0];
+  const std::optional<double> deg = DirectionDeg(r.test);
+  if (spec.load == CriticalLoadKind::kFriction) j["direction_deg"] = deg ? *deg : 0.0;
+  j["outcome"] = OutcomeName(r.outcome);
+  j["censoring"] = CensoringName(c.censoring);
+  j["reason"] = r.reason;
+  j["value"] = c.value;
+  j["value_prev"] = c.value_prev;
+  j["unit"] = spec.load == CriticalLoadKind::kWeight ? "m*g" : spec.load == CriticalLoadKind::kCouple ? "N*m" : "mu";
+  j["tau_G"] = Vec3ToJson(c.tau_G);
+  j["tau_prev_G"] = Vec3ToJson(c.tau_prev_G);
+  j["pivot_G"] = r.pivot_G.allFinite() ? Vec3ToJson(r.pivot_G) : nlohmann::json(nullptr);
+  j["steps"] = r.steps;
+  j["pre_steps"] = r.pre_steps;
+  j["opening_m"] = r.opening_m;
+  j["object"] = context.object;
+  j["pad_model"] = context.pad_model;
+  j["seed"] = context.seed;
+  j["wall_ms"] = r.wall_ms;
+  return j;
+}
+
+}  // namespace
+
 nlohmann::json RolloutToJson(const RolloutResult& r, const RecordContext& context) {
+  if (r.test.critical) return CriticalToJson(r, context);
   nlohmann::json j;
   j["schema"] = "graspscore.rollout/1";
   j["grasp_id"] = r.grasp_id;
@@ -68,6 +116,7 @@ nlohmann::json RolloutToJson(const RolloutResult& r, const RecordContext& contex
                    {"lost_pad", r.contacts.lost_pad},
                    {"palm", r.contacts.palm},
                    {"gripper_table", r.contacts.gripper_table}};
+  j["pivot_G"] = r.pivot_G.allFinite() ? Vec3ToJson(r.pivot_G) : nlohmann::json(nullptr);
   j["object"] = context.object;
   j["pad_model"] = context.pad_model;
   j["seed"] = context.seed;
@@ -107,8 +156,23 @@ std::set<std::string> ReadDoneKeys(const std::string& path) {
     if (j.contains("schema")) CheckSchema(j, "graspscore.rollout/1", where);
     if (!j.contains("grasp_id")) continue;  // a header line
     const nlohmann::json& id = j["grasp_id"];
+    const std::string grasp = id.is_string() ? id.get<std::string>() : id.dump();
     const nlohmann::json& test = Require(j, "test", where, "");
     if (!test.is_string()) ThrowInput(where, "test", "expected a string, got " + test.dump());
+    if (test == "critical") {
+      const auto load = ParseCriticalLoad(j.value("load", ""));
+      if (!load) ThrowInput(where, "load", "expected \"weight\", \"couple\" or \"friction\"");
+      int signed_axis = 0;
+      if (*load == CriticalLoadKind::kCouple) {
+        const std::string a = j.value("axis", "");
+        if (a.size() != 2 || a[1] < 'x' || a[1] > 'z') ThrowInput(where, "axis", "expected \"+x\" ... \"-z\"");
+        signed_axis = (a[0] == '-' ? -1 : 1) * (a[1] - 'x' + 1);
+      }
+      std::optional<double> deg;
+      if (*load == CriticalLoadKind::kFriction) deg = Number(j, "direction_deg", where, 0.0);
+      keys.insert(CriticalKey(grasp, *load, signed_axis, deg));
+      continue;
+    }
     const auto kind = ParseTestKind(test.get<std::string>());
     if (!kind) ThrowInput(where, "test", "expected \"lift\", \"hold\" or \"slide\", got " + test.dump());
     std::optional<double> deg;
@@ -117,7 +181,7 @@ std::set<std::string> ReadDoneKeys(const std::string& path) {
       if (!d.is_number()) ThrowInput(where, "direction_deg", "expected a number, got " + d.dump());
       deg = d.get<double>();
     }
-    keys.insert(RecordKey(id.is_string() ? id.get<std::string>() : id.dump(), *kind, deg));
+    keys.insert(RecordKey(grasp, *kind, deg));
   }
   return keys;
 }
@@ -150,7 +214,7 @@ BatchSummary RunBatch(const Scene& scene, const ValidatorParams& params,
   std::int64_t total = 0;
   for (size_t i = 0; i < n; ++i) {
     for (const TestSpec& t : options.tests) {
-      if (options.skip.count(RecordKey(grasps[i].id, t.kind, DirectionDeg(t))))
+      if (options.skip.count(TestKey(grasps[i].id, t)))
         ++summary.skipped;
       else
         todo[i].push_back(t);

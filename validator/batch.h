@@ -53,7 +53,14 @@ BatchSummary RunBatch(const Scene& scene, const ValidatorParams& params,
 // Identifies a record for --resume: grasp id, test and (slides) direction.
 std::string RecordKey(const std::string& grasp_id, TestKind test, std::optional<double> direction_deg);
 
-// The RecordKey of a result.
+// The key of one ramp of the critical test (signed_axis: ±1..3 for couples, else 0).
+std::string CriticalKey(const std::string& grasp_id, CriticalLoadKind load, int signed_axis,
+                        std::optional<double> direction_deg);
+
+// The key of a test of a grasp (RecordKey or CriticalKey).
+std::string TestKey(const std::string& grasp_id, const TestSpec& test);
+
+// The key of a result.
 std::string RecordKey(const RolloutResult& r);
 
 // Slide direction θ_k in degrees, 360·k/K (exact for the usual K); nullopt for lift/hold.

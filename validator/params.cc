@@ -1,6 +1,8 @@
 #include "validator/params.h"
 
 #include <nlohmann/json.hpp>
+#include <cmath>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -25,6 +27,8 @@ const std::vector<DoubleField>& DoubleFields() {
       {"close_still_time_s", &ValidatorParams::close_still_time_s},
       {"settle_time_s", &ValidatorParams::settle_time_s},
       {"ramp_time_s", &ValidatorParams::ramp_time_s},
+      {"test_ramp_time_s", &ValidatorParams::test_ramp_time_s},
+      {"hold_load_ramp_s", &ValidatorParams::hold_load_ramp_s},
       {"lift_height_m", &ValidatorParams::lift_height_m},
       {"lift_speed_mps", &ValidatorParams::lift_speed_mps},
       {"lift_hold_s", &ValidatorParams::lift_hold_s},
@@ -42,6 +46,14 @@ const std::vector<DoubleField>& DoubleFields() {
       {"rest_rotation_rate_radps", &ValidatorParams::rest_rotation_rate_radps},
       {"rest_slip_rate_mps", &ValidatorParams::rest_slip_rate_mps},
       {"min_score_rotation_rad", &ValidatorParams::min_score_rotation_rad},
+      {"critical_time_constant_s", &ValidatorParams::critical_time_constant_s},
+      {"critical_relax_s", &ValidatorParams::critical_relax_s},
+      {"critical_weight_start", &ValidatorParams::critical_weight_start},
+      {"critical_weight_max", &ValidatorParams::critical_weight_max},
+      {"critical_couple_start_Nm", &ValidatorParams::critical_couple_start_Nm},
+      {"critical_couple_max_Nm", &ValidatorParams::critical_couple_max_Nm},
+      {"critical_friction_start", &ValidatorParams::critical_friction_start},
+      {"critical_friction_max", &ValidatorParams::critical_friction_max},
       {"pose_noise_m", &ValidatorParams::pose_noise_m},
       {"pose_noise_rad", &ValidatorParams::pose_noise_rad},
   };
@@ -70,6 +82,17 @@ void CheckValidatorParams(const ValidatorParams& p, const std::string& where) {
   Positive(p.close_speed_mps, where, "close_speed_mps");
   Positive(p.min_score_rotation_rad, where, "min_score_rotation_rad");
   Positive(p.infeasible_penetration_m, where, "infeasible_penetration_m");
+  Positive(p.test_ramp_time_s, where, "test_ramp_time_s");
+  Positive(p.critical_time_constant_s, where, "critical_time_constant_s");
+  for (const auto& [lo, hi, name] :
+       {std::tuple{p.critical_weight_start, p.critical_weight_max, "critical_weight_max"},
+        std::tuple{p.critical_couple_start_Nm, p.critical_couple_max_Nm, "critical_couple_max_Nm"},
+        std::tuple{p.critical_friction_start, p.critical_friction_max, "critical_friction_max"}}) {
+    Positive(lo, where, name);
+    if (!(hi > lo) || !std::isfinite(hi))
+      ThrowInput(where, name, "must be finite and above the ramp's start (" + FormatNumber(lo) + "), got " +
+                                  FormatNumber(hi));
+  }
   for (const auto& [name, member] : DoubleFields()) NonNegative(p.*member, where, name);
   if (p.approach_checks < 0)
     ThrowInput(where, "approach_checks", "must be ≥ 0, got " + std::to_string(p.approach_checks));

@@ -4,6 +4,8 @@
 #include <nlohmann/json_fwd.hpp>
 #include <string>
 
+#include "analyzer/feasibility.h"
+
 namespace graspscore {
 
 inline constexpr double kDegree = 0.017453292519943295;  // [rad]
@@ -15,7 +17,7 @@ struct ValidatorParams {
   double approach_speed_mps = 0.25;     // approach cruise speed [m/s]
   double approach_clearance_m = 0.01;   // fingers open to the grasp width + 2 × this (≤ max) [m]
   int approach_checks = 5;              // poses checked for collision along the approach path
-  double infeasible_penetration_m = 0.001;  // gripper deeper than this in table/object: infeasible [m]
+  double infeasible_penetration_m = 1e-4;   // gripper deeper than this in table/object: infeasible [m]
 
   // Close: the target opening ramps down until both pads touch the object, then the grip
   // squeezes with its full force until the fingers stop; then things settle.
@@ -26,24 +28,32 @@ struct ValidatorParams {
   double close_still_time_s = 0.04;     // ... for this long [s]
   double settle_time_s = 0.15;          // wait after closing; then X_GO_ref is taken [s]
 
-  // Hand motions ramp their speed up and down with a half cosine over this time [s].
+  // The approach ramps its speed up and down with a half cosine over this time [s].
   double ramp_time_s = 0.05;
+  // The lift and slide motions ramp theirs over this time, so that the hand's acceleration
+  // (peak (π/2)·speed/ramp: 0.31 m/s², 3.2 % of g, for the lift) adds no load the static
+  // analysis does not see [s].
+  double test_ramp_time_s = 0.5;
 
   // lift: raise the hand, then hold it still.
   double lift_height_m = 0.10;          // [m]
-  double lift_speed_mps = 0.2;          // cruise speed [m/s]
+  double lift_speed_mps = 0.1;          // cruise speed [m/s]
   double lift_hold_s = 1.0;             // hold time after the lift [s]
 
-  // hold (the thesis' protocol): the table moves away, the hand holds still.
+  // hold (the thesis' protocol): the table moves away, the hand holds still. The object's
+  // weight comes onto the grasp gradually (half-cosine over hold_load_ramp_s, through a
+  // cancelling force at its CoM that fades out), not in one step.
   double hold_time_s = 5.0;             // [s]
   double table_away_m = 10.0;           // the table drops this far [m]
+  double hold_load_ramp_s = 0.5;        // [s]
 
   // slide: move the hand horizontally along θ with the object on the table.
   double slide_distance_m = 0.10;       // [m]
   double slide_speed_mps = 0.1;         // cruise speed [m/s]
   double slide_hold_s = 0.1;            // hold time after the slide [s]
 
-  // Outcomes (the first event decides; see validator/README.md).
+  // Outcomes (the first event decides; see validator/README.md). rotated_rad is the one
+  // failure criterion of every test, the critical loads and the probe included.
   double rotated_rad = 5 * kDegree;     // rotated when ΔR exceeds this [rad]
   double slipped_m = 0.01;              // slipped when the grasp point slips farther [m]
   double dropped_slip_m = 0.05;         // dropped when the grasp point slips farther [m]
@@ -57,12 +67,29 @@ struct ValidatorParams {
   double rest_rotation_rate_radps = 1e-3;  // [rad/s]
   double rest_slip_rate_mps = 1e-4;     // [m/s]
 
+  // critical (validator/README.md, "Critical loads"): from the grasped state one load at a
+  // time grows exponentially, v(t) = v_start·e^{t/T}, until the object turns (rotated_rad),
+  // slips or drops, or the ramp reaches its maximum (censored: "held").
+  double critical_time_constant_s = 1.0;  // T of every ramp [s]
+  double critical_relax_s = 0.1;          // wait once the load is on the grasp, before a ramp [s]
+  double critical_weight_start = 0.25;    // weight at the object's CoM: from this multiple of m·g [-]
+  double critical_weight_max = 64.0;      // ... up to this [-]
+  double critical_couple_start_Nm = 0.02; // couple about a ±axis of G, gravity on: from [N·m]
+  double critical_couple_max_Nm = 12.0;   // ... up to [N·m]
+  double critical_friction_start = 0.05;  // table friction under a slide at slide_speed_mps: from [-]
+  double critical_friction_max = 2.0;     // ... up to [-]
+
   // Stability score 1/ΔR (thesis); ΔR below this counts as this, so the score stays finite [rad].
   double min_score_rotation_rad = 1e-3;
 
   // Optional perturbation of every grasp pose, drawn from the run's seed (0: none).
   double pose_noise_m = 0.0;            // standard deviation per axis of the grasp position [m]
   double pose_noise_rad = 0.0;          // standard deviation of the grasp rotation angle [rad]
+
+  // The approach as the shared feasibility check sees it (the proposer checks the same).
+  ApproachParams Approach() const {
+    return {approach_distance_m, approach_clearance_m, approach_checks, infeasible_penetration_m};
+  }
 };
 
 // Reads ValidatorParams from JSON: fields as named in the struct, all optional; unknown

@@ -1,28 +1,13 @@
-// The torque probe (DESIGN.md "Probe and calibration"): with a grasped object, gravity off
-// and the table removed, a pure torque about one gripper axis ramps up slowly until the
-// object turns in the fingers; the torque at that onset is the simulated gripper's τmax
-// for that axis and grasp.
+// The torque probe (DESIGN.md "Probe and calibration"): the simulated gripper's true
+// per-axis torque limits, measured with the same failure criterion as every rollout.
 //
-// One ramp: restore the grasped state (RolloutRunner::Prepare: approach, close, settle),
-// move the table away, cancel the object's weight with xfrc_applied at its CoM, let things
-// relax for relax_time_s and take the reference X_GO_ref. Then apply a couple about G's
-// axis i, expressed in the world at every step (R_WG of the current step, so that the axis
-// follows the hand), as xfrc_applied torque on the object with no net force: a couple is
-// the same about every point, so this is the torque about the grasp centre, and the CoM
-// is not pushed. Its magnitude grows exponentially, τ(t) = ramp_start_Nm · exp(t / T) with
-// T = ramp_time_constant_s, so that the ramp is equally slow relative to every limit: its
-// rate at a torque τ is τ / T [N·m/s] (0.1 N·m/s at 0.1 N·m, 5 N·m/s at 5 N·m for
-// T = 1 s), and each onset is reached after T·ln(τ_onset / ramp_start_Nm) seconds. ΔR is
-// the rotation angle of X_GO relative to X_GO_ref. The onset is the first of
-//   - ΔR > onset_rad ("angle"), or the object's angular speed in G, averaged over
-//     speed_window_s, > onset_speed_radps ("speed"): the object turns in the fingers;
-//     τ at onset is the applied torque at that step (for "speed", at the start of the
-//     averaging window);
-//   - |τ| reaches max_torque_Nm ("cap"): no onset below the cap (a lower bound);
-//   - a MuJoCo warning or a non-finite state ("sim_error").
-// After the onset the ramp goes on until ΔR has crossed every one of report_angles_rad
-// (or the cap), recording the torque at each crossing (the τ–ΔR curve), so that the
-// sensitivity to the onset angle can be read off.
+// A grasp is prepared as for a rollout (approach, close, settle); then, for each axis of G
+// and sign, the `critical` test's couple ramp runs from that state: the table goes away,
+// the object's weight comes onto the grasp (gravity on, held as in a lift), and a couple
+// about the axis grows exponentially (ValidatorParams critical_couple_*: 0.02 N·m ·
+// e^{t / 1 s} up to 12 N·m) until the object has turned rotated_rad (5°) in the fingers
+// relative to where it sat after closing, or slips or drops. The limit of that axis and
+// sign is |τ_G,i| about the pivot at onset: the couple plus the gravity torque.
 #pragma once
 
 #include <Eigen/Core>
@@ -30,7 +15,6 @@
 #include <cstdint>
 #include <functional>
 #include <nlohmann/json_fwd.hpp>
-#include <optional>
 #include <string>
 #include <vector>
 
@@ -43,45 +27,32 @@
 
 namespace graspscore {
 
-// Parameters of the probe's torque ramps.
+// Which ramps the probe runs.
 struct ProbeParams {
-  double ramp_start_Nm = 0.01;        // torque at the start of the ramp [N·m]
-  double ramp_time_constant_s = 1.0;  // T: the torque grows by a factor e every T [s]
-  double max_torque_Nm = 15.0;        // the ramp ends here without an onset [N·m]
-  double relax_time_s = 0.1;          // gravity off, table away: wait before the ramp [s]
-  double onset_rad = 1 * kDegree;     // the object turned: ΔR beyond this [rad]
-  double onset_speed_radps = 1.0;     // ... or its angular speed in G beyond this [rad/s]
-  double speed_window_s = 0.02;       // angular speed averaged over this window [s]
-  std::vector<double> report_angles_rad{0.5 * kDegree, 1 * kDegree, 2 * kDegree, 5 * kDegree};
   std::array<bool, 3> axes{true, true, true};  // probe G's x, y, z
-  bool both_signs = true;             // + and − about each axis (else + only)
+  bool both_signs = true;                      // + and − about each axis (else + only)
 };
 
-// Reads ProbeParams from JSON (fields as in the struct, all optional; "axes" as a list of
-// "x", "y", "z"); unknown fields and bad values are InputErrors naming `where`.
+// Reads ProbeParams from JSON ("axes": ["x", "y", "z"], "both_signs"); unknown fields and
+// bad values are InputErrors naming `where`.
 ProbeParams ProbeParamsFromJson(const nlohmann::json& j, const std::string& where);
 
-// ProbeParams as JSON (every field).
+// ProbeParams as JSON.
 nlohmann::json ProbeParamsToJson(const ProbeParams& p);
 
-// Checks ranges; throws InputError naming `where`.
+// Checks that some axis is probed; throws InputError naming `where`.
 void CheckProbeParams(const ProbeParams& p, const std::string& where);
 
-// One ramp about one axis and sign.
+// One couple ramp about one axis and sign.
 struct RampResult {
   int axis = 0;                  // 0, 1, 2: G's x, y, z
   int sign = 1;                  // +1 or −1
-  bool turned = false;           // an onset was found below max_torque_Nm
-  std::string trigger;           // "angle" | "speed" | "cap" | "sim_error"
-  std::string reason;            // MuJoCo's message for sim_error
-  double onset_Nm = 0;           // |τ| at onset (max_torque_Nm at the cap) [N·m]
-  double onset_s = 0;            // ramp time at onset [s]
-  double rate_Nm_per_s = 0;      // growth of the torque at onset, onset_Nm / T [N·m/s]
-  double rotation_rad = 0;       // ΔR at onset [rad]
-  double slip_m = 0;             // translation of the grasp point in G at onset [m]
-  std::vector<std::optional<double>> tau_at_angle_Nm;  // |τ| when ΔR first crossed each
-                                                        // report angle (none: never) [N·m]
-  int steps = 0;                 // simulation steps of the ramp (relaxation included)
+  bool turned = false;           // rotated below the ramp's maximum
+  std::string trigger;           // "rotated" | "slipped" | "dropped" | "cap" | "below" | "sim_error"
+  std::string reason;
+  double onset_Nm = 0;           // |τ_G,axis| about the pivot at onset (at the cap when held) [N·m]
+  Eigen::Vector3d tau_G = Eigen::Vector3d::Zero();  // the whole torque at onset [N·m]
+  int steps = 0;                 // simulation steps of the ramp (load transfer included)
 };
 
 // The probe of one grasp: its ramps in the order x+, x−, y+, y−, z+, z− (axes and signs
@@ -97,9 +68,11 @@ struct GraspProbe {
   double wall_ms = 0;            // [ms] (not deterministic)
 };
 
-// Probes one grasp with `runner` (whose scene it uses): Prepare, then every ramp from the
-// prepared state. Deterministic for a seed (the seed drives the validator's optional pose
-// noise, as in rollouts).
+// The RampResult of a critical couple ramp's result.
+RampResult RampOf(const RolloutResult& r);
+
+// Probes one grasp with `runner`: Prepare, then every ramp from the prepared state.
+// Deterministic for a seed (the seed drives the validator's optional pose noise).
 GraspProbe ProbeGrasp(RolloutRunner& runner, const Scene& scene, const Grasp& grasp,
                       const ProbeParams& params, std::uint64_t seed = 0);
 
@@ -113,14 +86,15 @@ void ProbeGrasps(const Scene& scene, const ValidatorParams& validator, const Pro
 
 // Spread of the onset torques of one axis.
 struct AxisSummary {
-  int n = 0;                     // ramps counted (feasible, no sim_error)
-  int censored = 0;              // of n: no onset below the cap (counted at the cap)
+  int n = 0;                     // ramps counted (rotated or held at the cap)
+  int censored = 0;              // of n: held to the cap (counted at the cap)
+  int excluded = 0;              // slipped, dropped, failed before the ramp, or sim_error
   double median_Nm = 0, min_Nm = 0, max_Nm = 0, q1_Nm = 0, q3_Nm = 0;  // [N·m]
 };
 
 // Per-axis summary over every ramp of the given probes (objects, grasps and signs pooled).
-// Censored ramps count at the cap, so the median is a lower bound when more than half
-// are censored.
+// Ramps held to the cap count at the cap, so the median is a lower bound when more than
+// half are censored.
 std::array<AxisSummary, 3> SummarizeProbes(const std::vector<GraspProbe>& probes);
 
 // The medians of a summary [N·m].
@@ -141,15 +115,16 @@ GraspProbe GraspProbeFromJson(const nlohmann::json& j, const std::string& where)
 // killed run is removed from the file. A missing file gives no probes.
 std::vector<GraspProbe> ReadProbeLines(const std::string& path);
 
-// {x: {n, censored, median_Nm, ...}, y: ..., z: ...}.
+// {x: {n, censored, excluded, median_Nm, ...}, y: ..., z: ...}.
 nlohmann::json ProbeSummaryToJson(const std::array<AxisSummary, 3>& summary);
 
 // The probe report (graspscore.probe_report/1): the gripper's name and grip force, the
-// scene options (pad model), the probe parameters, the per-axis summary over all probes
+// scene options (pad model), the ramps' parameters, the per-axis summary over all probes
 // ("summary", with "tau_max_Nm" its medians), the summary of each object ("by_object"),
 // and every grasp's probe ("probes").
 nlohmann::json ProbeReportToJson(const std::vector<GraspProbe>& probes, const GripperSpec& gripper,
-                                 const SceneOptions& scene, const ProbeParams& params);
+                                 const SceneOptions& scene, const ValidatorParams& validator,
+                                 const ProbeParams& params);
 
 // A box for probing: `width_m` along O's y (the closing axis of ProbeBoxGrasp), 0.04 m
 // along x (more than the pad's height) and 0.06 m tall (z, about the pad's length), 0.2 kg,

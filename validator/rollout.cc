@@ -68,16 +68,44 @@ double Millis(std::chrono::steady_clock::time_point since) {
 
 }  // namespace
 
-std::vector<TestSpec> MakeTests(bool lift, bool hold, bool slide, int slide_directions) {
+std::vector<TestSpec> MakeTests(const TestSelection& sel) {
   std::vector<TestSpec> tests;
-  if (lift) tests.push_back({TestKind::kLift, -1, 0, 0});
-  if (hold) tests.push_back({TestKind::kHold, -1, 0, 0});
-  if (slide) {
-    const std::vector<double> theta = SlideDirections(slide_directions);  // the analyzer's θ_k
-    for (int k = 0; k < slide_directions; ++k)
-      tests.push_back({TestKind::kSlide, k, slide_directions, theta[k]});
+  const int K = sel.slide_directions;
+  const std::vector<double> theta = SlideDirections(K);  // the analyzer's θ_k
+  if (sel.lift) tests.push_back({TestKind::kLift, -1, 0, 0, std::nullopt});
+  if (sel.hold) tests.push_back({TestKind::kHold, -1, 0, 0, std::nullopt});
+  if (sel.slide)
+    for (int k = 0; k < K; ++k) tests.push_back({TestKind::kSlide, k, K, theta[static_cast<size_t>(k)], std::nullopt});
+  if (sel.critical) {
+    tests.push_back({TestKind::kHold, -1, 0, 0, CriticalSpec{CriticalLoadKind::kWeight, -1, 1}});
+    for (int a = 0; a < 3; ++a)
+      for (int sign : {1, -1})
+        tests.push_back({TestKind::kHold, -1, 0, 0, CriticalSpec{CriticalLoadKind::kCouple, a, sign}});
+    for (int k = 0; k < K; ++k)
+      tests.push_back({TestKind::kSlide, k, K, theta[static_cast<size_t>(k)],
+                       CriticalSpec{CriticalLoadKind::kFriction, -1, 1}});
   }
   return tests;
+}
+
+std::vector<TestSpec> MakeTests(bool lift, bool hold, bool slide, int slide_directions) {
+  return MakeTests(TestSelection{lift, hold, slide, false, slide_directions});
+}
+
+TestSelection ParseTests(const std::string& list, int slide_directions, const std::string& where) {
+  TestSelection sel{false, false, false, false, slide_directions};
+  size_t start = 0;
+  while (start <= list.size()) {
+    const size_t comma = std::min(list.find(',', start), list.size());
+    const std::string name = list.substr(start, comma - start);
+    if (name == "lift") sel.lift = true;
+    else if (name == "hold") sel.hold = true;
+    else if (name == "slide") sel.slide = true;
+    else if (name == "critical") sel.critical = true;
+    else ThrowInput(where, "", "unknown test \"" + name + "\" (expected lift, hold, slide or critical)");
+    start = comma + 1;
+  }
+  return sel;
 }
 
 RolloutRunner::RolloutRunner(const Scene& scene, const ValidatorParams& params)
@@ -91,6 +119,9 @@ RolloutRunner::RolloutRunner(const Scene& scene, const ValidatorParams& params)
   for (int g : ids.finger_minus_geoms) role_[g] = kPadMinus;
   for (int g = ids.object_geom_begin; g < ids.object_geom_end; ++g) role_[g] = kObject;
   role_[ids.table_geom] = kTable;
+  bounds_ = PartBounds(scene.object);
+  object_at_rest_ = scene.object;
+  object_at_rest_.X_WO = scene.X_WO_settled;
 }
 
 void RolloutRunner::Save(State& s) const {
@@ -149,31 +180,24 @@ bool RolloutRunner::PadContacts(bool* plus, bool* minus, bool* palm, bool* table
   return *plus || *minus;
 }
 
-std::string RolloutRunner::CheckPose(const Pose& X_WG, double opening_m) {
-  const mjModel* m = scene_.model.get();
-  mjData* d = d_.get();
-  ResetToSettled(scene_, d);
-  SetHandPose(scene_, d, X_WG);
-  SetFingerOpening(scene_, d, opening_m);
-  mj_fwdPosition(m, d);
-  const SceneIds& ids = scene_.ids;
-  bool table = false, object_finger = false, object_palm = false;
+// Midpoint, in G, of the mean contact point of each finger with the object (NaN when a
+// finger touches nothing).
+Eigen::Vector3d RolloutRunner::PivotOf() const {
+  const mjData* d = d_.get();
+  Eigen::Vector3d sum[2] = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
+  int n[2] = {0, 0};
   for (int i = 0; i < d->ncon; ++i) {
     const mjContact& c = d->contact[i];
-    if (c.dist > -p_.infeasible_penetration_m) continue;
-    const int b1 = m->geom_bodyid[c.geom1], b2 = m->geom_bodyid[c.geom2];
-    const bool g1 = b1 == ids.gripper_body || b1 == ids.finger_plus_body || b1 == ids.finger_minus_body;
-    const bool g2 = b2 == ids.gripper_body || b2 == ids.finger_plus_body || b2 == ids.finger_minus_body;
-    if (!g1 && !g2) continue;
-    const int other = g1 ? c.geom2 : c.geom1;
-    const int gb = g1 ? b1 : b2;
-    if (other == ids.table_geom) table = true;
-    if (IsObjectGeom(ids, other)) (gb == ids.gripper_body ? object_palm : object_finger) = true;
+    auto a = static_cast<Role>(role_[c.geom1]), b = static_cast<Role>(role_[c.geom2]);
+    if (b == kObject) std::swap(a, b);
+    if (a != kObject || (b != kPadPlus && b != kPadMinus)) continue;
+    const int k = b == kPadPlus ? 0 : 1;
+    sum[k] += Eigen::Vector3d(c.pos[0], c.pos[1], c.pos[2]);
+    ++n[k];
   }
-  if (table) return "gripper_penetrates_table";
-  if (object_palm) return "palm_penetrates_object";
-  if (object_finger) return "fingers_penetrate_object";
-  return "";
+  if (n[0] == 0 || n[1] == 0) return Eigen::Vector3d::Constant(std::nan(""));
+  const Pose X_WG = BodyPose(d, scene_.ids.gripper_body);
+  return X_WG.inverse() * (0.5 * (sum[0] / n[0] + sum[1] / n[1]));
 }
 
 PreparedGrasp RolloutRunner::Prepare(const Grasp& grasp, std::uint64_t seed) {
@@ -182,7 +206,6 @@ PreparedGrasp RolloutRunner::Prepare(const Grasp& grasp, std::uint64_t seed) {
   mjData* d = d_.get();
   const SceneIds& ids = scene_.ids;
   const double dt = m->opt.timestep;
-  const double max_opening = scene_.gripper.max_opening_m;
 
   PreparedGrasp out;
   out.grasp_id = grasp.id;
@@ -207,24 +230,12 @@ PreparedGrasp RolloutRunner::Prepare(const Grasp& grasp, std::uint64_t seed) {
   };
 
   try {
-    // Feasibility at the grasp pose: first with the approach opening, then wide open.
-    double opening = grasp.width_m > 0
-                         ? std::min(max_opening, grasp.width_m + 2 * p_.approach_clearance_m)
-                         : max_opening;
-    std::string why = CheckPose(out.X_WG, opening);
-    if (!why.empty() && why != "gripper_penetrates_table" && opening < max_opening) {
-      opening = max_opening;
-      why = CheckPose(out.X_WG, opening);
-    }
-    if (why == "fingers_penetrate_object") why = "object_does_not_fit_opening";
-    if (!why.empty()) return fail(Outcome::kInfeasible, why);
+    // Feasibility: the check the proposer makes, on the object where it settled.
+    const Pose X_OG = scene_.X_WO_settled.inverse() * out.X_WG;  // pose noise included
+    const Feasibility f = CheckApproach(object_at_rest_, bounds_, scene_.gripper, X_OG, grasp.width_m, p_.Approach());
+    if (!f.feasible) return fail(Outcome::kInfeasible, f.reason + " (" + f.detail + ")");
+    const double opening = f.opening_m;
     const Eigen::Vector3d x_W = out.X_WG.linear().col(0);
-    for (int i = 1; i <= p_.approach_checks; ++i) {
-      Pose X = out.X_WG;
-      X.translation() -= x_W * (p_.approach_distance_m * i / p_.approach_checks);
-      why = CheckPose(X, opening);
-      if (!why.empty()) return fail(Outcome::kInfeasible, "approach_path_collides: " + why);
-    }
 
     // Approach from the backed-off pose.
     ResetToSettled(scene_, d);
@@ -288,6 +299,7 @@ PreparedGrasp RolloutRunner::Prepare(const Grasp& grasp, std::uint64_t seed) {
     if (!out.X_GO_ref.matrix().allFinite())
       return fail(Outcome::kSimError, "state is not finite after grasping");
     out.opening_m = d->qpos[ids.finger_plus_qpos] + d->qpos[ids.finger_minus_qpos];
+    out.pivot_G = PivotOf();
   } catch (const MujocoError& e) {
     d->pstack = 0;
     return fail(Outcome::kSimError, e.what());
@@ -299,44 +311,72 @@ PreparedGrasp RolloutRunner::Prepare(const Grasp& grasp, std::uint64_t seed) {
   return out;
 }
 
+void RolloutRunner::TableAway() {
+  d_->mocap_pos[3 * scene_.ids.table_mocap + 2] -= p_.table_away_m;
+}
+
+void RolloutRunner::SetObjectForce(double up_N) {
+  d_->xfrc_applied[6 * scene_.ids.object_body + 2] = up_N;
+}
+
+void RolloutRunner::SetObjectTorque(const Eigen::Vector3d& tau_W) {
+  for (int k = 0; k < 3; ++k) d_->xfrc_applied[6 * scene_.ids.object_body + 3 + k] = tau_W[k];
+}
+
 RolloutResult RolloutRunner::Run(const PreparedGrasp& prepared, const TestSpec& test) {
-  RolloutResult r;
+  if (prepared.feasible && snapshot_grasp_ != prepared.grasp_id)
+    throw std::logic_error("RolloutRunner::Run: grasp '" + prepared.grasp_id +
+                           "' is not the one last prepared");
+  if (!prepared.feasible) {
+    RolloutResult r;
+    r.grasp_id = prepared.grasp_id;
+    r.test = test;
+    r.pre_steps = prepared.pre_steps;
+    r.outcome = prepared.outcome;
+    r.reason = prepared.reason;
+    r.grasped = false;
+    if (test.critical) r.critical = CriticalResult{};
+    return r;
+  }
+  Restore(snapshot_);
+  const auto start = std::chrono::steady_clock::now();
+  RolloutResult r = test.critical ? RunCritical(prepared, test) : RunTest(prepared, test);
   r.grasp_id = prepared.grasp_id;
   r.test = test;
   r.pre_steps = prepared.pre_steps;
   r.opening_m = prepared.opening_m;
-  if (!prepared.feasible) {
-    r.outcome = prepared.outcome;
-    r.reason = prepared.reason;
-    return r;
-  }
-  if (snapshot_grasp_ != prepared.grasp_id)
-    throw std::logic_error("RolloutRunner::Run: grasp '" + prepared.grasp_id +
-                           "' is not the one last prepared");
-  const auto start = std::chrono::steady_clock::now();
+  r.pivot_G = prepared.pivot_G;
+  r.wall_ms = Millis(start);
+  return r;
+}
+
+RolloutResult RolloutRunner::RunTest(const PreparedGrasp& prepared, const TestSpec& test) {
+  RolloutResult r;
   const mjModel* m = scene_.model.get();
   mjData* d = d_.get();
   const SceneIds& ids = scene_.ids;
   const double dt = m->opt.timestep;
-  Restore(snapshot_);
+  const double weight_N = -m->body_mass[ids.object_body] * m->opt.gravity[2];
 
   // The hand motion of the test.
   Eigen::Vector3d dir = Eigen::Vector3d::Zero();
   Motion motion(0, 0, 0);
   double hold_s = 0;
+  int n_load = 0;  // hold: steps over which the weight comes onto the grasp
   switch (test.kind) {
     case TestKind::kLift:
       dir = Eigen::Vector3d::UnitZ();
-      motion = Motion(p_.lift_height_m, p_.lift_speed_mps, p_.ramp_time_s);
+      motion = Motion(p_.lift_height_m, p_.lift_speed_mps, p_.test_ramp_time_s);
       hold_s = p_.lift_hold_s;
       break;
     case TestKind::kHold:
-      d->mocap_pos[3 * ids.table_mocap + 2] -= p_.table_away_m;
-      hold_s = p_.hold_time_s;
+      TableAway();
+      n_load = Steps(p_.hold_load_ramp_s, dt);
+      hold_s = p_.hold_time_s + p_.hold_load_ramp_s;
       break;
     case TestKind::kSlide:
       dir = Eigen::Vector3d(std::cos(test.direction_rad), std::sin(test.direction_rad), 0);
-      motion = Motion(p_.slide_distance_m, p_.slide_speed_mps, p_.ramp_time_s);
+      motion = Motion(p_.slide_distance_m, p_.slide_speed_mps, p_.test_ramp_time_s);
       hold_s = p_.slide_hold_s;
       break;
   }
@@ -363,6 +403,8 @@ RolloutResult RolloutRunner::Run(const PreparedGrasp& prepared, const TestSpec& 
     for (i = 1; i <= n; ++i) {
       const Eigen::Vector3d p = p0 + dir * motion.At(i * dt);
       mju_copy3(mocap, p.data());
+      if (i <= n_load + 1)  // the cancelling force fades with a half cosine
+        SetObjectForce(i > n_load ? 0.0 : weight_N * 0.5 * (1 + std::cos(kPi * i / n_load)));
       Step();
       if (DataWarningCount(d) > 0) {
         sim_error = true;
@@ -448,8 +490,169 @@ RolloutResult RolloutRunner::Run(const PreparedGrasp& prepared, const TestSpec& 
                       ? 0.0
                       : 1.0 / std::max(r.rotation_rad, p_.min_score_rotation_rad);
   }
-  r.wall_ms = Millis(start);
   return r;
+}
+
+// What a step of a critical ramp shows: nothing yet, or the onset (rotated, slipped,
+// dropped) or a simulation error.
+struct RolloutRunner::Monitor {
+  RolloutRunner& runner;
+  const PreparedGrasp& prepared;
+  int n_drop = 1;
+  int no_contact = 0;
+  std::string error;
+
+  Outcome Check() {
+    mjData* d = runner.d_.get();
+    if (DataWarningCount(d) > 0) {
+      error = "MuJoCo warning: " + DataWarningText(d);
+      return Outcome::kSimError;
+    }
+    const SceneIds& ids = runner.scene_.ids;
+    const Pose X_GO = BodyPose(d, ids.gripper_body).inverse() * BodyPose(d, ids.object_body);
+    if (!X_GO.matrix().allFinite()) {
+      error = "state is not finite";
+      return Outcome::kSimError;
+    }
+    const ValidatorParams& p = runner.p_;
+    const double slip = (X_GO * prepared.X_GO_ref.inverse().translation()).norm();
+    bool plus, minus, palm, table;
+    no_contact = runner.PadContacts(&plus, &minus, &palm, &table) ? 0 : no_contact + 1;
+    if (no_contact >= n_drop || slip > p.dropped_slip_m) return Outcome::kDropped;
+    if (RotationAngle(prepared.X_GO_ref.linear(), X_GO.linear()) > p.rotated_rad) return Outcome::kRotated;
+    if (slip > p.slipped_m) return Outcome::kSlipped;
+    return Outcome::kStable;
+  }
+};
+
+RolloutResult RolloutRunner::RunCritical(const PreparedGrasp& prepared, const TestSpec& test) {
+  const CriticalSpec& spec = *test.critical;
+  const mjModel* m = scene_.model.get();
+  mjData* d = d_.get();
+  const SceneIds& ids = scene_.ids;
+  const double dt = m->opt.timestep, T = p_.critical_time_constant_s;
+  const double weight_N = -m->body_mass[ids.object_body] * m->opt.gravity[2];
+  mj_kinematics(m, d);
+  const Eigen::Matrix3d R_WG = BodyPose(d, ids.gripper_body).linear();
+  // The load about the pivot in G, from the grasp as it was after closing.
+  const Eigen::Vector3d lever_G = prepared.X_GO_ref * scene_.object.props_O.com_m - prepared.pivot_G;
+  const Eigen::Vector3d weight_tau_G = lever_G.cross(R_WG.transpose() * Eigen::Vector3d(0, 0, -weight_N));
+  Monitor monitor{*this, prepared, std::max(1, Steps(p_.dropped_no_contact_s, dt)), 0, ""};
+
+  RolloutResult r;
+  r.critical = CriticalResult{};
+  CriticalResult& c = *r.critical;
+  int steps = 0;
+  // Steps once (with `model`) and reports the onset, if any.
+  const auto step = [&](const mjModel* model) {
+    mj_step(model, d);
+    ++total_steps_;
+    ++steps;
+    return monitor.Check();
+  };
+  const auto finish = [&](Outcome o, Censoring censoring) {
+    r.outcome = o;
+    c.censoring = censoring;
+    r.steps = steps;
+    r.reason = o == Outcome::kSimError ? monitor.error
+               : censoring == Censoring::kHeld ? "held to the ramp's maximum"
+               : censoring == Censoring::kBelow ? std::string("failed before the ramp: ") + OutcomeName(o)
+                                                : std::string("onset: ") + OutcomeName(o);
+    if (o == Outcome::kRotated || o == Outcome::kSlipped || o == Outcome::kDropped) r.rotation_rad = 0;
+    return r;
+  };
+  // Runs the ramp v(i) = start·e^{i·dt/T} ≤ max; `apply` sets the load for a value, `load`
+  // gives the torque about the pivot for it.
+  const auto ramp = [&](double start, double max, const mjModel* model, const auto& apply, const auto& load) {
+    const int n = static_cast<int>(std::ceil(T * std::log(max / start) / dt));
+    double prev = start;
+    for (int i = 1; i <= n; ++i) {
+      const double v = std::min(max, start * std::exp(i * dt / T));
+      apply(v);
+      const Outcome o = step(model);
+      if (o != Outcome::kStable) {
+        c.value = v, c.value_prev = prev, c.tau_G = load(v), c.tau_prev_G = load(prev);
+        return finish(o, o == Outcome::kSimError ? Censoring::kNone : Censoring::kNone);
+      }
+      prev = v;
+    }
+    c.value = c.value_prev = max, c.tau_G = c.tau_prev_G = load(max);
+    return finish(Outcome::kStable, Censoring::kHeld);
+  };
+  // Waits n steps under a load being applied; reports an onset there as "below".
+  const auto wait = [&](int n, double start, const auto& apply, const auto& load) -> std::optional<RolloutResult> {
+    for (int i = 1; i <= n; ++i) {
+      apply(i);
+      const Outcome o = step(m);
+      if (o == Outcome::kStable) continue;
+      c.value = start, c.value_prev = 0, c.tau_G = load(start), c.tau_prev_G = c.tau_G;
+      return finish(o, o == Outcome::kSimError ? Censoring::kNone : Censoring::kBelow);
+    }
+    return std::nullopt;
+  };
+  const int n_relax = Steps(p_.critical_relax_s, dt);
+  try {
+    switch (spec.load) {
+      case CriticalLoadKind::kWeight: {
+        const double k0 = p_.critical_weight_start;
+        const auto load = [&](double k) -> Eigen::Vector3d { return k * weight_tau_G; };
+        const auto apply = [&](double k) { SetObjectForce((1 - k) * weight_N); };
+        TableAway();
+        if (auto early = wait(n_relax, k0, [&](int) { apply(k0); }, load)) return *early;
+        return ramp(k0, p_.critical_weight_max, m, apply, load);
+      }
+      case CriticalLoadKind::kCouple: {
+        const double c0 = p_.critical_couple_start_Nm;
+        const Eigen::Vector3d axis_G = spec.sign * Eigen::Vector3d::Unit(spec.axis);
+        const auto load = [&](double v) -> Eigen::Vector3d { return weight_tau_G + v * axis_G; };
+        const auto apply = [&](double v) {
+          const Pose X_WG = BodyPose(d, ids.gripper_body);  // the couple follows the hand
+          SetObjectTorque(v * (X_WG.linear() * axis_G));
+        };
+        TableAway();
+        const int n_load = Steps(p_.hold_load_ramp_s, dt);
+        const auto transfer = [&](int i) {
+          SetObjectForce(i >= n_load ? 0.0 : weight_N * 0.5 * (1 + std::cos(kPi * i / n_load)));
+        };
+        if (auto early = wait(n_load + n_relax, c0, transfer, [&](double) -> Eigen::Vector3d { return weight_tau_G; }))
+          return *early;
+        return ramp(c0, p_.critical_couple_max_Nm, m, apply, load);
+      }
+      case CriticalLoadKind::kFriction: {
+        if (!own_model_) own_model_.reset(mj_copyModel(nullptr, m));
+        mjModel* mm = own_model_.get();
+        double* mu = mm->geom_friction + 3 * ids.table_geom;
+        const double mu0 = p_.critical_friction_start;
+        const Eigen::Vector3d u(std::cos(test.direction_rad), std::sin(test.direction_rad), 0);
+        double* mocap = d->mocap_pos + 3 * ids.hand_mocap;
+        const Eigen::Vector3d p0(mocap[0], mocap[1], mocap[2]);
+        const double t_ramp = p_.test_ramp_time_s;
+        const double t_total = t_ramp + T * std::log(p_.critical_friction_max / mu0) + 1.0;
+        const Motion motion(p_.slide_speed_mps * t_total, p_.slide_speed_mps, t_ramp);
+        int i = 0;
+        const auto move = [&] {
+          ++i;
+          const Eigen::Vector3d p = p0 + u * motion.At(i * dt);
+          mju_copy3(mocap, p.data());
+        };
+        const auto none = [](double) -> Eigen::Vector3d { return Eigen::Vector3d::Zero(); };
+        *mu = mu0;
+        for (int k = 0, n = Steps(t_ramp, dt); k < n; ++k) {  // up to speed at the lowest friction
+          move();
+          const Outcome o = step(mm);
+          if (o == Outcome::kStable) continue;
+          c.value = mu0, c.value_prev = 0;
+          return finish(o, o == Outcome::kSimError ? Censoring::kNone : Censoring::kBelow);
+        }
+        return ramp(mu0, p_.critical_friction_max, mm, [&](double v) { move(); *mu = v; }, none);
+      }
+    }
+  } catch (const MujocoError& e) {
+    d->pstack = 0;
+    monitor.error = e.what();
+    return finish(Outcome::kSimError, Censoring::kNone);
+  }
+  return finish(Outcome::kSimError, Censoring::kNone);
 }
 
 std::vector<RolloutResult> ValidateGrasp(const Scene& scene, const ValidatorParams& params,

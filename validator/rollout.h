@@ -3,11 +3,13 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "analyzer/agreement.h"    // Outcome, OutcomeName (shared with the calibration)
 #include "analyzer/calibration.h"  // TestKind, TestKindName
+#include "analyzer/geometry.h"
 #include "analyzer/grasp.h"
 #include "analyzer/pose.h"
 #include "mjcf/mj_util.h"
@@ -16,16 +18,46 @@
 
 namespace graspscore {
 
-// One test to run on a grasp; slides carry their direction θ_k = 2πk/K in the world frame.
+// One ramp of the `critical` test.
+struct CriticalSpec {
+  CriticalLoadKind load = CriticalLoadKind::kWeight;
+  int axis = -1;  // couple: about ±axis of G (0, 1, 2)
+  int sign = 1;   // couple: +1 or −1
+};
+
+// One test to run on a grasp; slides (and friction ramps) carry their direction
+// θ_k = 2πk/K in the world frame.
 struct TestSpec {
   TestKind kind = TestKind::kLift;
   int direction_index = -1;   // k (slides only)
   int directions = 0;         // K (slides only)
   double direction_rad = 0;   // θ_k = 2πk/K [rad] (slides only)
+  std::optional<CriticalSpec> critical;  // set: a ramp of the critical test, not `kind`
 };
 
-// The tests of a run in their canonical order: lift, hold, then slides k = 0..K−1.
+// The tests a run asks for.
+struct TestSelection {
+  bool lift = true, hold = true, slide = true;
+  bool critical = false;      // the critical loads: weight, six couples, K friction ramps
+  int slide_directions = 8;   // K
+};
+
+// "lift,hold,slide[,critical]" → selection; throws InputError naming `where` otherwise.
+TestSelection ParseTests(const std::string& list, int slide_directions, const std::string& where);
+
+// The tests of a run in their canonical order: lift, hold, slides k = 0..K−1, then the
+// critical ramps (weight; couples +x, −x, +y, −y, +z, −z; friction k = 0..K−1).
+std::vector<TestSpec> MakeTests(const TestSelection& selection);
 std::vector<TestSpec> MakeTests(bool lift, bool hold, bool slide, int slide_directions);
+
+// What a critical ramp found.
+struct CriticalResult {
+  Censoring censoring = Censoring::kNone;
+  double value = 0;       // weight: multiple of m·g; couple: |couple| [N·m]; friction: μ_t
+  double value_prev = 0;  // one step before
+  Eigen::Vector3d tau_G = Eigen::Vector3d::Zero();       // load about the pivot at onset [N·m]
+  Eigen::Vector3d tau_prev_G = Eigen::Vector3d::Zero();  // one step before [N·m]
+};
 
 // Contact facts of a rollout.
 struct ContactFlags {
@@ -42,6 +74,7 @@ struct RolloutResult {
   TestSpec test;
   Outcome outcome = Outcome::kSimError;
   std::string reason;            // why infeasible / sim_error, or what decided the outcome
+  bool grasped = true;           // false: approach, close or settle failed (outcome says how)
   double rotation_rad = 0;       // ΔR between X_GO_ref and X_GO at the end [rad]
   double max_rotation_rad = 0;   // max ΔR over the test [rad]
   double slip_m = 0;             // slip of the grasp point in G at the end [m]
@@ -52,6 +85,8 @@ struct RolloutResult {
   int pre_steps = 0;             // steps of approach + close + settle (shared by a grasp's tests)
   double opening_m = 0;          // finger opening when X_GO_ref was taken [m]
   ContactFlags contacts;
+  Eigen::Vector3d pivot_G = Eigen::Vector3d::Zero();  // the pads' contact midpoint after closing [m]
+  std::optional<CriticalResult> critical;  // the critical ramps
   double wall_ms = 0;            // wall time of the test phase [ms] (not deterministic)
 };
 
@@ -63,6 +98,7 @@ struct PreparedGrasp {
   std::string reason;
   Pose X_WG = Pose::Identity();        // commanded grasp pose (noise included)
   Pose X_GO_ref = Pose::Identity();    // object in G after settling
+  Eigen::Vector3d pivot_G = Eigen::Vector3d::Zero();  // midpoint of the two pads' contacts [m]
   double opening_m = 0;
   int pre_steps = 0;
   double wall_ms = 0;
@@ -81,18 +117,21 @@ class RolloutRunner {
   // Runs one test from the state of the last Prepare (which must be `prepared`).
   RolloutResult Run(const PreparedGrasp& prepared, const TestSpec& test);
 
-  // Checks a gripper pose at an opening for penetration of the table or the object; returns
-  // "" when clear, else a reason ("gripper_penetrates_table", ...). The object is at rest.
-  std::string CheckPose(const Pose& X_WG, double opening_m);
-
   // Simulation steps taken by this runner so far (all phases).
   std::int64_t total_steps() const { return total_steps_; }
 
   mjData* data() { return d_.get(); }
 
  private:
+  struct Monitor;
   void Step();
   bool PadContacts(bool* plus, bool* minus, bool* palm, bool* table) const;
+  Eigen::Vector3d PivotOf() const;
+  RolloutResult RunTest(const PreparedGrasp& prepared, const TestSpec& test);
+  RolloutResult RunCritical(const PreparedGrasp& prepared, const TestSpec& test);
+  void TableAway();
+  void SetObjectForce(double up_N);
+  void SetObjectTorque(const Eigen::Vector3d& tau_W);
 
   const Scene& scene_;
   ValidatorParams p_;
@@ -106,6 +145,9 @@ class RolloutRunner {
   void Restore(const State& s);
 
   DataPtr d_;
+  ModelPtr own_model_;  // a copy whose table friction the friction ramps change (made when needed)
+  std::vector<PartBound> bounds_;
+  ObjectModel object_at_rest_;  // the scene's object at its settled pose (feasibility)
   State snapshot_;
   std::string snapshot_grasp_;
   std::vector<unsigned char> role_;  // per geom: what it is in contact scans

@@ -1,6 +1,4 @@
-# The calibration experiment needs the simulator (validator and mjcf).
-if(TARGET graspscore_validator)
-  graspscore_library(experiments
-    SOURCES calibration_experiment.cc
-    DEPS graspscore::validator)
-endif()
+# The calibration experiment: the one-object pipeline on many objects.
+graspscore_library(experiments
+  SOURCES calibration_experiment.cc
+  DEPS graspscore::pipeline)

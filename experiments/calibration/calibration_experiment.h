@@ -1,30 +1,23 @@
-// The calibration experiment (`graspscore experiment calibration`): on the built-in
-// objects, propose grasps, analyse them with the thesis' torque model, validate them with
-// MuJoCo rollouts (lift, hold, K slides), probe the simulated gripper's τmax on the same
-// grasps, fit τmax and the margin threshold on folds of objects, and compare the held-out
-// agreement before and after the fit, and the fitted τmax with the probed one.
-//
-// Besides the fit on all tests (the calibration's objective), the report holds diagnostics
-// of what the torque model misses: the agreement of the probed limits (one per axis, and
-// each grasp's own), a fit on the lift and hold tests alone, and for slides the wedge
-// condition μ_t·h > r (h: height of the grasp centre above the table, r: how far the
-// object's support on the table reaches ahead of the grasp centre along the slide): an
-// object clamped that high above its base tilts its leading edge into the table when
-// dragged, the table's normal force grows beyond m·g, and with it the friction.
+// The calibration experiment (`graspscore experiment calibration`): on a set of objects
+// (the 12 built-ins by default, or the shared YCB objects), run the one-object pipeline
+// (settle, propose, analyse, validate: lift, hold, K slides and the critical loads), then,
+// for every torque model side by side on the same rollouts, calibrate on folds of objects
+// and compare the held-out agreement of the calibrated parameters with the shipped ones.
+// The same-criterion probe is the critical test's couple ramps (gravity on, onset at the
+// rollouts' rotated_rad): its per-axis medians are what the calibrated constant limits
+// should recover.
 //
 // Files under the output folder DIR:
 //   experiment.json           the settings of the run (a rerun into DIR must match them)
-//   objects/<name>/grasps.json, analysis.json
-//   objects/<name>/rollouts.jsonl   graspscore.rollout/1, one line per finished rollout
-//   objects/<name>/probe.jsonl      graspscore.probe/1, one line per probed grasp
-//   limits.json               graspscore.limits/1 of the fit on all objects
-//   calibration.json          the figures (graspscore.experiment.calibration/1)
-//   calibration.md            the same as a Markdown table, with what a missed target means
-// Every rollout and probe is written as soon as it is finished; a rerun with the same
-// settings skips what is already on disk, so a killed run loses nothing.
+//   objects/<name>/grasps.json, analysis.json, rollouts.jsonl (one line per finished rollout)
+//   limits.json               graspscore.limits/1 of the default model's fit on all objects
+//   limits_<model>.json       the same for every model
+//   calibration.json          the figures (graspscore.experiment.calibration/1) with "summary"
+//   calibration.md            the same as Markdown tables
+// Every rollout is written as soon as it is finished; a rerun with the same settings skips
+// what is already on disk, so a killed run loses nothing.
 #pragma once
 
-#include <Eigen/Core>
 #include <cstdint>
 #include <functional>
 #include <nlohmann/json_fwd.hpp>
@@ -36,38 +29,32 @@
 #include "analyzer/gripper.h"
 #include "mjcf/scene.h"
 #include "validator/params.h"
-#include "validator/probe.h"
+#include "validator/rollout.h"
 
 namespace graspscore {
 
-// The thesis-order limits the fit starts from unless told otherwise: hand-set, most about z,
-// least about the closing axis y, and independent of the probe [N·m].
-inline const Eigen::Vector3d kThesisOrderTauMax_Nm{0.5, 0.1, 1.0};
-
 struct CalibrationExperimentOptions {
   std::string out_dir;                  // DIR
-  std::vector<std::string> objects;     // built-in names or object files (default: all built-ins)
+  std::vector<std::string> objects;     // built-in names, "shared-ycb", or object files (default: all built-ins)
   int count = 40;                       // grasps proposed per object [-]
   int threads = 2;                      // worker threads (results do not depend on it)
   std::uint64_t seed = 1;               // proposer and rollout seed
-  int slide_directions = 8;             // K slide rollouts per grasp, θ_k = 2πk/K
+  TestSelection tests{true, true, true, true, 8};  // lift, hold, K slides, critical loads
   int folds = 4;                        // k of the k-fold validation by object
-  double recall_floor = 0.5;            // margin threshold fit: least recall of stable
-  std::optional<GripperSpec> gripper;   // the gripper (default: DefaultGripperSpec()); its
-                                        // τmax is what the analyses are written with, the fit
-                                        // starts from `prior`
-  std::optional<Limits> prior;          // the fit's start (default: kThesisOrderTauMax_Nm and
-                                        // the gripper's margin threshold)
-  std::string prior_source;             // where the prior came from (for the reports)
+  CalibrationParams calibration;        // recall floor, bracketing, bootstrap (folds from above)
+  std::optional<GripperSpec> gripper;   // default: DefaultGripperSpec(); its parameters are the prior
   SceneOptions scene;                   // pad model, table friction, time step
   ValidatorParams validator;            // rollout protocols
-  ProbeParams probe;                    // torque ramps
   std::string command;                  // the command line, for the reports
-  // Progress ("[2/12] pan: rollouts 120/160, 14 s"), often; called on the calling thread.
+  // Progress ("[2/12] pan: 120/400 rollouts, 14 s"), often; called on the calling thread.
   std::function<void(const std::string&)> progress;
-  // One line per finished object; called on the calling thread.
+  // One line per finished object and step; called on the calling thread.
   std::function<void(const std::string&)> log;
 };
+
+// The object list "shared-ycb" stands for: the URDFs under the shared data folder
+// (GRASPSCORE_SHARED_DIR, else <source>/../shared), sorted. Throws InputError when absent.
+std::vector<std::string> SharedYcbObjects();
 
 // Runs the experiment and writes the files above; returns calibration.json's document.
 // Throws InputError when DIR holds a run with other settings (naming experiment.json and

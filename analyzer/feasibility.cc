@@ -1,0 +1,65 @@
+#include "analyzer/feasibility.h"
+
+#include <algorithm>
+
+#include "analyzer/geometry.h"
+#include "analyzer/json_util.h"
+
+namespace graspscore {
+
+double ApproachOpening(const GripperSpec& gripper, double width_m, const ApproachParams& p) {
+  return width_m > 0 ? std::min(gripper.max_opening_m, width_m + 2 * p.clearance_m) : gripper.max_opening_m;
+}
+
+Feasibility CheckGripperPose(const ObjectModel& object, const std::vector<PartBound>& bounds,
+                             const GripperSpec& gripper, const Pose& X_OG, double opening_m,
+                             double penetration_m) {
+  Feasibility f;
+  f.opening_m = opening_m;
+  const std::vector<GripperBox> boxes = GripperBoxesAt(gripper, opening_m);
+  const size_t n_palm = gripper.palm_boxes.size();
+  for (const GripperBox& b : boxes)
+    if (BoxBelowTable({object.X_WO * X_OG * b.X_GB, b.half_extents_m}, penetration_m)) {
+      f.feasible = false;
+      f.reason = "gripper_penetrates_table";
+      f.detail = b.name + " and the table";
+      return f;
+    }
+  for (size_t i = 0; i < boxes.size(); ++i) {
+    const GripperBox& b = boxes[i];
+    const int part = BoxPenetratesObject({X_OG * b.X_GB, b.half_extents_m}, object, bounds, penetration_m);
+    if (part < 0) continue;
+    f.feasible = false;
+    f.reason = i < n_palm ? "palm_penetrates_object" : "object_does_not_fit_opening";
+    const std::string& name = object.parts[static_cast<size_t>(part)].name;
+    f.detail = b.name + " and part " + std::to_string(part) + (name.empty() ? "" : " (" + name + ")");
+    return f;
+  }
+  return f;
+}
+
+Feasibility CheckApproach(const ObjectModel& object, const std::vector<PartBound>& bounds,
+                          const GripperSpec& gripper, const Pose& X_OG, double width_m,
+                          const ApproachParams& p) {
+  double opening = ApproachOpening(gripper, width_m, p);
+  Feasibility f = CheckGripperPose(object, bounds, gripper, X_OG, opening, p.penetration_m);
+  if (!f.feasible && f.reason == "object_does_not_fit_opening" && opening < gripper.max_opening_m) {
+    opening = gripper.max_opening_m;
+    f = CheckGripperPose(object, bounds, gripper, X_OG, opening, p.penetration_m);
+  }
+  if (!f.feasible) return f;
+  const Eigen::Vector3d x_O = X_OG.linear().col(0);
+  for (int i = 1; i <= p.checks; ++i) {
+    Pose X = X_OG;
+    const double back = p.distance_m * i / p.checks;
+    X.translation() -= back * x_O;
+    Feasibility g = CheckGripperPose(object, bounds, gripper, X, opening, p.penetration_m);
+    if (g.feasible) continue;
+    g.reason = "approach_path_collides: " + g.reason;
+    g.detail += ", " + FormatShort(1e3 * back) + " mm before the grasp";
+    return g;
+  }
+  return f;
+}
+
+}  // namespace graspscore

@@ -1,0 +1,53 @@
+// Whether the gripper can reach a grasp: the one collision check the proposer and the
+// validator share, with the fingers at the approach opening, at the grasp pose and along
+// the approach path, against the object at its resting pose and the table.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "analyzer/gripper.h"
+#include "analyzer/object.h"
+#include "analyzer/pose.h"
+
+namespace graspscore {
+
+struct PartBound;
+
+// How the hand approaches a grasp (the validator's protocol; the proposer checks the same).
+struct ApproachParams {
+  double distance_m = 0.05;      // the open hand starts this far back along −x [m]
+  double clearance_m = 0.01;     // fingers open to the grasp width + 2 × this (≤ max) [m]
+  int checks = 5;                // poses checked along the approach path [-]
+  double penetration_m = 1e-4;   // overlaps deeper than this collide [m]
+};
+
+// The opening the fingers approach with: width + 2·clearance, at most the maximum; the
+// maximum for a grasp without a width.
+double ApproachOpening(const GripperSpec& gripper, double width_m, const ApproachParams& p);
+
+// The outcome of a feasibility check.
+struct Feasibility {
+  bool feasible = true;
+  // When not feasible: "gripper_penetrates_table", "palm_penetrates_object",
+  // "object_does_not_fit_opening" (a finger in the object at the grasp pose), or
+  // "approach_path_collides: <one of those>".
+  std::string reason;
+  std::string detail;         // what collided: "finger_+y and the table, 30 mm before the grasp"
+  double opening_m = 0;       // the opening the check passed (or failed) with [m]
+};
+
+// Checks the gripper boxes at X_OG with the fingers at `opening_m` against the object
+// (resting at object.X_WO) and the table top z = 0. `bounds` are PartBounds(object).
+Feasibility CheckGripperPose(const ObjectModel& object, const std::vector<PartBound>& bounds,
+                             const GripperSpec& gripper, const Pose& X_OG, double opening_m,
+                             double penetration_m);
+
+// The whole check: at the grasp pose with the approach opening (where the fingers meet the
+// object there, with the maximum opening instead), then at `checks` poses back along −x up
+// to distance_m with the same opening.
+Feasibility CheckApproach(const ObjectModel& object, const std::vector<PartBound>& bounds,
+                          const GripperSpec& gripper, const Pose& X_OG, double width_m,
+                          const ApproachParams& p);
+
+}  // namespace graspscore
