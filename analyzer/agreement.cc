@@ -247,7 +247,7 @@ Pairing PairRollouts(const Analysis& analysis, const std::string& analysis_where
       e.tau_G = d.tau_G;
       e.critical_friction = d.critical_friction;
     } else {
-      e.tau_G = g.lift.tau_G;  // hold: the same gravity torque
+      e.tau_G = AnalyzeLift(scene, g.grasp.X_OG, LoadPointOf(g)).tau_G;  // hold: the same gravity torque
     }
     p.data.examples.push_back(std::move(e));
   }

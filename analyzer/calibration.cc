@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <random>
 #include <set>
+#include <tuple>
 
 #include "analyzer/error.h"
 #include "analyzer/gripper.h"
@@ -184,19 +185,13 @@ double GoldenMax(F f, double lo, double hi, int iterations) {
   return fc >= fd ? c : d;
 }
 
-// The best σ for a θ, and the log-likelihood there.
-AxisEstimate ProfileSigma(const std::vector<Evidence>& ev, const std::vector<double>& w, double theta) {
-  const auto f = [&](double log_sigma) { return LogLikelihood(ev, w, theta, std::exp(log_sigma)); };
-  const double ls = GoldenMax(f, std::log(0.01), std::log(3.0), 30);
-  return {theta, std::exp(ls), f(ls)};
-}
-
 // θ ↔ search coordinate s: log θ for limits through the origin (beta = 0 everywhere), θ
 // itself otherwise (contact levers may be 0).
 struct ThetaSpace {
   bool log_space = true;
   double lo = 0, hi = 1;
   double Theta(double s) const { return log_space ? std::exp(s) : s; }
+  double Coordinate(double theta) const { return log_space ? std::log(theta) : theta; }
 };
 
 ThetaSpace SpaceOf(const std::vector<Evidence>& ev) {
@@ -221,32 +216,52 @@ ThetaSpace SpaceOf(const std::vector<Evidence>& ev) {
   return sp;
 }
 
-// The maximum-likelihood θ and σ (grid over θ, then golden refinement around the best).
+constexpr double kSigmaMin = 0.01, kSigmaMax = 3.0;  // bounds of the grasps' log-spread
+
+// The maximum-likelihood θ and σ over [sp.lo, sp.hi]: a coarse scan of θ, then alternating
+// golden-section searches of σ and θ around the best scan point. With `sigma_fixed` finite,
+// σ is held there (the bootstrap re-fits θ only).
 AxisEstimate FitAxisEvidence(const std::vector<Evidence>& ev, const std::vector<double>& w,
-                             const ThetaSpace& sp, int grid) {
-  AxisEstimate best;
-  double best_s = sp.lo;
-  const double step = (sp.hi - sp.lo) / grid;
-  for (int i = 0; i <= grid; ++i) {
-    const double s = sp.lo + i * step;
-    const AxisEstimate e = ProfileSigma(ev, w, sp.Theta(s));
-    if (e.loglik > best.loglik) best = e, best_s = s;
+                             const ThetaSpace& sp, double sigma_fixed = std::nan("")) {
+  const bool fixed = std::isfinite(sigma_fixed);
+  const auto ll = [&](double s, double sigma) { return LogLikelihood(ev, w, sp.Theta(s), sigma); };
+  double sigma = fixed ? sigma_fixed : 0.3;
+  constexpr int kScan = 16;
+  const double step = (sp.hi - sp.lo) / kScan;
+  double s = sp.lo, best = -kInf;
+  for (int i = 0; i <= kScan; ++i) {
+    const double v = ll(sp.lo + i * step, sigma);
+    if (v > best) best = v, s = sp.lo + i * step;
   }
-  const double s = GoldenMax([&](double x) { return ProfileSigma(ev, w, sp.Theta(x)).loglik; },
-                             std::max(sp.lo, best_s - step), std::min(sp.hi, best_s + step), 30);
-  const AxisEstimate refined = ProfileSigma(ev, w, sp.Theta(s));
-  return refined.loglik >= best.loglik ? refined : best;
+  const double lo = std::max(sp.lo, s - step), hi = std::min(sp.hi, s + step);
+  for (int round = 0; round < (fixed ? 1 : 4); ++round) {
+    if (!fixed)
+      sigma = std::exp(GoldenMax([&](double ls) { return ll(s, std::exp(ls)); }, std::log(kSigmaMin),
+                                 std::log(kSigmaMax), 25));
+    s = GoldenMax([&](double x) { return ll(x, sigma); }, lo, hi, 30);
+  }
+  return {sp.Theta(s), sigma, ll(s, sigma)};
 }
 
 // ---- Evidence from the data --------------------------------------------------------
 
-// Grasp keys ("object/grasp_id") → index.
+// Grasp keys ("object/grasp_id") → index, numbered in key order once every key is known
+// (Renumber), so that the bootstrap does not depend on the order of the data.
 struct GraspIndex {
   std::map<std::string, int> index;
   int Of(const std::string& object, const std::string& grasp) {
     return index.emplace(object + "/" + grasp, static_cast<int>(index.size())).first->second;
   }
+  // Maps the insertion-order numbers of `ev` to key-order numbers.
+  void Renumber(std::vector<struct Evidence>& ev) const;
 };
+
+void GraspIndex::Renumber(std::vector<Evidence>& ev) const {
+  std::vector<int> order(index.size());
+  int k = 0;
+  for (const auto& [key, i] : index) order[static_cast<size_t>(i)] = k++;
+  for (Evidence& e : ev) e.grasp = order[static_cast<size_t>(e.grasp)];
+}
 
 // alpha, beta of the grasp's limit about `axis`: L = alpha·θ + beta.
 std::pair<double, double> LimitForm(TorqueModel model, int axis, const GraspFeatures& f) {
@@ -322,16 +337,17 @@ void BootstrapAxis(const std::vector<Evidence>& ev, const ThetaSpace& sp, const 
   for (const Evidence& e : ev) n_grasps = std::max(n_grasps, e.grasp + 1);
   std::mt19937_64 rng(params.seed * 1000003ULL + static_cast<std::uint64_t>(axis));
   std::vector<double> thetas;
-  ThetaSpace local = sp;  // search near the full-data fit
-  const double s0 = sp.log_space ? std::log(fit.theta) : fit.theta;
-  local.lo = sp.log_space ? s0 - std::log(4.0) : std::max(0.0, s0 - 3 * (sp.hi - sp.lo) / 40);
-  local.hi = sp.log_space ? s0 + std::log(4.0) : s0 + 3 * (sp.hi - sp.lo) / 40;
+  // θ re-fitted near the full-data fit, with its σ.
+  ThetaSpace local = sp;
+  const double s0 = sp.Coordinate(fit.theta), reach = sp.log_space ? std::log(3.0) : 0.5 * fit.theta + 1e-6;
+  local.lo = std::max(sp.lo, s0 - reach);
+  local.hi = std::min(sp.hi, s0 + reach);
   for (int b = 0; b < params.bootstrap; ++b) {
     std::vector<double> count(static_cast<size_t>(n_grasps), 0.0);
     for (int i = 0; i < n_grasps; ++i) count[rng() % static_cast<std::uint64_t>(n_grasps)] += 1;
     std::vector<double> w(ev.size());
     for (size_t k = 0; k < ev.size(); ++k) w[k] = count[static_cast<size_t>(ev[k].grasp)];
-    thetas.push_back(FitAxisEvidence(ev, w, local, 12).theta);
+    thetas.push_back(FitAxisEvidence(ev, w, local, fit.sigma).theta);
   }
   std::sort(thetas.begin(), thetas.end());
   const auto at = [&](double q) {
@@ -355,7 +371,12 @@ const char* ParamName(TorqueModel m) { return m == TorqueModel::kContact ? "cont
 ParamFit FitAxis(const CalibrationData& data, Limits& limits, double prior, int axis,
                  const CalibrationParams& params, bool with_interval) {
   GraspIndex grasps;
-  const std::vector<Evidence> ev = AxisEvidence(data, limits, axis, grasps);
+  std::vector<Evidence> ev = AxisEvidence(data, limits, axis, grasps);
+  grasps.Renumber(ev);  // a canonical order: the fit does not depend on the order of the data
+  std::sort(ev.begin(), ev.end(), [](const Evidence& a, const Evidence& b) {
+    return std::tie(a.grasp, a.lower, a.upper, a.alpha, a.beta, a.critical) <
+           std::tie(b.grasp, b.lower, b.upper, b.alpha, b.beta, b.critical);
+  });
   ParamFit f;
   f.prior = prior;
   f.value = prior;
@@ -369,7 +390,7 @@ ParamFit FitAxis(const CalibrationData& data, Limits& limits, double prior, int 
     return f;
   }
   const ThetaSpace sp = SpaceOf(ev);
-  const AxisEstimate est = FitAxisEvidence(ev, std::vector<double>(ev.size(), 1.0), sp, 60);
+  const AxisEstimate est = FitAxisEvidence(ev, std::vector<double>(ev.size(), 1.0), sp);
   CountBrackets(ev, est.theta, f);
   if (f.n_lower < params.min_bracketing || f.n_upper < params.min_bracketing) {
     CountBrackets(ev, prior, f);

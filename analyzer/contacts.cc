@@ -109,6 +109,7 @@ LineClip ClipLine(const std::vector<Eigen::Vector2d>& hull_in, const Eigen::Vect
   LineClip clip{-std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
   if (hull_in.empty()) return {1.0, 0.0};
   const std::vector<Eigen::Vector2d> hull = Thicken(hull_in, std::max(slack_m, 1e-12));
+  const double tolerance = 1e-12;  // edges of a polygon are exact; degenerate hulls were thickened
   for (size_t i = 0; i < hull.size(); ++i) {
     const Eigen::Vector2d a = hull[i], b = hull[(i + 1) % hull.size()];
     const Eigen::Vector2d e = b - a;
@@ -116,7 +117,7 @@ LineClip ClipLine(const std::vector<Eigen::Vector2d>& hull_in, const Eigen::Vect
     if (len == 0) continue;
     const Eigen::Vector2d n(e.y() / len, -e.x() / len);  // outward for counter-clockwise
     // Inside: n·(o + λd − a) ≤ slack.
-    const double num = slack_m - n.dot(o - a), den = n.dot(d);
+    const double num = tolerance - n.dot(o - a), den = n.dot(d);
     if (den == 0) {
       if (num < 0) return {1.0, 0.0};
     } else if (den > 0) {

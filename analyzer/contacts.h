@@ -56,12 +56,14 @@ SupportRegion SupportOf(const ObjectModel& object, const Pose& X_WO, double tole
 // Convex hull of points in the plane, counter-clockwise, without collinear points.
 std::vector<Eigen::Vector2d> ConvexHull2d(std::vector<Eigen::Vector2d> points);
 
-// True when p lies in the convex polygon (counter-clockwise) or within `slack_m` of it.
+// True when p lies in the convex polygon (counter-clockwise); a degenerate polygon (a point
+// or a segment) is thickened by `slack_m`.
 bool InConvexPolygon(const std::vector<Eigen::Vector2d>& hull, const Eigen::Vector2d& p,
                      double slack_m = 1e-9);
 
 // The parameters λ ∈ [lo, hi] for which o + λ·d lies in the convex polygon (a degenerate
-// polygon is thickened by `slack_m`); empty (lo > hi) when the line misses it.
+// polygon, a point or a segment, is thickened by `slack_m`); empty (lo > hi) when the line
+// misses it.
 struct LineClip {
   double lo = 1.0, hi = 0.0;
   bool empty() const { return lo > hi; }

@@ -41,6 +41,13 @@ Feasibility CheckGripperPose(const ObjectModel& object, const std::vector<PartBo
 Feasibility CheckApproach(const ObjectModel& object, const std::vector<PartBound>& bounds,
                           const GripperSpec& gripper, const Pose& X_OG, double width_m,
                           const ApproachParams& p) {
+  if (width_m > 0) {  // the fingers must reach the grasp width without meeting anything else
+    Feasibility closed = CheckGripperPose(object, bounds, gripper, X_OG, width_m, p.penetration_m);
+    if (!closed.feasible) {
+      if (closed.reason == "object_does_not_fit_opening") closed.reason = "fingers_penetrate_object_at_grasp_width";
+      return closed;
+    }
+  }
   double opening = ApproachOpening(gripper, width_m, p);
   Feasibility f = CheckGripperPose(object, bounds, gripper, X_OG, opening, p.penetration_m);
   if (!f.feasible && f.reason == "object_does_not_fit_opening" && opening < gripper.max_opening_m) {

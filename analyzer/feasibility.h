@@ -30,7 +30,8 @@ double ApproachOpening(const GripperSpec& gripper, double width_m, const Approac
 struct Feasibility {
   bool feasible = true;
   // When not feasible: "gripper_penetrates_table", "palm_penetrates_object",
-  // "object_does_not_fit_opening" (a finger in the object at the grasp pose), or
+  // "fingers_penetrate_object_at_grasp_width", "object_does_not_fit_opening" (a finger in
+  // the object at the approach opening and at the widest), or
   // "approach_path_collides: <one of those>".
   std::string reason;
   std::string detail;         // what collided: "finger_+y and the table, 30 mm before the grasp"
@@ -43,9 +44,9 @@ Feasibility CheckGripperPose(const ObjectModel& object, const std::vector<PartBo
                              const GripperSpec& gripper, const Pose& X_OG, double opening_m,
                              double penetration_m);
 
-// The whole check: at the grasp pose with the approach opening (where the fingers meet the
-// object there, with the maximum opening instead), then at `checks` poses back along −x up
-// to distance_m with the same opening.
+// The whole check: at the grasp pose with the fingers at the grasp width (when it has one),
+// then with the approach opening (where the fingers meet the object there, with the maximum
+// opening instead), then at `checks` poses back along −x up to distance_m with that opening.
 Feasibility CheckApproach(const ObjectModel& object, const std::vector<PartBound>& bounds,
                           const GripperSpec& gripper, const Pose& X_OG, double width_m,
                           const ApproachParams& p);

@@ -7,7 +7,7 @@
 namespace graspscore {
 namespace {
 
-constexpr double kSupportSlack_m = 5e-4;  // the support region's edge is this soft [m]
+constexpr double kSupportSlack_m = 5e-4;  // a point or line support is this wide [m]
 constexpr double kFrictionCeiling = 1e3;   // μ* above this counts as never jamming [-]
 
 // (cos θ_k, sin θ_k) for θ_k = 2πk/K, computed once per K and thread.

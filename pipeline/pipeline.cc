@@ -64,6 +64,22 @@ std::optional<Calibration> CalibrateOne(const Pairing& pairing, const Analysis& 
   return Calibrate(pairing.data, prior, cp);
 }
 
+// Resuming is only sound on the grasps the rollouts on disk were run on.
+void CheckSameGrasps(const std::vector<Grasp>& now, const std::vector<Grasp>& before, const std::string& where) {
+  const auto differ = [&](size_t i) {
+    return now[i].id != before[i].id || now[i].width_m != before[i].width_m ||
+           !now[i].X_OG.matrix().isApprox(before[i].X_OG.matrix(), 1e-12);
+  };
+  size_t i = 0;
+  while (i < std::min(now.size(), before.size()) && !differ(i)) ++i;
+  if (i == now.size() && i == before.size()) return;
+  ThrowInput(where, "", "the proposer now gives other grasps than the rollouts in this folder were run on (" +
+                            (i < std::min(now.size(), before.size()) ? "grasp " + now[i].id + " differs"
+                                                                     : std::to_string(now.size()) + " grasps instead of " +
+                                                                           std::to_string(before.size())) +
+                            "): delete the folder or choose another output folder");
+}
+
 }  // namespace
 
 PipelineResult RunPipeline(const ObjectModel& object, const PipelineOptions& o, const std::string& out_dir) {
@@ -90,6 +106,8 @@ PipelineResult RunPipeline(const ObjectModel& object, const PipelineOptions& o, 
   const ProposerParams pp = ProposerParamsOf(o);
   r.proposal = ProposeGrasps(r.object, o.gripper, pp);
   const std::vector<Grasp> grasps = ProposalGrasps(r.proposal);
+  if (o.resume && fs::exists(path("rollouts.jsonl")) && fs::exists(path("grasps.json")))
+    CheckSameGrasps(grasps, ReadGrasps(path("grasps.json")), path("grasps.json"));
   WriteGrasps(path("grasps.json"), grasps, object.name);
   if (const std::string s = ShortfallMessage(r.proposal, pp, o.gripper); !s.empty()) {
     r.notes.push_back(s);

@@ -23,7 +23,8 @@ Analysis SmallAnalysis() {
   a.mass_kg = 0.7;
   a.com_O = Eigen::Vector3d(0.01, -0.02, 0.03);
   a.X_WO = MakePose(Eigen::Vector3d::UnitZ(), 0.6, {0.3, -0.1, 0.0});
-  a.gripper.tau_max_Nm = Eigen::Vector3d(0.4, 0.08, 0.9);
+  a.gripper.params.tau_max_Nm = Eigen::Vector3d(0.4, 0.08, 0.9);
+  a.options.model = TorqueModel::kThesis;
   a.options.table_friction = 0.45;
   a.options.slide_directions = 16;
   const Pose grasps[] = {MakePose({0, 1, 0}, kPi / 2, {0.0, 0.0, 0.08}),
@@ -38,6 +39,9 @@ Analysis SmallAnalysis() {
   }
   return a;
 }
+
+// A rollouts file of test records only.
+RolloutFile Rollouts(std::vector<RolloutRecord> records) { return RolloutFile{std::move(records), {}}; }
 
 RolloutRecord Record(const std::string& id, TestKind test, Outcome outcome, double deg = 0.0,
                      int line = 1) {
@@ -55,35 +59,36 @@ TEST(PairRollouts, SlideAtThetaUsesSlideTorqueRecomputedAtThatAngle) {
   const Eigen::Vector3d p_WC = a.X_WO * a.com_O;
   // 30° is not one of the analysis' 16 directions (22.5° apart); 45° is.
   for (double deg : {30.0, 45.0, -100.0, 337.5}) {
-    const Pairing p = PairRollouts(a, "a.json", {Record("g1", TestKind::kSlide, Outcome::kStable, deg)},
+    const Pairing p = PairRollouts(a, "a.json", Rollouts({Record("g1", TestKind::kSlide, Outcome::kStable, deg)}),
                                    "r.jsonl", PairingOptions{});
-    ASSERT_EQ(p.examples.size(), 1u);
-    const Eigen::Vector3d want = SlideTorque_G(a.X_WO * a.grasps[1].grasp.X_OG, p_WC, 0.7, 0.45,
+    ASSERT_EQ(p.data.examples.size(), 1u);
+    const Pose X_WG = a.X_WO * a.grasps[1].grasp.X_OG;  // no contacts: the pivot is G's origin
+    const Eigen::Vector3d want = SlideTorque_G(X_WG.linear(), X_WG.translation(), p_WC, 0.7, 0.45,
                                                deg * kPi / 180.0);
-    EXPECT_LT((p.examples[0].tau_G - want).norm(), 1e-12) << deg;
-    EXPECT_EQ(p.examples[0].direction_deg, deg);
-    EXPECT_EQ(p.examples[0].test, TestKind::kSlide);
+    EXPECT_LT((p.data.examples[0].tau_G - want).norm(), 1e-12) << deg;
+    EXPECT_EQ(p.data.examples[0].direction_deg, deg);
+    EXPECT_EQ(p.data.examples[0].test, TestKind::kSlide);
   }
   // At a sampled direction it matches the analysis' own per-direction torque.
-  std::vector<Eigen::Vector3d> per;
-  AnalyzeSlide(SceneOf(a), a.grasps[2].grasp.X_OG, &per);
-  const Pairing p = PairRollouts(a, "a.json", {Record("g2", TestKind::kSlide, Outcome::kStable, 112.5)},
+  std::vector<SlideDirection> per;
+  AnalyzeSlide(SceneOf(a), a.grasps[2].grasp.X_OG, {}, &per);
+  const Pairing p = PairRollouts(a, "a.json", Rollouts({Record("g2", TestKind::kSlide, Outcome::kStable, 112.5)}),
                                  "r.jsonl", PairingOptions{});
-  EXPECT_LT((p.examples[0].tau_G - per[5]).norm(), 1e-12);
+  EXPECT_LT((p.data.examples[0].tau_G - per[5].tau_G).norm(), 1e-12);
 }
 
 TEST(PairRollouts, LiftAndHoldUseTheLiftTorque) {
   const Analysis a = SmallAnalysis();
   const Pairing p = PairRollouts(a, "a.json",
-                                 {Record("g0", TestKind::kLift, Outcome::kStable),
-                                  Record("g0", TestKind::kHold, Outcome::kRotated)},
+                                 Rollouts({Record("g0", TestKind::kLift, Outcome::kStable),
+                                           Record("g0", TestKind::kHold, Outcome::kRotated)}),
                                  "r.jsonl", PairingOptions{});
-  ASSERT_EQ(p.examples.size(), 2u);
-  const Eigen::Vector3d want = AnalyzeLift(SceneOf(a), a.grasps[0].grasp.X_OG).tau_G;
-  EXPECT_LT((p.examples[0].tau_G - want).norm(), 1e-12);
-  EXPECT_LT((p.examples[1].tau_G - want).norm(), 1e-12);
-  EXPECT_EQ(p.examples[1].test, TestKind::kHold);
-  EXPECT_EQ(p.examples[0].object, "mug");
+  ASSERT_EQ(p.data.examples.size(), 2u);
+  const Eigen::Vector3d want = AnalyzeLift(SceneOf(a), a.grasps[0].grasp.X_OG, {}).tau_G;
+  EXPECT_LT((p.data.examples[0].tau_G - want).norm(), 1e-12);
+  EXPECT_LT((p.data.examples[1].tau_G - want).norm(), 1e-12);
+  EXPECT_EQ(p.data.examples[1].test, TestKind::kHold);
+  EXPECT_EQ(p.data.examples[0].object, "mug");
 }
 
 TEST(PairRollouts, LabelsOutcomesAndCountsExclusions) {
@@ -95,14 +100,14 @@ TEST(PairRollouts, LabelsOutcomesAndCountsExclusions) {
       Record("g1", TestKind::kSlide, Outcome::kSlipped, 90),
       Record("g2", TestKind::kLift, Outcome::kInfeasible),
       Record("g2", TestKind::kSlide, Outcome::kSimError, 0)};
-  const Pairing p = PairRollouts(a, "a.json", r, "r.jsonl", PairingOptions{});
-  ASSERT_EQ(p.examples.size(), 4u);
-  EXPECT_TRUE(p.examples[0].stable);
-  EXPECT_FALSE(p.examples[1].stable);
-  EXPECT_FALSE(p.examples[2].stable);
-  EXPECT_FALSE(p.examples[3].stable);
-  EXPECT_TRUE(p.examples[3].slipped);
-  EXPECT_FALSE(p.examples[2].slipped);
+  const Pairing p = PairRollouts(a, "a.json", Rollouts(r), "r.jsonl", PairingOptions{});
+  ASSERT_EQ(p.data.examples.size(), 4u);
+  EXPECT_TRUE(p.data.examples[0].stable);
+  EXPECT_FALSE(p.data.examples[1].stable);
+  EXPECT_FALSE(p.data.examples[2].stable);
+  EXPECT_FALSE(p.data.examples[3].stable);
+  EXPECT_TRUE(p.data.examples[3].slipped);
+  EXPECT_FALSE(p.data.examples[2].slipped);
   EXPECT_EQ(p.excluded, 2);
   EXPECT_EQ(p.outcomes[static_cast<size_t>(TestKind::kLift)][static_cast<size_t>(Outcome::kInfeasible)], 1);
   EXPECT_EQ(p.outcomes[static_cast<size_t>(TestKind::kSlide)][static_cast<size_t>(Outcome::kSimError)], 1);
@@ -112,8 +117,8 @@ TEST(PairRollouts, LabelsOutcomesAndCountsExclusions) {
 
   PairingOptions no_slip;
   no_slip.slipped_is_unstable = false;
-  const Pairing q = PairRollouts(a, "a.json", r, "r.jsonl", no_slip);
-  EXPECT_EQ(q.examples.size(), 3u);
+  const Pairing q = PairRollouts(a, "a.json", Rollouts(r), "r.jsonl", no_slip);
+  EXPECT_EQ(q.data.examples.size(), 3u);
   EXPECT_EQ(q.excluded, 3);
 }
 
@@ -121,8 +126,8 @@ TEST(PairRollouts, UnknownGraspIdNamesFileLineAndId) {
   const Analysis a = SmallAnalysis();
   try {
     PairRollouts(a, "mug_analysis.json",
-                 {Record("g0", TestKind::kLift, Outcome::kStable, 0, 1),
-                  Record("g9", TestKind::kLift, Outcome::kStable, 0, 3)},
+                 Rollouts({Record("g0", TestKind::kLift, Outcome::kStable, 0, 1),
+                           Record("g9", TestKind::kLift, Outcome::kStable, 0, 3)}),
                  "mug_rollouts.jsonl", PairingOptions{});
     FAIL() << "expected InputError";
   } catch (const InputError& e) {
@@ -171,8 +176,9 @@ TEST(ReadRollouts, ReadsRecordsSkippingBlankAndHeaderLines) {
 
 TEST(ReadRollouts, BadLinesNameTheFileAndLine) {
   const auto dir = testing::TempDir("rollouts_bad");
-  const std::string good =
-      "{\"grasp_id\":\"g0\",\"test\":\"lift\",\"outcome\":\"stable\"}\n";
+  const auto good = [](int i) {
+    return "{\"grasp_id\":\"ok" + std::to_string(i) + "\",\"test\":\"lift\",\"outcome\":\"stable\"}\n";
+  };
   struct Case {
     std::string line;
     std::string expect;
@@ -189,12 +195,16 @@ TEST(ReadRollouts, BadLinesNameTheFileAndLine) {
       {"{\"schema\":\"graspscore.rollout/2\",\"grasp_id\":\"g0\"}", "schema"},
   };
   for (const Case& c : cases) {
-    const std::string path = testing::WriteText(dir / "r.jsonl", good + good + c.line + "\n" + good);
+    const std::string path = testing::WriteText(dir / "r.jsonl", good(1) + good(2) + c.line + "\n" + good(4));
     const std::string msg = ErrorOf([&] { ReadRollouts(path); });
     EXPECT_NE(msg.find(path + ": line 3"), std::string::npos) << c.line << " -> " << msg;
     EXPECT_NE(msg.find(c.expect), std::string::npos) << c.line << " -> " << msg;
   }
-  EXPECT_NE(ErrorOf([&] { ReadRollouts((dir / "missing.jsonl").string()); }).find("cannot open"),
+  EXPECT_NE(ErrorOf([&] { ReadRollouts((dir / "missing.jsonl").string()); }).find("no such file"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf([&] { ReadRollouts(dir.string()); }).find("is a directory"), std::string::npos);
+  const std::string twice = testing::WriteText(dir / "twice.jsonl", good(1) + good(1));
+  EXPECT_NE(ErrorOf([&] { ReadRollouts(twice); }).find(twice + ": line 2: repeats an earlier record"),
             std::string::npos);
 }
 
@@ -207,17 +217,55 @@ TEST(PairFiles, PairsAnAnalysisFileWithItsRollouts) {
       "{\"grasp_id\":\"g0\",\"test\":\"lift\",\"outcome\":\"stable\"}\n"
       "{\"grasp_id\":\"g2\",\"test\":\"slide\",\"direction_deg\":30,\"outcome\":\"rotated\"}\n");
   const Pairing p = PairFiles(analysis, rollouts, PairingOptions{});
-  ASSERT_EQ(p.examples.size(), 2u);
+  ASSERT_EQ(p.data.examples.size(), 2u);
   const Analysis a = SmallAnalysis();
-  const Eigen::Vector3d want = SlideTorque_G(a.X_WO * a.grasps[2].grasp.X_OG, a.X_WO * a.com_O,
-                                             0.7, 0.45, kPi / 6);
-  EXPECT_LT((p.examples[1].tau_G - want).norm(), 1e-12);
-  EXPECT_EQ(p.examples[1].object, "mug");
+  const Pose X_WG = a.X_WO * a.grasps[2].grasp.X_OG;
+  const Eigen::Vector3d want = SlideTorque_G(X_WG.linear(), X_WG.translation(), a.X_WO * a.com_O, 0.7, 0.45, kPi / 6);
+  EXPECT_LT((p.data.examples[1].tau_G - want).norm(), 1e-12);
+  EXPECT_EQ(p.data.examples[1].object, "mug");
   const std::string bad = testing::WriteText(
       dir / "bad.jsonl", "{\"grasp_id\":\"nope\",\"test\":\"lift\",\"outcome\":\"stable\"}\n");
   const std::string msg = ErrorOf([&] { PairFiles(analysis, bad, PairingOptions{}); });
   EXPECT_NE(msg.find(bad + ": line 1: grasp_id"), std::string::npos) << msg;
   EXPECT_NE(msg.find("nope"), std::string::npos) << msg;
+}
+
+TEST(ReadRolloutFile, ReadsCriticalLoadsBesideTheTests) {
+  const auto dir = testing::TempDir("rollouts_critical");
+  const std::string path = testing::WriteText(
+      dir / "r.jsonl",
+      "{\"grasp_id\":\"g0\",\"test\":\"lift\",\"outcome\":\"stable\"}\n"
+      "{\"grasp_id\":\"g0\",\"test\":\"critical\",\"load\":\"couple\",\"axis\":\"-y\",\"outcome\":\"rotated\","
+      "\"censoring\":\"none\",\"value\":0.12,\"value_prev\":0.119,\"tau_G\":[0,-0.13,0],\"tau_prev_G\":[0,-0.129,0]}\n"
+      "{\"grasp_id\":\"g0\",\"test\":\"critical\",\"load\":\"couple\",\"axis\":\"+y\",\"outcome\":\"stable\","
+      "\"censoring\":\"held\",\"value\":12,\"value_prev\":12,\"tau_G\":[0,12,0],\"tau_prev_G\":[0,12,0]}\n"
+      "{\"grasp_id\":\"g1\",\"test\":\"critical\",\"load\":\"friction\",\"direction_deg\":90,\"outcome\":\"rotated\","
+      "\"censoring\":\"none\",\"value\":0.4,\"value_prev\":0.39}\n");
+  const RolloutFile f = ReadRolloutFile(path);
+  ASSERT_EQ(f.records.size(), 1u);
+  ASSERT_EQ(f.critical.size(), 3u);
+  EXPECT_EQ(f.critical[0].axis, 1);
+  EXPECT_EQ(f.critical[0].sign, -1);
+  EXPECT_EQ(f.critical[1].censoring, Censoring::kHeld);
+  EXPECT_EQ(f.critical[2].load, CriticalLoadKind::kFriction);
+  EXPECT_DOUBLE_EQ(f.critical[2].direction_deg, 90.0);
+
+  const Pairing p = PairRollouts(SmallAnalysis(), "a.json", f, path, PairingOptions{});
+  ASSERT_EQ(p.data.loads.size(), 2u);
+  EXPECT_EQ(p.data.loads[0].axis, 1);
+  EXPECT_EQ(p.data.loads[0].censoring, Censoring::kNone);
+  EXPECT_NEAR(p.data.loads[0].tau_G.y(), -0.13, 1e-12);
+  ASSERT_EQ(p.data.slides.size(), 1u);
+  EXPECT_DOUBLE_EQ(p.data.slides[0].friction, 0.4);
+  EXPECT_EQ(p.data.examples.size(), 1u);
+}
+
+TEST(PairRollouts, RecordsOfAnotherObjectAreRefused) {
+  RolloutRecord r = Record("g0", TestKind::kLift, Outcome::kStable, 0, 2);
+  r.object = "hammer";
+  const std::string msg = ErrorOf([&] { PairRollouts(SmallAnalysis(), "mug.json", Rollouts({r}), "r.jsonl", {}); });
+  EXPECT_NE(msg.find("r.jsonl: line 2: object"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("\"hammer\""), std::string::npos) << msg;
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 #include <numbers>
 #include <random>
 
+#include "analyzer/error.h"
 #include "analyzer/json_util.h"
 #include "tests/analyzer/test_util.h"
 
@@ -29,7 +30,7 @@ ObjectModel PointObject() {
 
 GripperSpec Spec() {
   GripperSpec s;
-  s.tau_max_Nm = Eigen::Vector3d(0.5, 0.2, 1.0);
+  s.params.tau_max_Nm = Eigen::Vector3d(0.5, 0.2, 1.0);
   s.clustering.position_threshold_m = 0.02;
   s.clustering.angle_threshold_rad = 0.3;
   s.ranking.margin_threshold = 1.0;
@@ -149,7 +150,13 @@ TEST(AnalysisFile, TorquesAndMarginsAgreeWithAnIndependentRecomputation) {
   };
   for (const auto& e : j["grasps"]) {
     const nlohmann::json X_WG = Mul(X_WO, e["X_OG"]);
-    const V3 p_WG{X_WG[0][3], X_WG[1][3], X_WG[2][3]};
+    // The pivot: the contacts' midpoint, in G (G's origin here: the object has no parts).
+    const auto& pv = e["pivot_G"];
+    V3 p_WG;
+    double* pg[3] = {&p_WG.x, &p_WG.y, &p_WG.z};
+    for (int r = 0; r < 3; ++r)
+      *pg[r] = X_WG[r][0].get<double>() * pv[0].get<double>() + X_WG[r][1].get<double>() * pv[1].get<double>() +
+               X_WG[r][2].get<double>() * pv[2].get<double>() + X_WG[r][3].get<double>();
     const V3 lift = RowTimes(X_WG, Cross({p_WC.x - p_WG.x, p_WC.y - p_WG.y, p_WC.z - p_WG.z},
                                          {0, 0, -m * g}));
     EXPECT_NEAR(lift.x, e["lift"]["tau_G"][0].get<double>(), 1e-9);
@@ -164,6 +171,23 @@ TEST(AnalysisFile, TorquesAndMarginsAgreeWithAnIndependentRecomputation) {
     }
     EXPECT_NEAR(worst, e["slide"]["margin"].get<double>(), 1e-9);
     EXPECT_EQ(worst <= 1.0, e["slide"]["stable"].get<bool>());
+  }
+}
+
+TEST(AnalysisFile, NamesItsModelAndRefusesATableModelWithoutSupport) {
+  const auto dir = testing::TempDir("analysis_model");
+  AnalysisOptions opt;
+  opt.model = TorqueModel::kTable;
+  nlohmann::json j = AnalysisToJson(AnalyzeGrasps(PointObject(), Spec(), {At("g", Pose::Identity())}, opt));
+  EXPECT_EQ(j["model"], "table");
+  j["object"].erase("support");
+  const std::string path = (dir / "a.json").string();
+  WriteJsonFile(path, j);
+  try {
+    ReadAnalysis(path);
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("object.support"), std::string::npos) << e.what();
   }
 }
 

@@ -10,38 +10,24 @@
 #include "analyzer/error.h"
 #include "analyzer/gripper.h"
 #include "analyzer/json_util.h"
+#include "analyzer/torque.h"
 #include "tests/analyzer/test_util.h"
 
 namespace graspscore {
 namespace {
 
-const Eigen::Vector3d kTrueTauMax(0.4, 0.08, 0.9);
+const Eigen::Vector3d kTrueTauMax(2.0, 0.12, 3.0);
 
-// Examples on `objects` objects with |τ_i| uniform in [0, 1.5 τmax_i] and random signs,
-// labelled by the true limits; a fraction `noise` of the labels is flipped.
-std::vector<LabelledExample> Synthetic(std::mt19937_64& rng, int objects, int per_object,
-                                       double noise) {
-  std::uniform_real_distribution<double> u(0.0, 1.5);
-  std::uniform_real_distribution<double> coin(0.0, 1.0);
-  std::vector<LabelledExample> out;
-  for (int o = 0; o < objects; ++o)
-    for (int i = 0; i < per_object; ++i) {
-      LabelledExample e;
-      e.object = "object_" + std::to_string(o);
-      e.test = static_cast<TestKind>(i % kNumTestKinds);
-      e.grasp_id = std::to_string(i);
-      for (int a = 0; a < 3; ++a)
-        e.tau_G[a] = (coin(rng) < 0.5 ? -1 : 1) * u(rng) * kTrueTauMax[a];
-      e.stable = PredictStable(e.tau_G, kTrueTauMax);
-      if (coin(rng) < noise) e.stable = !e.stable;
-      out.push_back(e);
-    }
-  return out;
+Limits Box(const Eigen::Vector3d& tau_max, double threshold = 1.0) {
+  Limits l;
+  l.model = TorqueModel::kThesis;
+  l.params.tau_max_Nm = tau_max;
+  l.margin_threshold = l.slide_margin_threshold = threshold;
+  return l;
 }
 
 // An example with the given torque and label.
-LabelledExample Example(const std::string& object, TestKind test, Eigen::Vector3d tau_G,
-                        bool stable) {
+LabelledExample Example(const std::string& object, TestKind test, Eigen::Vector3d tau_G, bool stable) {
   LabelledExample e;
   e.object = object;
   e.test = test;
@@ -50,9 +36,54 @@ LabelledExample Example(const std::string& object, TestKind test, Eigen::Vector3
   return e;
 }
 
+// How synthetic critical loads are made.
+struct Synth {
+  int objects = 8;
+  int grasps = 30;            // per object
+  double spread = 0.1;        // σ of the grasps' log-limits about the true ones
+  double cap_factor = 100.0;  // a ramp ends at this multiple of the true limit (held beyond)
+  double noise = 0.0;         // relative noise on the recorded onset
+  double step = 1e-3;         // relative growth of the ramp per step
+};
+
+// Couple ramps about ±x, ±y, ±z on every grasp whose limit is the true box times a
+// log-normal factor, with a small gravity torque on the other axes; the onset is recorded
+// the way the validator records it (the ramp's last two loads).
+CalibrationData SyntheticCritical(std::mt19937_64& rng, const Synth& s,
+                                  const Eigen::Vector3d& truth = kTrueTauMax) {
+  std::normal_distribution<double> n01(0.0, 1.0);
+  CalibrationData d;
+  for (int o = 0; o < s.objects; ++o)
+    for (int g = 0; g < s.grasps; ++g) {
+      Eigen::Vector3d limit;
+      for (int a = 0; a < 3; ++a) limit[a] = truth[a] * std::exp(s.spread * n01(rng));
+      const Eigen::Vector3d gravity = 0.2 * truth.cwiseProduct(Eigen::Vector3d(n01(rng), n01(rng), n01(rng)))
+                                              .cwiseMax(-0.3 * truth)
+                                              .cwiseMin(0.3 * truth);
+      for (int a = 0; a < 3; ++a)
+        for (int sign : {1, -1}) {
+          CriticalLoad c;
+          c.object = "object_" + std::to_string(o);
+          c.grasp_id = std::to_string(g);
+          c.axis = a;
+          c.tau_G = c.tau_prev_G = gravity;
+          const double cap = s.cap_factor * truth[a];
+          const double onset = limit[a] * (1 + s.noise * n01(rng));
+          if (onset > cap) {
+            c.censoring = Censoring::kHeld;
+            c.tau_G[a] = c.tau_prev_G[a] = sign * cap;
+          } else {
+            c.tau_G[a] = sign * onset;
+            c.tau_prev_G[a] = sign * onset / (1 + s.step);
+          }
+          d.loads.push_back(c);
+        }
+    }
+  return d;
+}
+
 void ExpectWithinRelative(const Eigen::Vector3d& got, const Eigen::Vector3d& want, double rel) {
-  for (int a = 0; a < 3; ++a)
-    EXPECT_NEAR(got[a], want[a], rel * want[a]) << "axis " << a;
+  for (int a = 0; a < 3; ++a) EXPECT_NEAR(got[a], want[a], rel * want[a]) << "axis " << a;
 }
 
 TEST(ConfusionMatrix, BalancedAccuracyAndPrecisionByHand) {
@@ -75,7 +106,7 @@ TEST(ConfusionMatrix, BalancedAccuracyAndPrecisionByHand) {
 }
 
 TEST(Agreement, CountsPerTestAndPerObjectWithStableAsPositive) {
-  const Eigen::Vector3d tau_max(1, 1, 1);
+  const Limits box = Box(Eigen::Vector3d(1, 1, 1));
   const std::vector<LabelledExample> ex = {
       Example("a", TestKind::kLift, {0.5, 0, 0}, true),    // TP
       Example("a", TestKind::kLift, {0.5, 0, 0}, false),   // FP
@@ -83,7 +114,7 @@ TEST(Agreement, CountsPerTestAndPerObjectWithStableAsPositive) {
       Example("b", TestKind::kSlide, {0, 0, -2}, true),    // FN
       Example("b", TestKind::kHold, {0, 0, -1}, true),     // TP (|τ| = τmax is stable)
   };
-  const AgreementReport r = Agreement(ex, tau_max);
+  const AgreementReport r = Agreement(ex, box);
   EXPECT_EQ(r.all.tp, 2);
   EXPECT_EQ(r.all.fp, 1);
   EXPECT_EQ(r.all.tn, 1);
@@ -92,136 +123,168 @@ TEST(Agreement, CountsPerTestAndPerObjectWithStableAsPositive) {
   EXPECT_EQ(lift.tp, 1);
   EXPECT_EQ(lift.fp, 1);
   EXPECT_EQ(r.by_test[static_cast<size_t>(TestKind::kHold)].tp, 1);
-  const ConfusionMatrix& slide = r.by_test[static_cast<size_t>(TestKind::kSlide)];
-  EXPECT_EQ(slide.tn, 1);
-  EXPECT_EQ(slide.fn, 1);
   EXPECT_EQ(r.by_object.at("a").Total(), 3);
   EXPECT_EQ(r.by_object.at("b").fn, 1);
   // Recommended at m = 0.4: only torques ≤ 0.4 τmax.
-  const AgreementReport rec = AgreementRecommended(ex, Limits{tau_max, 0.4});
+  const AgreementReport rec = AgreementRecommended(ex, Box(Eigen::Vector3d(1, 1, 1), 0.4));
   EXPECT_EQ(rec.all.tp + rec.all.fp, 0);
 }
 
-TEST(Agreement, CountsSlippedFalsePositivesSeparately) {
-  LabelledExample e = Example("a", TestKind::kSlide, {0.1, 0, 0}, false);
-  e.slipped = true;
-  const AgreementReport r = Agreement({e}, Eigen::Vector3d(1, 1, 1));
-  EXPECT_EQ(r.all.fp, 1);
-  EXPECT_EQ(r.all.fp_slipped, 1);
+TEST(ExampleMargin, TableModelsAddTheJamIndexToSlidesOnly) {
+  Limits l = Box(Eigen::Vector3d(1, 1, 1));
+  LabelledExample slide = Example("a", TestKind::kSlide, {0.2, 0, 0}, true);
+  slide.table_friction = 0.5;
+  slide.critical_friction = 0.25;  // jams at half the friction
+  EXPECT_DOUBLE_EQ(ExampleMargin(slide, l), 0.2);  // the thesis model ignores the table
+  l.model = TorqueModel::kTable;
+  EXPECT_DOUBLE_EQ(ExampleMargin(slide, l), 2.0);
+  l.params.wedge_factor = 0.25;
+  EXPECT_DOUBLE_EQ(ExampleMargin(slide, l), 0.5);
+  LabelledExample lift = slide;
+  lift.test = TestKind::kLift;
+  EXPECT_DOUBLE_EQ(ExampleMargin(lift, l), 0.2);
+}
+
+TEST(ExampleMargin, ContactModelJudgesEachGraspAgainstItsOwnLimits) {
+  Limits l = Box(Eigen::Vector3d(1, 1, 1));
+  l.model = TorqueModel::kContact;
+  l.params.contact_lever_m = Eigen::Vector3d(0.005, 0.001, 0.02);
+  LabelledExample narrow = Example("a", TestKind::kLift, {1.0, 0, 0}, true);
+  narrow.features = {100, 0.8, 0.01};  // τmax_x = 100 · (0.005 + 0.008) = 1.3
+  LabelledExample wide = narrow;
+  wide.features.separation_m = 0.05;   // τmax_x = 100 · (0.005 + 0.04) = 4.5
+  EXPECT_NEAR(ExampleMargin(narrow, l), 1.0 / 1.3, 1e-12);
+  EXPECT_NEAR(ExampleMargin(wide, l), 1.0 / 4.5, 1e-12);
 }
 
 TEST(AssignFolds, SortedObjectNamesRoundRobinCappedAtObjectCount) {
-  const std::vector<LabelledExample> ex = {
-      Example("c", TestKind::kLift, {0, 0, 0}, true), Example("a", TestKind::kLift, {0, 0, 0}, true),
-      Example("d", TestKind::kLift, {0, 0, 0}, true), Example("b", TestKind::kLift, {0, 0, 0}, true),
-      Example("a", TestKind::kLift, {0, 0, 0}, true)};
-  const auto two = AssignFolds(ex, 2);
+  CalibrationData d;
+  for (const char* o : {"c", "a", "d", "b", "a"}) d.examples.push_back(Example(o, TestKind::kLift, {0, 0, 0}, true));
+  const auto two = AssignFolds(d, 2);
   EXPECT_EQ(two.at("a"), 0);
   EXPECT_EQ(two.at("b"), 1);
   EXPECT_EQ(two.at("c"), 0);
   EXPECT_EQ(two.at("d"), 1);
-  const auto many = AssignFolds(ex, 10);
-  EXPECT_EQ(many.at("d"), 3);
+  EXPECT_EQ(AssignFolds(d, 10).at("d"), 3);
 }
 
-TEST(FitLimits, RecoversKnownLimitsFromCleanLabels) {
+TEST(FitLimits, RecoversKnownLimitsFromCriticalLoadsWithinTwoPercent) {
   std::mt19937_64 rng(20240611);
-  const auto ex = Synthetic(rng, 12, 150, 0.0);
-  for (const Eigen::Vector3d& prior : {Eigen::Vector3d(1, 1, 1), Eigen::Vector3d(0.2, 0.2, 0.2),
-                                      Eigen::Vector3d(0.05, 0.5, 5.0)}) {
-    const FitResult fit = FitLimits(ex, Limits{prior, 1.0}, CalibrationParams{});
-    ExpectWithinRelative(fit.limits.tau_max_Nm, kTrueTauMax, 0.03);
-    EXPECT_DOUBLE_EQ(fit.balanced_accuracy, 1.0);
-    EXPECT_TRUE(fit.warnings.empty());
+  const CalibrationData d = SyntheticCritical(rng, Synth{});
+  for (const Eigen::Vector3d& prior : {Eigen::Vector3d(1, 1, 1), Eigen::Vector3d(0.2, 0.02, 0.2)}) {
+    const FitResult fit = FitLimits(d, Box(prior), CalibrationParams{});
+    ExpectWithinRelative(fit.limits.params.tau_max_Nm, kTrueTauMax, 0.02);
     for (int a = 0; a < 3; ++a) {
-      const AxisFit& f = fit.axes[static_cast<size_t>(a)];
-      ASSERT_TRUE(f.upper_Nm.has_value());
-      EXPECT_LE(f.lower_Nm, kTrueTauMax[a]);
-      EXPECT_GT(*f.upper_Nm, kTrueTauMax[a]);
-      EXPECT_FALSE(f.kept_prior);
+      const ParamFit& f = fit.axes[static_cast<size_t>(a)];
+      EXPECT_TRUE(f.identified) << f.why;
+      EXPECT_NEAR(f.spread, 0.1, 0.02);  // the grasps' spread
+      EXPECT_LT(f.interval_lo, kTrueTauMax[a]);
+      EXPECT_GT(f.interval_hi, kTrueTauMax[a]);
+      EXPECT_GT(f.n_critical, 100);
     }
-    // Clean labels: every recommended example is stable up to margin ≈ 1.
-    EXPECT_NEAR(fit.limits.margin_threshold, 1.0, 0.03);
+    EXPECT_TRUE(fit.warnings.empty());
   }
 }
 
-TEST(Calibrate, HeldOutBalancedAccuracyIsNearOneOnCleanLabels) {
-  std::mt19937_64 rng(7);
-  const auto ex = Synthetic(rng, 12, 150, 0.0);
-  const Limits prior{Eigen::Vector3d(1, 1, 1), 1.0};
-  const Calibration c = Calibrate(ex, prior, CalibrationParams{});
-  EXPECT_EQ(c.n_objects, 12);
-  EXPECT_EQ(c.n_examples[0] + c.n_examples[1] + c.n_examples[2], 1800);
-  const CrossValidation& cv = c.cross_validation;
-  ASSERT_EQ(cv.folds, 5);
-  ASSERT_EQ(cv.per_fold.size(), 5u);
-  EXPECT_EQ(cv.after.all.Total(), 1800);  // every example held out exactly once
-  for (const auto& f : cv.per_fold) ExpectWithinRelative(f.fit.limits.tau_max_Nm, kTrueTauMax, 0.05);
-  EXPECT_GT(BalancedAccuracy(cv.after.all), 0.98);
-  for (int t = 0; t < kNumTestKinds; ++t)
-    EXPECT_GT(BalancedAccuracy(cv.after.by_test[static_cast<size_t>(t)]), 0.97);
-  EXPECT_LT(BalancedAccuracy(cv.before.all), BalancedAccuracy(cv.after.all));
-  EXPECT_GT(PrecisionStable(cv.after_recommended.all), 0.97);
-  ExpectWithinRelative(c.fit.limits.tau_max_Nm, kTrueTauMax, 0.03);
-}
-
-TEST(Calibrate, StaysCloseWithFivePercentLabelNoise) {
+TEST(FitLimits, RecoversThemWithinFivePercentUnderCensoringAndNoise) {
   std::mt19937_64 rng(99);
-  const auto ex = Synthetic(rng, 12, 200, 0.05);
-  const Calibration c = Calibrate(ex, Limits{Eigen::Vector3d(1, 1, 1), 1.0}, CalibrationParams{});
-  ExpectWithinRelative(c.fit.limits.tau_max_Nm, kTrueTauMax, 0.08);
-  // Against noisy labels the best achievable held-out figure is about 0.95.
-  EXPECT_GT(BalancedAccuracy(c.cross_validation.after.all), 0.88);
-  EXPECT_GT(PrecisionStable(c.cross_validation.after_recommended.all), 0.85);
+  Synth s;
+  s.spread = 0.25;
+  s.cap_factor = 1.15;  // about 30 % of the ramps hold to their maximum
+  s.noise = 0.05;
+  s.step = 0.02;
+  const CalibrationData d = SyntheticCritical(rng, s);
+  int held = 0;
+  for (const CriticalLoad& c : d.loads) held += c.censoring == Censoring::kHeld;
+  EXPECT_GT(held, static_cast<int>(d.loads.size()) / 5);
+  const FitResult fit = FitLimits(d, Box(Eigen::Vector3d(1, 1, 1)), CalibrationParams{});
+  ExpectWithinRelative(fit.limits.params.tau_max_Nm, kTrueTauMax, 0.05);
 }
 
-TEST(FitLimits, IsIndependentOfExampleOrderAndRepeatable) {
+TEST(FitLimits, RecoversContactLeversFromGraspsOfDifferentWidths) {
+  // Limits F·(c_x + μ·w), F·μ·c_y, F·(c_z + μ·w) for widths 1–8 cm: the fit must separate the
+  // lever from the width term.
+  const Eigen::Vector3d lever(0.004, 0.0015, 0.02);
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> width(0.01, 0.08);
+  std::normal_distribution<double> n01(0.0, 1.0);
+  CalibrationData d;
+  for (int g = 0; g < 300; ++g) {
+    const GraspFeatures f{100.0, 0.8, width(rng)};
+    ModelParams p;
+    p.contact_lever_m = lever;
+    const Eigen::Vector3d limit = GraspLimits(TorqueModel::kContact, p, f);
+    for (int a = 0; a < 3; ++a) {
+      CriticalLoad c;
+      c.object = "o" + std::to_string(g % 6);
+      c.grasp_id = std::to_string(g);
+      c.axis = a;
+      c.features = f;
+      c.tau_G[a] = limit[a] * std::exp(0.05 * n01(rng));
+      c.tau_prev_G[a] = c.tau_G[a] / 1.001;
+      d.loads.push_back(c);
+    }
+  }
+  Limits prior = Box(Eigen::Vector3d(1, 1, 1));
+  prior.model = TorqueModel::kContact;
+  prior.params.contact_lever_m = Eigen::Vector3d(0.01, 0.01, 0.01);
+  const FitResult fit = FitLimits(d, prior, CalibrationParams{});
+  EXPECT_NEAR(fit.limits.params.contact_lever_m.x(), lever.x(), 0.1 * lever.x());
+  EXPECT_NEAR(fit.limits.params.contact_lever_m.y(), lever.y(), 0.02 * lever.y());
+  EXPECT_NEAR(fit.limits.params.contact_lever_m.z(), lever.z(), 0.03 * lever.z());
+}
+
+TEST(FitLimits, AnAxisWithoutTwoSidedDataKeepsItsPrior) {
+  // Lifts that fail about y only; about x and z every lift held: the data bound them from
+  // below only, so they keep the prior and say so.
+  std::vector<LabelledExample> ex;
+  for (int i = 1; i <= 60; ++i) {
+    const double y = 0.004 * i;  // 0.004 .. 0.24, true τmax_y = 0.12
+    ex.push_back(Example("o" + std::to_string(i % 4), TestKind::kLift, {0.01, y, 0.02}, y <= 0.12));
+  }
+  const Limits prior = Box(Eigen::Vector3d(2.5, 0.5, 3.2));
+  const FitResult fit = FitLimits(CalibrationData{ex, {}, {}}, prior, CalibrationParams{});
+  EXPECT_TRUE(fit.axes[1].identified) << fit.axes[1].why;
+  EXPECT_NEAR(fit.limits.params.tau_max_Nm.y(), 0.12, 0.01);
+  for (int a : {0, 2}) {
+    const ParamFit& f = fit.axes[static_cast<size_t>(a)];
+    EXPECT_FALSE(f.identified);
+    EXPECT_EQ(fit.limits.params.tau_max_Nm[a], prior.params.tau_max_Nm[a]);
+    EXPECT_NE(f.why.find("kept the prior"), std::string::npos) << f.why;
+    EXPECT_EQ(f.n_upper, 0);
+  }
+  EXPECT_EQ(fit.warnings.size(), 2u);
+}
+
+TEST(FitLimits, IsIndependentOfDataOrderAndRepeatable) {
   std::mt19937_64 rng(3);
-  auto ex = Synthetic(rng, 6, 100, 0.05);
-  const Limits prior{Eigen::Vector3d(1, 1, 1), 1.0};
-  const FitResult a = FitLimits(ex, prior, CalibrationParams{});
-  const FitResult b = FitLimits(ex, prior, CalibrationParams{});
-  std::shuffle(ex.begin(), ex.end(), rng);
-  const FitResult c = FitLimits(ex, prior, CalibrationParams{});
-  EXPECT_EQ(a.limits.tau_max_Nm, b.limits.tau_max_Nm);
-  EXPECT_EQ(a.limits.tau_max_Nm, c.limits.tau_max_Nm);
-  EXPECT_EQ(a.limits.margin_threshold, c.limits.margin_threshold);
+  CalibrationData d = SyntheticCritical(rng, Synth{4, 20, 0.2, 1.2, 0.03, 1e-3});
+  const FitResult a = FitLimits(d, Box(Eigen::Vector3d(1, 1, 1)), CalibrationParams{});
+  std::shuffle(d.loads.begin(), d.loads.end(), rng);
+  const FitResult b = FitLimits(d, Box(Eigen::Vector3d(1, 1, 1)), CalibrationParams{});
+  EXPECT_EQ(a.limits.params.tau_max_Nm, b.limits.params.tau_max_Nm);
+  for (int k = 0; k < 3; ++k) EXPECT_EQ(a.axes[static_cast<size_t>(k)].interval_lo, b.axes[static_cast<size_t>(k)].interval_lo);
 }
 
-TEST(FitLimits, KeepsThePriorOnAnAxisTheDataDoNotBound) {
-  // |τ_y| is always far below any limit: the data only say τmax_y ≥ 0.01.
+TEST(FitLimits, FitsTheWedgeFactorWhereFailedAndHeldSlidesBracketIt) {
+  // Slides whose μ*/μ_t spans 0.2–3; the truth jams them below μ*/μ_t = 1.5 (wedge 1.5).
   std::vector<LabelledExample> ex;
-  for (int i = 1; i <= 40; ++i) {
-    const double x = i / 50.0;  // 0.02 .. 0.8, true τmax_x = 0.4
-    ex.push_back(Example("o" + std::to_string(i % 4), TestKind::kLift,
-                         {x, 0.01 * (i % 2), 0.0}, x <= 0.4));
+  for (int i = 0; i < 100; ++i) {
+    LabelledExample e = Example("o" + std::to_string(i % 5), TestKind::kSlide, {0, 0, 0}, false);
+    e.table_friction = 0.5;
+    e.critical_friction = 0.5 * (0.2 + 0.028 * i);
+    e.stable = 1.5 * e.table_friction < e.critical_friction;
+    ex.push_back(e);
   }
-  const FitResult fit = FitLimits(ex, Limits{Eigen::Vector3d(1, 0.5, 2), 1.0}, CalibrationParams{});
-  EXPECT_NEAR(fit.limits.tau_max_Nm.x(), std::sqrt(0.40 * 0.42), 1e-12);  // gap 0.40 | 0.42
-  EXPECT_EQ(fit.limits.tau_max_Nm.y(), 0.5);
-  EXPECT_EQ(fit.limits.tau_max_Nm.z(), 2.0);
-  EXPECT_TRUE(fit.axes[1].kept_prior);
-  EXPECT_FALSE(fit.axes[1].upper_Nm.has_value());
-  EXPECT_DOUBLE_EQ(fit.axes[1].lower_Nm, 0.01);
-  // A prior below what the data admit is raised to the largest admitted value.
-  const FitResult low = FitLimits(ex, Limits{Eigen::Vector3d(1, 0.001, 2), 1.0}, CalibrationParams{});
-  EXPECT_DOUBLE_EQ(low.limits.tau_max_Nm.y(), 0.01);
-  EXPECT_FALSE(low.axes[1].kept_prior);
-}
-
-TEST(FitLimits, MovesTheAxisThatExplainsTheFailuresNotTheFirstAxis) {
-  // Failures come from y (|τ_y| > 0.05) and happen only where |τ_x| ≥ 0.02: a cut on x alone
-  // reaches BA 0.7, and fitting x first would leave no unstable example for y to explain.
-  std::vector<LabelledExample> ex;
-  for (int i = 0; i < 50; ++i) {
-    ex.push_back(Example("a", TestKind::kSlide, {0.001 * i, 0.001 * (i % 50), 0}, true));
-    ex.push_back(Example("b", TestKind::kSlide, {0.02 + 0.0006 * i, 0.06 + 0.001 * i, 0}, false));
-  }
-  const FitResult fit = FitLimits(ex, Limits{Eigen::Vector3d(0.5, 0.1, 1), 1.0}, CalibrationParams{});
-  EXPECT_DOUBLE_EQ(fit.balanced_accuracy, 1.0);
-  EXPECT_NEAR(fit.limits.tau_max_Nm.y(), std::sqrt(0.049 * 0.06), 1e-12);
-  EXPECT_EQ(fit.limits.tau_max_Nm.x(), 0.5);  // the data do not bound x
-  EXPECT_TRUE(fit.axes[0].kept_prior);
+  Limits prior = Box(Eigen::Vector3d(1, 1, 1));
+  prior.model = TorqueModel::kTable;
+  const FitResult fit = FitLimits(CalibrationData{ex, {}, {}}, prior, CalibrationParams{});
+  EXPECT_TRUE(fit.wedge.identified) << fit.wedge.why;
+  EXPECT_NEAR(fit.limits.params.wedge_factor, 1.5, 0.03);
+  EXPECT_DOUBLE_EQ(BalancedAccuracy(Agreement(ex, fit.limits).all), 1.0);
+  // The thesis model has no wedge to fit.
+  const FitResult thesis = FitLimits(CalibrationData{ex, {}, {}}, Box(Eigen::Vector3d(1, 1, 1)), CalibrationParams{});
+  EXPECT_FALSE(thesis.wedge.identified);
 }
 
 TEST(FitMarginThreshold, MaximisesPrecisionSubjectToTheRecallFloor) {
@@ -229,80 +292,83 @@ TEST(FitMarginThreshold, MaximisesPrecisionSubjectToTheRecallFloor) {
   std::vector<LabelledExample> ex;
   for (double m : {0.1, 0.2, 0.3, 0.6, 0.8}) ex.push_back(Example("a", TestKind::kLift, {m, 0, 0}, true));
   for (double m : {0.5, 0.7, 0.9}) ex.push_back(Example("a", TestKind::kLift, {m, 0, 0}, false));
-  const Eigen::Vector3d tau_max(1, 1, 1);
+  const Limits box = Box(Eigen::Vector3d(1, 1, 1));
   // Recall ≥ 0.5 needs 3 of 5 stable: precision 1 at {0.1, 0.2, 0.3}.
-  EXPECT_NEAR(FitMarginThreshold(ex, tau_max, 1.0, 0.5), std::sqrt(0.3 * 0.5), 1e-12);
+  EXPECT_NEAR(FitMarginThreshold(ex, box, TestKind::kLift, 1.0, 0.5), std::sqrt(0.3 * 0.5), 1e-12);
   // Recall ≥ 0.8 needs 4: precision 4/5 up to 0.6 beats 5/7 up to 0.8.
-  EXPECT_NEAR(FitMarginThreshold(ex, tau_max, 1.0, 0.8), std::sqrt(0.6 * 0.7), 1e-12);
+  EXPECT_NEAR(FitMarginThreshold(ex, box, TestKind::kLift, 1.0, 0.8), std::sqrt(0.6 * 0.7), 1e-12);
   // Recall 1 needs every stable example: 5/7 at 0.8 beats 5/8 at 0.9.
-  EXPECT_NEAR(FitMarginThreshold(ex, tau_max, 1.0, 1.0), std::sqrt(0.8 * 0.9), 1e-12);
+  EXPECT_NEAR(FitMarginThreshold(ex, box, TestKind::kLift, 1.0, 1.0), std::sqrt(0.8 * 0.9), 1e-12);
+  // Slides are fitted on their own: there are none here, so the prior stays.
+  EXPECT_DOUBLE_EQ(FitMarginThreshold(ex, box, TestKind::kSlide, 0.7, 0.5), 0.7);
 }
 
-TEST(Calibrate, AllStableLabelsKeepThePriorWithAWarningAndNullAccuracy) {
-  std::vector<LabelledExample> ex;
-  for (int i = 0; i < 20; ++i)
-    ex.push_back(Example("o" + std::to_string(i % 3), TestKind::kLift, {0.01 * i, 0, 0}, true));
-  const Limits prior{Eigen::Vector3d(0.3, 0.05, 0.9), 0.8};
-  const Calibration c = Calibrate(ex, prior, CalibrationParams{});
-  EXPECT_EQ(c.fit.limits.tau_max_Nm, prior.tau_max_Nm);
-  EXPECT_EQ(c.fit.limits.margin_threshold, prior.margin_threshold);
-  EXPECT_TRUE(std::isnan(c.fit.balanced_accuracy));
-  ASSERT_FALSE(c.fit.warnings.empty());
-  EXPECT_NE(c.fit.warnings[0].find("all stable"), std::string::npos);
-  const nlohmann::json j = CalibrationToJson(c);
-  EXPECT_TRUE(j["training"]["balanced_accuracy"].is_null());
-  EXPECT_TRUE(j["held_out"]["balanced_accuracy_after"]["all"].is_null());
-  EXPECT_FALSE(j["warnings"].empty());
+TEST(Calibrate, HeldOutAgreementOnSyntheticLiftsAndCriticalLoads) {
+  std::mt19937_64 rng(7);
+  CalibrationData d = SyntheticCritical(rng, Synth{});
+  // Lifts labelled by each example's own draw of the grasp-to-grasp spread.
+  std::uniform_real_distribution<double> u(0.0, 1.6);
+  std::normal_distribution<double> n01(0.0, 1.0);
+  for (int i = 0; i < 400; ++i) {
+    LabelledExample e = Example("object_" + std::to_string(i % 8), TestKind::kLift,
+                                {0.05 * u(rng) * kTrueTauMax.x(), u(rng) * kTrueTauMax.y(), 0.05 * u(rng)}, true);
+    e.stable = std::abs(e.tau_G.y()) <= kTrueTauMax.y() * std::exp(0.1 * n01(rng));
+    d.examples.push_back(e);
+  }
+  const Calibration c = Calibrate(d, Box(Eigen::Vector3d(1, 1, 1)), CalibrationParams{});
+  EXPECT_EQ(c.n_objects, 8);
+  ASSERT_EQ(c.cross_validation.folds, 5);
+  EXPECT_EQ(c.cross_validation.after.all.Total(), 400);  // every example held out once
+  EXPECT_GT(BalancedAccuracy(c.cross_validation.after.all), 0.9);
+  EXPECT_GT(BalancedAccuracy(c.cross_validation.after.all), BalancedAccuracy(c.cross_validation.before.all));
+  ExpectWithinRelative(c.fit.limits.params.tau_max_Nm, kTrueTauMax, 0.03);
 }
 
-TEST(Calibrate, AllUnstableLabelsKeepThePriorWithAWarning) {
-  std::vector<LabelledExample> ex;
-  for (int i = 0; i < 20; ++i)
-    ex.push_back(Example("o" + std::to_string(i % 3), TestKind::kSlide, {0, 0.01 * i, 0}, false));
-  const Limits prior{Eigen::Vector3d(0.3, 0.05, 0.9), 1.0};
-  const Calibration c = Calibrate(ex, prior, CalibrationParams{});
-  EXPECT_EQ(c.fit.limits.tau_max_Nm, prior.tau_max_Nm);
-  ASSERT_FALSE(c.fit.warnings.empty());
-  EXPECT_NE(c.fit.warnings[0].find("all unstable"), std::string::npos);
-  EXPECT_TRUE(std::isnan(BalancedAccuracy(c.cross_validation.after.all)));
-  EXPECT_TRUE(std::isnan(PrecisionStable(c.fitted_agreement.all)) ||
-              PrecisionStable(c.fitted_agreement.all) == 0.0);
-}
-
-TEST(Calibrate, RejectsNoExamplesAndBadPriors) {
-  EXPECT_THROW(Calibrate({}, Limits{}, CalibrationParams{}), InputError);
-  const std::vector<LabelledExample> ex = {Example("a", TestKind::kLift, {0, 0, 0}, true)};
-  EXPECT_THROW(Calibrate(ex, Limits{Eigen::Vector3d(1, 0, 1), 1.0}, CalibrationParams{}),
-               InputError);
+TEST(Calibrate, RejectsNoDataAndBadPriors) {
+  EXPECT_THROW(Calibrate(CalibrationData{}, Limits{}, CalibrationParams{}), InputError);
+  const CalibrationData d{{Example("a", TestKind::kLift, {0, 0, 0}, true)}, {}, {}};
+  EXPECT_THROW(Calibrate(d, Box(Eigen::Vector3d(1, 0, 1)), CalibrationParams{}), InputError);
   CalibrationParams bad;
   bad.recall_floor = 1.5;
-  EXPECT_THROW(Calibrate(ex, Limits{}, bad), InputError);
+  EXPECT_THROW(Calibrate(d, Limits{}, bad), InputError);
 }
 
 TEST(Calibrate, OneObjectGivesNoHeldOutFiguresButStillFits) {
   std::mt19937_64 rng(5);
-  const auto ex = Synthetic(rng, 1, 600, 0.0);
-  const Calibration c = Calibrate(ex, Limits{}, CalibrationParams{});
+  const CalibrationData d = SyntheticCritical(rng, Synth{1, 60, 0.1, 100.0, 0.0, 1e-3});
+  const Calibration c = Calibrate(d, Box(Eigen::Vector3d(1, 1, 1)), CalibrationParams{});
   EXPECT_EQ(c.cross_validation.folds, 0);
   EXPECT_FALSE(c.cross_validation.warnings.empty());
   EXPECT_TRUE(CalibrationToJson(c)["held_out"].is_null());
-  ExpectWithinRelative(c.fit.limits.tau_max_Nm, kTrueTauMax, 0.05);
+  ExpectWithinRelative(c.fit.limits.params.tau_max_Nm, kTrueTauMax, 0.05);
 }
 
-TEST(LimitsToJson, IsReadBackByApplyLimits) {
+TEST(LimitsToJson, IsReadBackByApplyLimitsAndSaysWhatWasIdentified) {
   std::mt19937_64 rng(11);
-  const auto ex = Synthetic(rng, 4, 100, 0.0);
-  const Calibration c = Calibrate(ex, Limits{}, CalibrationParams{});
+  CalibrationData d = SyntheticCritical(rng, Synth{4, 20, 0.1, 100.0, 0.0, 1e-3});
+  // No ramp about z ever turned the object: z is bounded from below only.
+  for (CriticalLoad& c : d.loads)
+    if (c.axis == 2) {
+      c.censoring = Censoring::kHeld;
+      c.tau_G[2] = c.tau_prev_G[2] = 0.5 * kTrueTauMax.z() * (c.tau_G[2] < 0 ? -1 : 1);
+    }
+  const Calibration c = Calibrate(d, Box(Eigen::Vector3d(1, 1, 4)), CalibrationParams{});
   const auto dir = testing::TempDir("calibration_limits");
   const std::string path = (dir / "limits.json").string();
   WriteJsonFile(path, LimitsToJson(c, "synthetic"));
   GripperSpec spec;
   ApplyLimits(path, spec);
-  EXPECT_EQ(spec.tau_max_Nm, c.fit.limits.tau_max_Nm);
+  EXPECT_EQ(spec.params.tau_max_Nm, c.fit.limits.params.tau_max_Nm);
   EXPECT_EQ(spec.ranking.margin_threshold, c.fit.limits.margin_threshold);
+  EXPECT_EQ(spec.params.tau_max_Nm.z(), 4.0);  // the prior, not a measurement
   const nlohmann::json j = ReadJsonFile(path);
-  EXPECT_EQ(j["fitted"]["n_examples"]["total"], 400);
-  EXPECT_EQ(j["fitted"]["folds"], 4);
+  const nlohmann::json& axes = j["fit"]["axes"];
+  EXPECT_TRUE(axes[0]["identified"].get<bool>());
+  EXPECT_TRUE(axes[0]["interval_Nm"].is_array());
+  EXPECT_GT(axes[0]["n_bracketing"].get<int>(), 10);
+  EXPECT_FALSE(axes[2]["identified"].get<bool>());
+  EXPECT_TRUE(axes[2]["interval_Nm"].is_null());
+  EXPECT_EQ(j["fitted"]["n_examples"]["critical_loads"], 480);
   EXPECT_EQ(j["source"], "synthetic");
 }
 

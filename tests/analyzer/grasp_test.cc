@@ -62,7 +62,7 @@ TEST(ReadGrasps, MissingFile) {
     ReadGrasps("/nonexistent/grasps.json");
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("/nonexistent/grasps.json: cannot open"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/grasps.json: no such file"), std::string::npos);
   }
 }
 

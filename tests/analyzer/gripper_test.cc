@@ -16,8 +16,8 @@ TEST(GripperSpec, ShippedFetchSpecMatchesTheFetchFacts) {
   EXPECT_DOUBLE_EQ(s.max_opening_m, 0.10);
   EXPECT_DOUBLE_EQ(s.grip_force_N, 100.0);
   // The thesis: the Fetch gripper resists most about z and least about y (closing axis).
-  EXPECT_GT(s.tau_max_Nm.z(), s.tau_max_Nm.x());
-  EXPECT_GT(s.tau_max_Nm.x(), s.tau_max_Nm.y());
+  EXPECT_GT(s.params.tau_max_Nm.z(), s.params.tau_max_Nm.x());
+  EXPECT_GT(s.params.tau_max_Nm.x(), s.params.tau_max_Nm.y());
   ASSERT_EQ(s.palm_boxes.size(), 1u);
   // gripper_link spans x ∈ [−0.154, −0.032].
   const auto& palm = s.palm_boxes[0];
@@ -59,7 +59,7 @@ TEST(ApplyLimits, OverridesTorqueLimitsAndThreshold) {
       R"({"schema":"graspscore.limits/1","tau_max_Nm":[0.3,0.05,0.9],"margin_threshold":0.8})");
   GripperSpec s = DefaultGripperSpec();
   ApplyLimits(path, s);
-  EXPECT_EQ(s.tau_max_Nm, Eigen::Vector3d(0.3, 0.05, 0.9));
+  EXPECT_EQ(s.params.tau_max_Nm, Eigen::Vector3d(0.3, 0.05, 0.9));
   EXPECT_DOUBLE_EQ(s.ranking.margin_threshold, 0.8);
   EXPECT_NE(s.tau_max_source.find(path), std::string::npos);
 }

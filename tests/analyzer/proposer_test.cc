@@ -193,7 +193,7 @@ TEST_F(ProposerTest, BoxContactsLieOnOppositeFaces) {
     EXPECT_EQ(c.part_plus, 0);
     EXPECT_DOUBLE_EQ(c.alignment_quality, 1.0);
     axes.insert(axis);
-    ExpectCollisionFree(box, gripper, c.grasp, params.penetration_tolerance_m);
+    ExpectCollisionFree(box, gripper, c.grasp, params.approach.penetration_m);
   }
   // 0.12 m along x is too wide and closing along z puts a finger under the table: only
   // the y faces remain.
@@ -209,7 +209,7 @@ TEST_F(ProposerTest, TallBoxIsGraspedWithCentredPads) {
   int centred = 0;
   for (const GraspCandidate& c : p.candidates) {
     centred += c.contact_x_m == 0.0;
-    ExpectCollisionFree(box, gripper, c.grasp, params.penetration_tolerance_m);
+    ExpectCollisionFree(box, gripper, c.grasp, params.approach.penetration_m);
   }
   EXPECT_GE(centred, 10);
   // Centred pads score better than pads holding the object at their tips.
@@ -225,7 +225,7 @@ TEST_F(ProposerTest, NoGripperBoxBelowTheTableOrInTheObject) {
     EXPECT_GT(p.candidates.size(), 10u) << ShortfallMessage(p, params, gripper);
     ExpectWellFormed(p, gripper, params);
     for (const GraspCandidate& c : p.candidates)
-      ExpectCollisionFree(object, gripper, c.grasp, params.penetration_tolerance_m);
+      ExpectCollisionFree(object, gripper, c.grasp, params.approach.penetration_m);
   }
 }
 
@@ -234,7 +234,7 @@ TEST_F(ProposerTest, RejectsWhatAStrictCheckerWouldFlag) {
   // never returns a grasp that the independent checks flag.
   ProposerParams params;
   params.count = 40;
-  params.penetration_tolerance_m = 0.0;
+  params.approach.penetration_m = 0.0;
   params.clearance_m = 0.0005;
   const ObjectModel object = HammerLike();
   const Proposal p = ProposeGrasps(object, gripper, params);
@@ -378,7 +378,7 @@ TEST_F(ProposerTest, BuiltinHammerGivesHandleAndHeadGrasps) {
   ObjectModel primitives = hammer;
   std::erase_if(primitives.parts, [](const Part& part) { return part.shape == Shape::kMesh; });
   for (const GraspCandidate& c : p.candidates)
-    ExpectCollisionFree(primitives, gripper, c.grasp, params.penetration_tolerance_m);
+    ExpectCollisionFree(primitives, gripper, c.grasp, params.approach.penetration_m);
   // Reproducible.
   const Proposal again = ProposeGrasps(hammer, gripper, params);
   ASSERT_EQ(again.candidates.size(), p.candidates.size());

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <random>
 
@@ -29,7 +30,7 @@ TEST(LiftTorque, LevelGraspCoMAheadAlongApproachTwistsAboutClosingAxis) {
   // G aligned with W: approach +x_W, closing +y_W. 1 kg, CoM 0.1 m ahead along x_W.
   // τ_W = (0.1, 0, 0) × (0, 0, −9.81) = (0, +0.981, 0): about +y_G.
   const Pose X_WG = Pose::Identity();
-  const Eigen::Vector3d tau = LiftTorque_G(X_WG, Eigen::Vector3d(0.1, 0, 0), 1.0);
+  const Eigen::Vector3d tau = LiftTorque_G(X_WG.linear(), X_WG.translation(), Eigen::Vector3d(0.1, 0, 0), 1.0);
   EXPECT_NEAR(tau.x(), 0.0, 1e-12);
   EXPECT_NEAR(tau.y(), 0.981, 1e-12);
   EXPECT_NEAR(tau.z(), 0.0, 1e-12);
@@ -39,7 +40,7 @@ TEST(LiftTorque, TopDownGraspCoMAlongClosingAxisTwistsAboutZ) {
   // CoM 0.1 m along +y_W (the closing axis): τ_W = (0.1 ŷ) × (−9.81 ẑ) = −0.981 x̂_W = −0.981 z_G.
   const Pose X_WG = TopDownGrasp(Eigen::Vector3d(0.2, 0.3, 0.05));
   const Eigen::Vector3d tau =
-      LiftTorque_G(X_WG, Eigen::Vector3d(0.2, 0.4, 0.05), 1.0);
+      LiftTorque_G(X_WG.linear(), X_WG.translation(), Eigen::Vector3d(0.2, 0.4, 0.05), 1.0);
   EXPECT_NEAR(tau.x(), 0.0, 1e-12);
   EXPECT_NEAR(tau.y(), 0.0, 1e-12);
   EXPECT_NEAR(tau.z(), -0.981, 1e-12);
@@ -47,7 +48,7 @@ TEST(LiftTorque, TopDownGraspCoMAlongClosingAxisTwistsAboutZ) {
 
 TEST(LiftTorque, TopDownGraspCoMAlongWorldXTwistsAboutClosingAxis) {
   const Pose X_WG = TopDownGrasp(Eigen::Vector3d(0, 0, 0.05));
-  const Eigen::Vector3d tau = LiftTorque_G(X_WG, Eigen::Vector3d(0.1, 0, 0.02), 1.0);
+  const Eigen::Vector3d tau = LiftTorque_G(X_WG.linear(), X_WG.translation(), Eigen::Vector3d(0.1, 0, 0.02), 1.0);
   EXPECT_NEAR(tau.x(), 0.0, 1e-12);
   EXPECT_NEAR(tau.y(), 0.981, 1e-12);
   EXPECT_NEAR(tau.z(), 0.0, 1e-12);
@@ -57,7 +58,7 @@ TEST(LiftTorque, ZeroWhenGraspCentreIsAtCoM) {
   std::mt19937_64 rng(7);
   for (int i = 0; i < 100; ++i) {
     const Pose X_WG = RandomPose(rng, 0.5);
-    EXPECT_LT(LiftTorque_G(X_WG, X_WG.translation(), 2.3).norm(), 1e-12);
+    EXPECT_LT(LiftTorque_G(X_WG.linear(), X_WG.translation(), X_WG.translation(), 2.3).norm(), 1e-12);
   }
 }
 
@@ -67,7 +68,7 @@ TEST(LiftTorque, VerticalOffsetGivesNoTorque) {
   for (int i = 0; i < 50; ++i) {
     const Pose X_WG = RandomPose(rng, 0.5);
     const Eigen::Vector3d p_WC = X_WG.translation() - Eigen::Vector3d(0, 0, 0.3);
-    EXPECT_LT(LiftTorque_G(X_WG, p_WC, 1.0).norm(), 1e-12);
+    EXPECT_LT(LiftTorque_G(X_WG.linear(), X_WG.translation(), p_WC, 1.0).norm(), 1e-12);
   }
 }
 
@@ -77,7 +78,7 @@ TEST(SlideTorque, FrictionAtProjectedCoMOpposesMotion) {
   // τ = (0, 0, −0.05) × (−μ m g, 0, 0) = (0, +0.05 μ m g, 0).
   const Pose X_WG = MakePose(Eigen::Vector3d::UnitZ(), 0.0, Eigen::Vector3d(0, 0, 0.05));
   const double mu = 0.4, m = 2.0;
-  const Eigen::Vector3d tau = SlideTorque_G(X_WG, Eigen::Vector3d(0, 0, 0.02), m, mu, 0.0);
+  const Eigen::Vector3d tau = SlideTorque_G(X_WG.linear(), X_WG.translation(), Eigen::Vector3d(0, 0, 0.02), m, mu, 0.0);
   EXPECT_NEAR(tau.x(), 0.0, 1e-12);
   EXPECT_NEAR(tau.y(), 0.05 * mu * m * kGravity, 1e-12);
   EXPECT_NEAR(tau.z(), 0.0, 1e-12);
@@ -89,8 +90,8 @@ TEST(SlideTorque, ScalesLinearlyWithTableFriction) {
     const Pose X_WG = RandomPose(rng, 0.3);
     const Eigen::Vector3d p_WC(0.05, -0.02, 0.03);
     const double theta = 0.37 * i;
-    const Eigen::Vector3d t1 = SlideTorque_G(X_WG, p_WC, 0.5, 0.2, theta);
-    const Eigen::Vector3d t3 = SlideTorque_G(X_WG, p_WC, 0.5, 0.6, theta);
+    const Eigen::Vector3d t1 = SlideTorque_G(X_WG.linear(), X_WG.translation(), p_WC, 0.5, 0.2, theta);
+    const Eigen::Vector3d t3 = SlideTorque_G(X_WG.linear(), X_WG.translation(), p_WC, 0.5, 0.6, theta);
     EXPECT_LT((t3 - 3.0 * t1).norm(), 1e-12);
   }
 }
@@ -112,7 +113,7 @@ TorqueScene SomeScene(const Pose& X_WO) {
   s.p_OC = Eigen::Vector3d(0.08, 0.01, 0.015);
   s.mass_kg = 0.7;
   s.table_friction = 0.5;
-  s.tau_max_Nm = Eigen::Vector3d(0.3, 0.08, 0.6);
+  s.params.tau_max_Nm = Eigen::Vector3d(0.3, 0.08, 0.6);
   s.slide_directions = 16;
   return s;
 }
@@ -122,16 +123,16 @@ TEST(AnalyzeSlide, WorstDirectionMatchesDirectEvaluation) {
   const TorqueScene scene = SomeScene(MakePose(Eigen::Vector3d::UnitZ(), 0.4, {0.1, 0.2, 0.0}));
   for (int i = 0; i < 100; ++i) {
     const Pose X_OG = RandomPose(rng, 0.1);
-    std::vector<Eigen::Vector3d> per;
-    const SlideResult r = AnalyzeSlide(scene, X_OG, &per);
+    std::vector<SlideDirection> per;
+    const SlideResult r = AnalyzeSlide(scene, X_OG, {}, &per);
     ASSERT_EQ(per.size(), 16u);
     double worst = 0;
     const Pose X_WG = scene.X_WO * X_OG;
     for (int k = 0; k < 16; ++k) {
-      const Eigen::Vector3d direct = SlideTorque_G(X_WG, scene.X_WO * scene.p_OC, scene.mass_kg,
-                                                   scene.table_friction, 2 * kPi * k / 16);
-      EXPECT_LT((direct - per[static_cast<size_t>(k)]).norm(), 1e-12);
-      worst = std::max(worst, TorqueMargin(direct, scene.tau_max_Nm));
+      const Eigen::Vector3d direct = SlideTorque_G(X_WG.linear(), X_WG.translation(), scene.X_WO * scene.p_OC,
+                                                   scene.mass_kg, scene.table_friction, 2 * kPi * k / 16);
+      EXPECT_LT((direct - per[static_cast<size_t>(k)].tau_G).norm(), 1e-12);
+      worst = std::max(worst, TorqueMargin(direct, scene.params.tau_max_Nm));
     }
     EXPECT_NEAR(r.margin, worst, 1e-12);
     EXPECT_EQ(r.stable, worst <= 1.0);
@@ -149,10 +150,10 @@ TEST(AnalyzeProperties, InvariantUnderRotatingTheSceneAboutWorldZ) {
     b.X_WO = MakePose(Eigen::Vector3d::UnitZ(), alpha, {0.3, -0.7, 0.0}) * a.X_WO;
     for (int i = 0; i < 50; ++i) {
       const Pose X_OG = RandomPose(rng, 0.1);
-      const LiftResult la = AnalyzeLift(a, X_OG), lb = AnalyzeLift(b, X_OG);
+      const LiftResult la = AnalyzeLift(a, X_OG, {}), lb = AnalyzeLift(b, X_OG, {});
       EXPECT_LT((la.tau_G - lb.tau_G).norm(), 1e-12);
       EXPECT_EQ(la.stable, lb.stable);
-      const SlideResult sa = AnalyzeSlide(a, X_OG), sb = AnalyzeSlide(b, X_OG);
+      const SlideResult sa = AnalyzeSlide(a, X_OG, {}), sb = AnalyzeSlide(b, X_OG, {});
       EXPECT_NEAR(sa.margin, sb.margin, 1e-12);
       EXPECT_EQ(sa.stable, sb.stable);
     }
@@ -167,7 +168,7 @@ TEST(AnalyzeProperties, FlippingTheFingersKeepsTheLiftClass) {
   int stable = 0;
   for (int i = 0; i < 200; ++i) {
     const Pose X_OG = RandomPose(rng, 0.15);
-    const LiftResult a = AnalyzeLift(scene, X_OG), b = AnalyzeLift(scene, X_OG * flip);
+    const LiftResult a = AnalyzeLift(scene, X_OG, {}), b = AnalyzeLift(scene, X_OG * flip, {});
     EXPECT_NEAR(a.tau_G.x(), b.tau_G.x(), 1e-12);
     EXPECT_NEAR(a.tau_G.y(), -b.tau_G.y(), 1e-12);
     EXPECT_NEAR(a.tau_G.z(), -b.tau_G.z(), 1e-12);
@@ -178,6 +179,112 @@ TEST(AnalyzeProperties, FlippingTheFingersKeepsTheLiftClass) {
   // The sample contains both classes, so the property is exercised for each.
   EXPECT_GT(stable, 0);
   EXPECT_LT(stable, 200);
+}
+
+// ---- The table-aware slide model -------------------------------------------------
+
+// A support square of half side `r` centred at (cx, cy) on the table z = 0.
+SupportRegion Square(double r, double cx = 0, double cy = 0) {
+  SupportRegion s;
+  s.hull_W = {{cx - r, cy - r}, {cx + r, cy - r}, {cx + r, cy + r}, {cx - r, cy + r}};
+  return s;
+}
+
+// A side grasp at height h: approach +x_W, closing +y_W (G = W rotated, at (px, py, h)).
+Eigen::Vector3d Pivot(double px, double py, double h) { return {px, py, h}; }
+
+TEST(TableSlide, InsideTheSupportTheTableTakesTheTippingMomentAndLeavesTheYaw) {
+  // CoM above the square's centre, grasped 3 cm above it and 1 cm to the side; pushing
+  // along +x needs the centre of pressure μ·h = 1.5 cm ahead of the CoM: inside the
+  // 5 cm square, so N = m·g and only the yaw μ·m·g·s about z stays on the grasp.
+  const double m = 0.4, mu = 0.5, h = 0.03, s = -0.01;
+  const Eigen::Vector3d p_WC(0, 0, 0.02), p_WP = Pivot(0, -s, h);
+  const TableSlide t = TableSlideLoad(Eigen::Matrix3d::Identity(), p_WP, p_WC, m, mu, 0.0, Square(0.05));
+  EXPECT_FALSE(t.jammed);
+  EXPECT_NEAR(t.normal_force_N, m * kGravity, 1e-9);
+  EXPECT_NEAR(t.tau_G.x(), 0.0, 1e-12);
+  EXPECT_NEAR(t.tau_G.y(), 0.0, 1e-12);
+  // The CoM lies 1 cm to the −y side of the pivot; the friction −μmg x̂ acting there turns it
+  // about −z: (0, s, ·) × (−μ m g, 0, 0) has z-component s·μ·m·g·(+1) with s = −0.01.
+  EXPECT_NEAR(t.tau_G.z(), s * mu * m * kGravity, 1e-12);
+}
+
+TEST(TableSlide, ReducesToTheThesisYawWhenTheSupportCarriesTheCentreOfPressure) {
+  // Where the centre of pressure stays inside the support, the load on the grasp is the
+  // thesis' torque with its moment about horizontal axes taken by the table: the vertical
+  // (yaw) component in W is the thesis' one.
+  std::mt19937_64 rng(21);
+  for (int i = 0; i < 100; ++i) {
+    const Pose X_WG = RandomPose(rng, 0.01);
+    const Eigen::Vector3d p_WP(X_WG.translation().x(), X_WG.translation().y(), 0.02);
+    const Eigen::Vector3d p_WC(0.003, -0.002, 0.03);
+    const double theta = 0.29 * i;
+    const TableSlide t = TableSlideLoad(X_WG.linear(), p_WP, p_WC, 0.3, 0.4, theta, Square(0.1));
+    const Eigen::Vector3d thesis_W = X_WG.linear() * SlideTorque_G(X_WG.linear(), p_WP, p_WC, 0.3, 0.4, theta);
+    const Eigen::Vector3d table_W = X_WG.linear() * t.tau_G;
+    ASSERT_FALSE(t.jammed);
+    EXPECT_LT(table_W.head<2>().norm(), 1e-12);
+    EXPECT_NEAR(table_W.z(), thesis_W.z(), 1e-12);
+  }
+}
+
+TEST(TableSlide, JamsWhenFrictionTimesHeightReachesTheSupportAhead) {
+  // A tall box (support half side 2 cm) grasped 10 cm above the table at its axis: pushing
+  // along +x, the leading edge is r = 2 cm ahead; μ·h = 0.5 · 0.1 = 5 cm > r: it jams, and
+  // μ* = r / h = 0.2.
+  const Eigen::Vector3d p_WC(0, 0, 0.05), p_WP = Pivot(0, 0, 0.10);
+  const TableSlide tall = TableSlideLoad(Eigen::Matrix3d::Identity(), p_WP, p_WC, 0.2, 0.5, 0.0, Square(0.02));
+  EXPECT_TRUE(tall.jammed);
+  EXPECT_NEAR(tall.critical_friction, 0.2, 1e-9);
+  // The same box grasped 2 cm above the table: μ·h = 1 cm < r: it slides.
+  const TableSlide low = TableSlideLoad(Eigen::Matrix3d::Identity(), Pivot(0, 0, 0.02), Eigen::Vector3d(0, 0, 0.01),
+                                        0.2, 0.5, 0.0, Square(0.02));
+  EXPECT_FALSE(low.jammed);
+  EXPECT_NEAR(low.critical_friction, 1.0, 1e-9);
+}
+
+TEST(TableSlide, BelowJammingTheNormalForceIsAmplified) {
+  // The CoM 1.5 cm ahead of the pivot, the support 2 cm ahead, μ·h = 1 cm: the centre of
+  // pressure would have to sit at 2.5 cm, beyond the edge, so it stays at the edge and
+  // N = m·g·d / (r − μ·h) = m·g · 1.5 / 1 (quasi-static moment balance about the pivot).
+  const double m = 0.2, mu = 0.5;
+  const Eigen::Vector3d p_WC(0.015, 0, 0.01), p_WP = Pivot(0, 0, 0.02);
+  SupportRegion s;
+  s.hull_W = {{-0.02, -0.02}, {0.02, -0.02}, {0.02, 0.02}, {-0.02, 0.02}};
+  const TableSlide t = TableSlideLoad(Eigen::Matrix3d::Identity(), p_WP, p_WC, m, mu, 0.0, s);
+  EXPECT_FALSE(t.jammed);
+  EXPECT_NEAR(t.normal_force_N, m * kGravity * 0.015 / (0.02 - mu * 0.02), 1e-6);
+  EXPECT_NEAR(t.tau_G.head<2>().norm(), 0.0, 1e-12);
+}
+
+TEST(TableSlide, PullingAnObjectThatTrailsBehindTheGraspNeverJams) {
+  // Grasped at its front end, the support entirely behind the pivot along the slide.
+  const Eigen::Vector3d p_WC(-0.1, 0, 0.01), p_WP = Pivot(0, 0, 0.03);
+  SupportRegion s;
+  s.hull_W = {{-0.2, -0.01}, {-0.005, -0.01}, {-0.005, 0.01}, {-0.2, 0.01}};
+  const TableSlide t = TableSlideLoad(Eigen::Matrix3d::Identity(), p_WP, p_WC, 0.2, 0.8, 0.0, s);
+  EXPECT_FALSE(t.jammed);
+  EXPECT_TRUE(std::isinf(t.critical_friction));
+}
+
+TEST(JamIndex, IsScaledFrictionOverCriticalFriction) {
+  EXPECT_DOUBLE_EQ(JamIndex(0.5, 0.25, 1.0), 2.0);
+  EXPECT_DOUBLE_EQ(JamIndex(0.5, 1.0, 1.2), 0.6);
+  EXPECT_DOUBLE_EQ(JamIndex(0.5, std::numeric_limits<double>::infinity(), 1.0), 0.0);
+}
+
+TEST(GraspLimits, ContactModelGrowsWithSeparationAndGripForce) {
+  ModelParams p;
+  p.contact_lever_m = Eigen::Vector3d(0.004, 0.0013, 0.018);
+  const GraspFeatures f{100.0, 0.8, 0.04};
+  const Eigen::Vector3d L = GraspLimits(TorqueModel::kContact, p, f);
+  EXPECT_NEAR(L.x(), 100 * (0.004 + 0.8 * 0.04), 1e-12);
+  EXPECT_NEAR(L.y(), 100 * 0.8 * 0.0013, 1e-12);
+  EXPECT_NEAR(L.z(), 100 * (0.018 + 0.8 * 0.04), 1e-12);
+  const Eigen::Vector3d wider = GraspLimits(TorqueModel::kContact, p, {100.0, 0.8, 0.08});
+  EXPECT_GT(wider.x(), L.x());
+  EXPECT_DOUBLE_EQ(wider.y(), L.y());
+  EXPECT_EQ(GraspLimits(TorqueModel::kThesis, p, f), p.tau_max_Nm);
 }
 
 }  // namespace

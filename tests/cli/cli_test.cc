@@ -96,7 +96,7 @@ TEST(Cli, BadInputsExitTwoNamingFileFieldAndValue) {
                {"name":"b","type":"box","size":[0.02,0.02,0.02],"mass":-1}]})");
   const std::vector<Case> cases = {
       {"missing grasps file", "analyze --object hammer --grasps " + (d / "nope.json").string() + " --out " + out,
-       {"nope.json", "cannot open"}},
+       {"nope.json", "no such file"}},
       {"malformed grasps", "analyze --object hammer --grasps " + broken + " --out " + out,
        {"broken.json", "malformed JSON"}},
       {"width beyond opening", "analyze --object hammer --grasps " + wide + " --out " + out,
@@ -157,14 +157,15 @@ TEST(Cli, RunDoesTheWholeJobIntoOneFolder) {
   const auto d = Dir("run");
   const Result r = RunCli("run --count 6 --slide-directions 4 --threads 2 --out " + d.string());
   ASSERT_EQ(r.code, 0) << r.output;
-  for (const char* f : {"grasps.json", "analysis.json", "rollouts.jsonl", "index.html"})
+  for (const char* f : {"grasps.json", "analysis.json", "rollouts.jsonl", "limits.json", "index.html"})
     EXPECT_TRUE(std::filesystem::exists(d / f)) << f;
-  // One record per grasp and test: lift, hold and 4 slides.
+  // One record per grasp and test: lift, hold, 4 slides, and the critical loads (the
+  // weight, six couples, 4 friction ramps).
   std::ifstream in(d / "rollouts.jsonl");
   int records = 0;
   for (std::string line; std::getline(in, line);)
     if (line.find("\"grasp_id\"") != std::string::npos) ++records;
-  EXPECT_EQ(records, 6 * 6);
+  EXPECT_EQ(records, 6 * (6 + 1 + 6 + 4));
   const std::string html = ReadAll((d / "index.html").string());
   EXPECT_NE(html.find("hammer"), std::string::npos);
   EXPECT_NE(html.find(".png"), std::string::npos);

@@ -14,7 +14,10 @@ TEST(ValidatorParamsTest, DefaultsAreTheDesignsProtocol) {
   EXPECT_DOUBLE_EQ(p.rotated_rad, 5 * kDegree);
   EXPECT_DOUBLE_EQ(p.slipped_m, 0.01);
   EXPECT_DOUBLE_EQ(p.lift_height_m, 0.10);
-  EXPECT_DOUBLE_EQ(p.lift_speed_mps, 0.2);
+  EXPECT_DOUBLE_EQ(p.lift_speed_mps, 0.1);
+  // Slow enough that the lift adds at most (π/2)·v/ramp = 0.31 m/s² (3.2 % of g) to the load.
+  EXPECT_LE(0.5 * 3.14159265 * p.lift_speed_mps / p.test_ramp_time_s, 0.033 * 9.81);
+  EXPECT_GT(p.hold_load_ramp_s, 0.0);
   EXPECT_DOUBLE_EQ(p.lift_hold_s, 1.0);
   EXPECT_DOUBLE_EQ(p.hold_time_s, 5.0);
   EXPECT_DOUBLE_EQ(p.slide_distance_m, 0.10);

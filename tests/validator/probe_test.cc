@@ -14,12 +14,11 @@ using testing::BoxObject;
 using testing::TopDownGrasp;
 using ProbeTest = testing::MujocoTest;
 
-// A short ramp: the torque grows by e every 0.5 s (rate τ / 0.5 s).
-ProbeParams ShortRamps() {
-  ProbeParams p;
-  p.ramp_time_constant_s = 0.5;
-  p.report_angles_rad = {1 * kDegree};
-  return p;
+// A short ramp: the couple grows by e every 0.5 s (rate τ / 0.5 s).
+ValidatorParams ShortRamps() {
+  ValidatorParams v;
+  v.critical_time_constant_s = 0.5;
+  return v;
 }
 
 // The onset torque of one ramp (axis 0, 1, 2 and sign) of a probe.
@@ -31,11 +30,11 @@ double Onset(const GraspProbe& g, int axis, int sign = 1) {
 }
 
 GraspProbe ProbeOne(const ObjectModel& object, const Grasp& grasp, const SceneOptions& options,
-                    const ProbeParams& params, double grip_force_N = 100.0) {
+                    const ProbeParams& params, const ValidatorParams& ramps, double grip_force_N = 100.0) {
   GripperSpec gripper = DefaultGripperSpec();
   gripper.grip_force_N = grip_force_N;
   const Scene scene = BuildScene(object, gripper, options);
-  RolloutRunner runner(scene, ValidatorParams{});
+  RolloutRunner runner(scene, ramps);
   GraspProbe g = ProbeGrasp(runner, scene, grasp, params);
   EXPECT_TRUE(g.feasible) << g.reason;
   return g;
@@ -46,16 +45,17 @@ GraspProbe ProbeOne(const ObjectModel& object, const Grasp& grasp, const SceneOp
 // its 6 cm length plus friction across the box's width, so τz > τy. Checked for the grid pad
 // and for the default pad (a point contact with a 1 mm patch's torsion).
 TEST_F(ProbeTest, PadHoldsMoreAboutZThanAboutTheClosingAxis) {
-  ProbeParams p = ShortRamps();
+  ProbeParams p;
   p.axes = {false, true, true};
   p.both_signs = false;
+  ValidatorParams v = ShortRamps();
   const double w = 0.04;
   for (PadModel model : {PadModel::kGrid, PadModel::kDome}) {
     SceneOptions o;
     o.pad.model = model;
     // The grid's limits are N·m: start its ramp higher to keep the test short.
-    p.ramp_start_Nm = model == PadModel::kGrid ? 0.1 : 0.01;
-    const GraspProbe g = ProbeOne(ProbeBox(w, 0.8), ProbeBoxGrasp(w), o, p);
+    v.critical_couple_start_Nm = model == PadModel::kGrid ? 0.2 : 0.02;
+    const GraspProbe g = ProbeOne(ProbeBox(w, 0.8), ProbeBoxGrasp(w), o, p, v);
     ASSERT_EQ(g.ramps.size(), 2u);
     for (const RampResult& r : g.ramps) EXPECT_TRUE(r.turned) << PadModelName(model) << " " << r.trigger;
     EXPECT_GT(Onset(g, 2), Onset(g, 1)) << PadModelName(model);
@@ -73,19 +73,19 @@ TEST_F(ProbeTest, PadHoldsMoreAboutZThanAboutTheClosingAxis) {
 // Friction and the pressure couple both scale with the normal force: halving the grip
 // halves the limits (to within the soft contacts' slack).
 TEST_F(ProbeTest, LimitsGrowWithTheGripForce) {
-  ProbeParams p = ShortRamps();
+  ProbeParams p;
   p.axes = {true, true, false};
   p.both_signs = false;
   const double w = 0.04;
-  const GraspProbe weak = ProbeOne(ProbeBox(w, 0.8), ProbeBoxGrasp(w), SceneOptions{}, p, 50.0);
-  const GraspProbe strong = ProbeOne(ProbeBox(w, 0.8), ProbeBoxGrasp(w), SceneOptions{}, p, 100.0);
+  const GraspProbe weak = ProbeOne(ProbeBox(w, 0.8), ProbeBoxGrasp(w), SceneOptions{}, p, ShortRamps(), 50.0);
+  const GraspProbe strong = ProbeOne(ProbeBox(w, 0.8), ProbeBoxGrasp(w), SceneOptions{}, p, ShortRamps(), 100.0);
   for (int axis : {0, 1}) {
     EXPECT_GT(Onset(strong, axis), 1.6 * Onset(weak, axis)) << "axis " << axis;
     EXPECT_LT(Onset(strong, axis), 2.4 * Onset(weak, axis)) << "axis " << axis;
   }
 }
 
-// A box held at its centre of mass with gravity off: every axis and sign turns at a finite,
+// A box held at its centre of mass, gravity on: every axis and sign turns at a finite,
 // positive torque below the cap; the couple turns the box without pushing it out of the
 // grasp; the ramp is slow enough that halving its rate changes no onset by more than 5 %.
 TEST_F(ProbeTest, BoxHeldAtItsComTurnsAtFinitePositiveTorquesAboutEveryAxis) {
@@ -93,25 +93,22 @@ TEST_F(ProbeTest, BoxHeldAtItsComTurnsAtFinitePositiveTorquesAboutEveryAxis) {
   Grasp g;  // from the side at the centre: approach +x_O, closing y_O, the palm 4 mm behind the box
   g.id = "com";
   g.width_m = 0.04;
-  ProbeParams p = ShortRamps();
-  const GraspProbe fast = ProbeOne(box, g, SceneOptions{}, p);
+  ProbeParams p;
+  ValidatorParams v;  // the shipped ramp, T = 1 s
+  const GraspProbe fast = ProbeOne(box, g, SceneOptions{}, p, v);
   ASSERT_EQ(fast.ramps.size(), 6u);
   for (const RampResult& r : fast.ramps) {
     EXPECT_TRUE(r.turned) << "axis " << r.axis << " sign " << r.sign << ": " << r.trigger << " " << r.reason;
     EXPECT_TRUE(std::isfinite(r.onset_Nm));
-    EXPECT_GT(r.onset_Nm, p.ramp_start_Nm);
-    EXPECT_LT(r.onset_Nm, p.max_torque_Nm);
-    EXPECT_LT(r.slip_m, 0.002) << "axis " << r.axis;
-    ASSERT_EQ(r.tau_at_angle_Nm.size(), 1u);
-    EXPECT_TRUE(r.tau_at_angle_Nm[0].has_value());
+    EXPECT_GT(r.onset_Nm, v.critical_couple_start_Nm);
+    EXPECT_LT(r.onset_Nm, v.critical_couple_max_Nm);
   }
   // Symmetric box, symmetric grasp: both signs alike.
   for (int axis : {0, 1, 2}) EXPECT_NEAR(Onset(fast, axis, 1), Onset(fast, axis, -1), 0.05 * Onset(fast, axis, 1));
 
-  p.ramp_time_constant_s *= 2;
-  p.axes = {true, true, true};
+  v.critical_time_constant_s *= 2;
   p.both_signs = false;
-  const GraspProbe slow = ProbeOne(box, g, SceneOptions{}, p);
+  const GraspProbe slow = ProbeOne(box, g, SceneOptions{}, p, v);
   for (int axis : {0, 1, 2})
     EXPECT_NEAR(Onset(slow, axis), Onset(fast, axis), 0.05 * Onset(fast, axis)) << "axis " << axis;
 }
@@ -124,7 +121,7 @@ TEST_F(ProbeTest, GraspThatMissesTheObjectIsNotProbed) {
   Grasp g;
   g.id = "air";
   g.X_OG = TopDownGrasp({0.0, 0.0, 0.2});  // 17 cm above the box
-  const GraspProbe probe = ProbeGrasp(runner, scene, g, ShortRamps());
+  const GraspProbe probe = ProbeGrasp(runner, scene, g, ProbeParams{});
   EXPECT_FALSE(probe.feasible);
   EXPECT_TRUE(probe.ramps.empty());
   EXPECT_FALSE(probe.reason.empty());
@@ -141,7 +138,7 @@ TEST(ProbeSummaryTest, QuantilesAndCensoredRamps) {
     RampResult r;
     r.axis = 1;
     r.turned = v < 3;
-    r.trigger = v < 3 ? "angle" : "cap";
+    r.trigger = v < 3 ? "rotated" : "cap";
     r.onset_Nm = v;
     a.ramps.push_back(r);
   }
@@ -149,11 +146,15 @@ TEST(ProbeSummaryTest, QuantilesAndCensoredRamps) {
   broken.axis = 1;
   broken.trigger = "sim_error";
   a.ramps.push_back(broken);
+  RampResult slipped = broken;
+  slipped.trigger = "slipped";
+  a.ramps.push_back(slipped);
   GraspProbe infeasible;  // not counted
   infeasible.ramps.push_back(a.ramps[0]);
   const auto s = SummarizeProbes({a, infeasible});
   EXPECT_EQ(s[1].n, 3);
   EXPECT_EQ(s[1].censored, 1);
+  EXPECT_EQ(s[1].excluded, 2);
   EXPECT_DOUBLE_EQ(s[1].median_Nm, 2);
   EXPECT_DOUBLE_EQ(s[1].min_Nm, 1);
   EXPECT_DOUBLE_EQ(s[1].max_Nm, 3);
@@ -171,9 +172,9 @@ TEST(ProbeJsonTest, RoundTripsAndNamesBadFields) {
   r.axis = 2;
   r.sign = -1;
   r.turned = true;
-  r.trigger = "angle";
+  r.trigger = "rotated";
   r.onset_Nm = 5.25;
-  r.tau_at_angle_Nm = {5.0, std::nullopt};
+  r.tau_G = Eigen::Vector3d(0.1, 0.0, -5.25);
   p.ramps.push_back(r);
   const GraspProbe q = GraspProbeFromJson(GraspProbeToJson(p), "test");
   EXPECT_EQ(q.grasp_id, "g1");
@@ -181,8 +182,7 @@ TEST(ProbeJsonTest, RoundTripsAndNamesBadFields) {
   EXPECT_EQ(q.ramps[0].axis, 2);
   EXPECT_EQ(q.ramps[0].sign, -1);
   EXPECT_DOUBLE_EQ(q.ramps[0].onset_Nm, 5.25);
-  ASSERT_EQ(q.ramps[0].tau_at_angle_Nm.size(), 2u);
-  EXPECT_FALSE(q.ramps[0].tau_at_angle_Nm[1].has_value());
+  EXPECT_EQ(q.ramps[0].tau_G, r.tau_G);
 
   nlohmann::json bad = GraspProbeToJson(p);
   bad["ramps"][0]["axis"] = "w";
@@ -193,7 +193,7 @@ TEST(ProbeJsonTest, RoundTripsAndNamesBadFields) {
     EXPECT_NE(std::string(e.what()).find("probe.jsonl: line 3"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("axis"), std::string::npos) << e.what();
   }
-  EXPECT_THROW(ProbeParamsFromJson({{"ramp_time_constant_s", -1}}, "p.json"), std::exception);
+  EXPECT_THROW(ProbeParamsFromJson({{"axes", nlohmann::json::array()}}, "p.json"), std::exception);
   EXPECT_THROW(ProbeParamsFromJson({{"axes", {"q"}}}, "p.json"), std::exception);
   EXPECT_THROW(ProbeParamsFromJson({{"no_such", 1}}, "p.json"), std::exception);
   const ProbeParams pp = ProbeParamsFromJson({{"axes", {"y"}}, {"both_signs", false}}, "p.json");

@@ -27,8 +27,8 @@ Grasp MakeGrasp(const std::string& id, const Pose& X_OG, double width_m) {
   return g;
 }
 
-const TestSpec kLift{TestKind::kLift, -1, 0, 0};
-const TestSpec kHold{TestKind::kHold, -1, 0, 0};
+const TestSpec kLift{TestKind::kLift, -1, 0, 0, std::nullopt};
+const TestSpec kHold{TestKind::kHold, -1, 0, 0, std::nullopt};
 
 // A full rollout, without stopping once the outcome is decided, so that ΔR is the physical
 // rotation over the whole test.
@@ -136,7 +136,7 @@ TEST_F(RolloutTest, UnreachableGraspsAreInfeasible) {
   const PreparedGrasp low = runner.Prepare(MakeGrasp("low", TopDownGrasp({0, 0, -0.02}), 0.04), 0);
   EXPECT_FALSE(low.feasible);
   EXPECT_EQ(low.outcome, Outcome::kInfeasible);
-  EXPECT_EQ(low.reason, "gripper_penetrates_table");
+  EXPECT_EQ(low.reason.rfind("gripper_penetrates_table (finger", 0), 0u) << low.reason;
   const RolloutResult r = runner.Run(low, kLift);
   EXPECT_EQ(r.outcome, Outcome::kInfeasible);
   EXPECT_EQ(r.steps, 0);
@@ -146,14 +146,17 @@ TEST_F(RolloutTest, UnreachableGraspsAreInfeasible) {
   // enters the box.
   const Scene tall = BuildScene(BoxObject({0.03, 0.02, 0.05}, 0.2, 0.8), DefaultGripperSpec(), SceneOptions{});
   RolloutRunner tall_runner(tall, ValidatorParams{});
-  EXPECT_EQ(tall_runner.Prepare(MakeGrasp("deep", TopDownGrasp({0, 0, 0}), 0.04), 0).reason,
-            "palm_penetrates_object");
+  const std::string deep = tall_runner.Prepare(MakeGrasp("deep", TopDownGrasp({0, 0, 0}), 0.04), 0).reason;
+  EXPECT_EQ(deep.rfind("palm_penetrates_object (gripper_link and part 0", 0), 0u) << deep;
 
-  // A box wider than the opening (0.12 m across the closing axis).
+  // A box wider than the opening (0.12 m across the closing axis): at the grasp's width, and
+  // at the widest opening for a grasp without one.
   const Scene wide = BuildScene(BoxObject({0.03, 0.06, 0.03}, 0.2, 0.8), DefaultGripperSpec(), SceneOptions{});
   RolloutRunner wide_runner(wide, ValidatorParams{});
-  EXPECT_EQ(wide_runner.Prepare(MakeGrasp("wide", kBoxCentreGrasp, 0.1), 0).reason,
-            "object_does_not_fit_opening");
+  const std::string at_width = wide_runner.Prepare(MakeGrasp("wide", kBoxCentreGrasp, 0.1), 0).reason;
+  EXPECT_EQ(at_width.rfind("fingers_penetrate_object_at_grasp_width", 0), 0u) << at_width;
+  const std::string widest = wide_runner.Prepare(MakeGrasp("wide0", kBoxCentreGrasp, 0.0), 0).reason;
+  EXPECT_EQ(widest.rfind("object_does_not_fit_opening", 0), 0u) << widest;
 
   // Closing on air.
   const PreparedGrasp air = runner.Prepare(MakeGrasp("air", TopDownGrasp({0.2, 0, 0.05}), 0.04), 0);
@@ -241,21 +244,19 @@ TEST_F(RolloutTest, MujocoErrorInsideAStepIsASimError) {
 // the lowest analytic lift margin lifts stably and the feasible one with the highest rotates
 // or drops.
 TEST_F(RolloutTest, HammerLiftAgreesWithTheAnalyticMarginAtBothEnds) {
-  const ObjectModel hammer = LoadObject("hammer", std::nullopt);
+  ObjectModel hammer = LoadObject("hammer", std::nullopt);
   const GripperSpec spec = DefaultGripperSpec();
+  const Scene s = BuildScene(hammer, spec, SceneOptions{});
+  hammer.X_WO = s.X_WO_settled;
   ProposerParams pp;
   pp.count = 20;
+  pp.approach = ValidatorParams{}.Approach();
   const std::vector<Grasp> grasps = ProposalGrasps(ProposeGrasps(hammer, spec, pp));
   ASSERT_GE(grasps.size(), 10u);
-  TorqueScene ts;
-  ts.X_WO = hammer.X_WO;
-  ts.p_OC = hammer.props_O.com_m;
-  ts.mass_kg = hammer.props_O.mass_kg;
-  ts.tau_max_Nm = spec.tau_max_Nm;
+  const Analysis a = AnalyzeGrasps(hammer, spec, grasps, AnalysisOptions{});
   std::vector<std::pair<double, size_t>> by_margin;
-  for (size_t i = 0; i < grasps.size(); ++i) by_margin.push_back({AnalyzeLift(ts, grasps[i].X_OG).margin, i});
+  for (size_t i = 0; i < grasps.size(); ++i) by_margin.push_back({a.grasps[i].lift.margin, i});
   std::sort(by_margin.begin(), by_margin.end());
-  const Scene s = BuildScene(hammer, spec, SceneOptions{});
   RolloutRunner runner(s, ValidatorParams{});
 
   const Grasp& best = grasps[by_margin.front().second];
