@@ -1,5 +1,5 @@
 # One test executable per source folder; tests/<folder>/*_test.cc mirror <folder>/*.cc.
-foreach(folder analyzer mjcf validator renders cli experiments)
+foreach(folder analyzer mjcf validator renders pipeline cli experiments)
   file(GLOB folder_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*_test.cc)
   if(folder_tests AND TARGET graspscore_${folder})
     graspscore_test(${folder}_tests SOURCES ${folder_tests} DEPS graspscore::${folder})

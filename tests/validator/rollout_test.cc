@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "analyzer/analysis.h"
 #include "analyzer/object_io.h"
 #include "analyzer/proposer.h"
 #include "analyzer/torque.h"
@@ -274,6 +275,67 @@ TEST_F(RolloutTest, HammerLiftAgreesWithTheAnalyticMarginAtBothEnds) {
     checked = true;
   }
   EXPECT_TRUE(checked);
+}
+
+
+// The wedge condition μ_t·h > r (analyzer/README.md, "Sliding on the table"): a tall box
+// grasped near its top, its support reaching r = 2 cm ahead of a pivot h = 16 cm up, jams
+// when dragged along the table; a low flat box, r = 6 cm and h = 3 cm, slides. The table
+// model predicts both, the thesis' friction-at-the-CoM model neither (its torques are small).
+TEST_F(RolloutTest, TallBoxGraspedNearItsTopJamsWhenSlidAndALowFlatBoxSlides) {
+  const GripperSpec spec = DefaultGripperSpec();
+  ObjectModel tall = BoxObject({0.02, 0.025, 0.09}, 0.2, 0.8, "tall");
+  ObjectModel flat = BoxObject({0.06, 0.02, 0.012}, 0.2, 0.8, "flat");
+  Pose side = Pose::Identity();  // approach +x_O, closing y_O, 2 cm below the tall box's top
+  side.translation() = Eigen::Vector3d(0, 0, 0.07);
+  const struct {
+    ObjectModel* object;
+    Grasp grasp;
+    bool jams;
+  } cases[] = {{&tall, MakeGrasp("near_top", side, 0.052), true},
+               {&flat, MakeGrasp("low", TopDownGrasp({0, 0, 0.02}), 0.042), false}};
+  const TestSpec slide{TestKind::kSlide, 0, 8, 0.0, std::nullopt};  // along +x_W
+  for (const auto& c : cases) {
+    const Scene scene = BuildScene(*c.object, spec, SceneOptions{});
+    c.object->X_WO = scene.X_WO_settled;
+    AnalysisOptions ao;
+    ao.model = TorqueModel::kTable;
+    ao.slide_directions = 8;
+    ao.per_direction = true;
+    const Analysis a = AnalyzeGrasps(*c.object, spec, {c.grasp}, ao);
+    const SlideDirection& d = a.grasps[0].slide_per_direction[0];
+    EXPECT_EQ(d.margin >= 1.0, c.jams) << c.object->name << ": μ* " << d.critical_friction;
+    const RolloutResult r = ValidateGrasp(scene, ValidatorParams{}, c.grasp, {slide})[0];
+    EXPECT_EQ(r.outcome == Outcome::kStable, !c.jams)
+        << c.object->name << ": " << OutcomeName(r.outcome) << " " << r.reason << ", ΔR "
+        << r.max_rotation_rad / kDeg << "°";
+  }
+}
+
+// The proposer checks what the validator checks: on every built-in object, a proposed grasp
+// is infeasible in simulation only for a reason the proposer cannot see (the closing fingers
+// pushing the object away), never for a collision.
+TEST_F(RolloutTest, ProposerAndValidatorAgreeOnFeasibilityOnTheBuiltIns) {
+  AllowAnyWarnings();
+  const GripperSpec spec = DefaultGripperSpec();
+  const ValidatorParams vp;
+  int prepared = 0;
+  for (const std::string& name : BuiltinObjectNames()) {
+    ObjectModel object = LoadObject(name, std::nullopt);
+    const Scene scene = BuildScene(object, spec, SceneOptions{});
+    object.X_WO = scene.X_WO_settled;
+    ProposerParams pp;
+    pp.count = 6;
+    pp.approach = vp.Approach();
+    RolloutRunner runner(scene, vp);
+    for (const Grasp& g : ProposalGrasps(ProposeGrasps(object, spec, pp))) {
+      const PreparedGrasp p = runner.Prepare(g, 0);
+      ++prepared;
+      if (p.feasible || p.outcome != Outcome::kInfeasible) continue;
+      EXPECT_EQ(p.reason.rfind("not_grasped", 0), 0u) << name << " " << g.id << ": " << p.reason;
+    }
+  }
+  EXPECT_GE(prepared, 60);
 }
 
 }  // namespace
