@@ -88,11 +88,14 @@ CriticalRecord CriticalFromJson(const nlohmann::json& j, const std::string& wher
   if (!kind) ThrowInput(where, "load", std::string("expected ") + loads + ", got \"" + load + "\"");
   r.load = *kind;
   if (r.load == CriticalLoadKind::kCouple) {
-    const std::string axis = RequireString(j, "axis", where, "\"+x\", \"-x\", ..., \"-z\"");
-    if (axis.size() != 2 || (axis[0] != '+' && axis[0] != '-') || axis[1] < 'x' || axis[1] > 'z')
-      ThrowInput(where, "axis", "expected \"+x\", \"-x\", \"+y\", \"-y\", \"+z\" or \"-z\", got \"" + axis + "\"");
-    r.sign = axis[0] == '+' ? 1 : -1;
-    r.axis = axis[1] - 'x';
+    r.couple = RequireString(j, "axis", where, "a couple axis (\"+x\", \"-y\", \"+x-z\", ...)");
+    if (!CoupleAxis(r.couple))
+      ThrowInput(where, "axis", "expected \"+x\", \"-x\", ..., \"-z\" or a diagonal such as \"+x-y\", got \"" +
+                                    r.couple + "\"");
+    if (r.couple.size() == 2) {
+      r.sign = r.couple[0] == '+' ? 1 : -1;
+      r.axis = r.couple[1] - 'x';
+    }
   }
   if (r.load == CriticalLoadKind::kFriction) r.direction_deg = FiniteNumber(j, "direction_deg", where);
   r.outcome = OutcomeField(j, where);
@@ -133,11 +136,28 @@ std::string KeyOf(const RolloutRecord& r) {
 }
 
 std::string KeyOf(const CriticalRecord& r) {
-  return r.grasp_id + "|critical|" + CriticalLoadName(r.load) + "|" + std::to_string(r.sign * (r.axis + 1)) + "|" +
+  return r.grasp_id + "|critical|" + CriticalLoadName(r.load) + "|" + r.couple + "|" +
          (r.load == CriticalLoadKind::kFriction ? FormatNumber(r.direction_deg) : std::string());
 }
 
 }  // namespace
+
+std::optional<Eigen::Vector3d> CoupleAxis(std::string_view name) {
+  if (name.size() != 2 && name.size() != 4) return std::nullopt;
+  Eigen::Vector3d v = Eigen::Vector3d::Zero();
+  for (size_t i = 0; i < name.size(); i += 2) {
+    const char s = name[i], a = name[i + 1];
+    if ((s != '+' && s != '-') || a < 'x' || a > 'z' || v[a - 'x'] != 0) return std::nullopt;
+    v[a - 'x'] = s == '+' ? 1 : -1;
+  }
+  return v.normalized();
+}
+
+std::string CoupleName(int axis_a, int sign_a, int axis_b, int sign_b) {
+  std::string n{sign_a < 0 ? '-' : '+', static_cast<char>('x' + axis_a)};
+  if (axis_b >= 0) n += std::string{sign_b < 0 ? '-' : '+', static_cast<char>('x' + axis_b)};
+  return n;
+}
 
 const char* CriticalLoadName(CriticalLoadKind k) {
   switch (k) {
@@ -245,7 +265,9 @@ Pairing PairRollouts(const Analysis& analysis, const std::string& analysis_where
       const SlideDirection d = AnalyzeSlideDirection(scene, g.grasp.X_OG, LoadPointOf(g),
                                                      r.direction_deg * std::numbers::pi / 180.0);
       e.tau_G = d.tau_G;
-      e.critical_friction = d.critical_friction;
+      e.wedge_friction = d.wedge_friction;
+      e.pitch_axis_G = d.pitch_axis_G;
+      e.jam_weight_Nm = d.jam_weight_Nm;
     } else {
       e.tau_G = AnalyzeLift(scene, g.grasp.X_OG, LoadPointOf(g)).tau_G;  // hold: the same gravity torque
     }

@@ -50,12 +50,20 @@ enum class CriticalLoadKind { kWeight = 0, kCouple = 1, kFriction = 2 };
 const char* CriticalLoadName(CriticalLoadKind k);
 std::optional<CriticalLoadKind> ParseCriticalLoad(std::string_view name);
 
+// The unit axis in G of a couple named "+x", "-y", ... (about one axis of G) or "+x+y",
+// "-y+z", ... (a diagonal between two axes); nullopt for any other name.
+std::optional<Eigen::Vector3d> CoupleAxis(std::string_view name);
+
+// The name of the couple about sign_a·axis_a (and + sign_b·axis_b when axis_b ≥ 0).
+std::string CoupleName(int axis_a, int sign_a, int axis_b = -1, int sign_b = 1);
+
 // One line of a graspscore.rollout/1 file of the `critical` test.
 struct CriticalRecord {
   std::string grasp_id;
   CriticalLoadKind load = CriticalLoadKind::kWeight;
-  int axis = -1;                  // couple: about ±axis of G (0, 1, 2); else −1
-  int sign = 1;                   // couple: +1 or −1
+  std::string couple;             // couple: its name ("+x", "-y+z", ...)
+  int axis = -1;                  // couple: about ±axis of G (0, 1, 2); −1 for a diagonal and other loads
+  int sign = 1;                   // couple about one axis: +1 or −1
   double direction_deg = 0.0;     // friction: slide direction θ [deg]
   Censoring censoring = Censoring::kNone;
   Outcome outcome = Outcome::kStable;  // what the onset was (rotated, slipped, dropped), or

@@ -151,6 +151,19 @@ void AnalyzeOne(const TorqueScene& scene, const AnalysisOptions& options, GraspA
 
 GraspLoadPoint LoadPointOf(const GraspAnalysis& g) { return {g.contacts.pivot_G, g.features}; }
 
+GraspFeatures FeaturesOf(const GraspContacts& c, const GripperSpec& gripper, double pad_friction) {
+  GraspFeatures f;
+  f.grip_force_N = gripper.grip_force_N;
+  f.pad_friction = pad_friction;
+  f.separation_m = c.separation_m;
+  if (c.found) {
+    const double x = 0.5 * (c.plus_G.x() + c.minus_G.x());
+    f.pad_offset = std::min(1.0, std::abs(x - gripper.pad_center_x_m) / (0.5 * gripper.pad_length_m));
+    f.patch_share = c.patch_share;
+  }
+  return f;
+}
+
 Analysis AnalyzeGrasps(const ObjectModel& object, const GripperSpec& gripper,
                        const std::vector<Grasp>& grasps, const AnalysisOptions& options) {
   Analysis a;
@@ -170,7 +183,7 @@ Analysis AnalyzeGrasps(const ObjectModel& object, const GripperSpec& gripper,
     GraspAnalysis& g = a.grasps[i];
     g.grasp = grasps[i];
     g.contacts = FindContacts(object, gripper, g.grasp.X_OG, g.grasp.width_m, &bounds);
-    g.features = {gripper.grip_force_N, object.friction, g.contacts.separation_m};
+    g.features = FeaturesOf(g.contacts, gripper, object.friction);
     AnalyzeOne(scene, a.options, g);
   }
   RankAndRecommend(a.grasps, gripper);
@@ -203,7 +216,8 @@ TorqueScene SceneOf(const Analysis& a) {
 nlohmann::json ModelParamsToJson(const ModelParams& p) {
   return {{"tau_max_Nm", Vec3ToJson(p.tau_max_Nm)},
           {"contact_lever_m", Vec3ToJson(p.contact_lever_m)},
-          {"wedge_factor", p.wedge_factor}};
+          {"wedge_factor", p.wedge_factor},
+          {"jam_amplification", p.jam_amplification}};
 }
 
 nlohmann::json SupportToJson(const SupportRegion& s) {
@@ -226,7 +240,8 @@ nlohmann::json ContactsToJson(const GraspContacts& c) {
   return {{"found", true},
           {"plus_G", Vec3ToJson(c.plus_G)},
           {"minus_G", Vec3ToJson(c.minus_G)},
-          {"separation_m", c.separation_m}};
+          {"separation_m", c.separation_m},
+          {"patch_share", c.patch_share}};
 }
 
 nlohmann::json SlideToJson(const GraspAnalysis& g, double deg_per_step) {
@@ -243,6 +258,7 @@ nlohmann::json SlideToJson(const GraspAnalysis& g, double deg_per_step) {
                    {"tau_G", Vec3ToJson(d.tau_G)},
                    {"normal_force_N", d.normal_force_N},
                    {"critical_friction", FiniteOrNull(d.critical_friction)},
+                   {"wedge_friction", FiniteOrNull(d.wedge_friction)},
                    {"margin", FiniteOrNull(d.margin)}});
   }
   slide["per_direction"] = std::move(per);
@@ -336,6 +352,7 @@ GraspContacts ContactsFromJson(const nlohmann::json& e, const std::string& path,
   c.plus_G = Vec3FromJson(Require(j, "plus_G", path, where), path, where + ".plus_G");
   c.minus_G = Vec3FromJson(Require(j, "minus_G", path, where), path, where + ".minus_G");
   c.separation_m = Number(j, "separation_m", path + ": " + where, 0.0);
+  c.patch_share = Number(j, "patch_share", path + ": " + where, 0.0);
   if (c.separation_m < 0)
     ThrowInput(path, where + ".separation_m", "must be ≥ 0, got " + FormatNumber(c.separation_m));
   return c;
@@ -411,7 +428,7 @@ Analysis ReadAnalysis(const std::string& path) {
     g.grasp.score = Number(e, "score", path + ": " + prefix, 0.0);
     CheckGrasp(g.grasp, &a.gripper, path, prefix);
     g.contacts = ContactsFromJson(e, path, prefix);
-    g.features = {a.gripper.grip_force_N, a.pad_friction, g.contacts.separation_m};
+    g.features = FeaturesOf(g.contacts, a.gripper, a.pad_friction);
     // Torques are recomputed from the file's own scene so that they are always consistent.
     AnalyzeOne(scene, a.options, g);
     g.cluster = e.value("cluster", -1);

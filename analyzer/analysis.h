@@ -91,6 +91,9 @@ TorqueScene SceneOf(const Analysis& analysis);
 // The load point (pivot, features) of an analysed grasp.
 GraspLoadPoint LoadPointOf(const GraspAnalysis& g);
 
+// What the contact model's limits depend on, from a grasp's contacts.
+GraspFeatures FeaturesOf(const GraspContacts& contacts, const GripperSpec& gripper, double pad_friction);
+
 // {tau_max_Nm, contact_lever_m, wedge_factor}.
 nlohmann::json ModelParamsToJson(const ModelParams& params);
 

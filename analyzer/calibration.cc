@@ -48,9 +48,11 @@ std::optional<Censoring> ParseCensoring(std::string_view name) {
 }
 
 double ExampleMargin(const LabelledExample& e, const Limits& limits) {
-  double m = TorqueMargin(e.tau_G, GraspLimits(limits.model, limits.params, e.features));
+  const Eigen::Vector3d L = GraspLimits(limits.model, limits.params, e.features);
+  double m = TorqueMargin(e.tau_G, L);
   if (e.test == TestKind::kSlide && KnowsTheTable(limits.model))
-    m = std::max(m, JamIndex(e.table_friction, e.critical_friction, limits.params.wedge_factor));
+    m = std::max(m, JamIndex(e.table_friction,
+                             CriticalFriction(e.wedge_friction, e.pitch_axis_G, e.jam_weight_Nm, L, limits.params)));
   return m;
 }
 
@@ -122,6 +124,8 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr const char* kAxisNames[3] = {"x", "y", "z"};
 constexpr double kInformative = 4.0;  // bounds within this factor of the fit bracket it
+constexpr double kStrongerRange = 100.0;  // the stronger grasps' limits spread log-uniformly up to this times the model's
+constexpr double kStrongerMax = 0.3;      // at most this share of the grasps is stronger than the model
 
 // A threshold strictly inside the gap (lower, upper]: the geometric midpoint, or half of
 // upper when lower is 0.
@@ -141,30 +145,36 @@ struct Evidence {
   bool critical = false;
 };
 
-// log P(L ∈ (lower, upper]) for log L ~ N(log mean, σ²).
-double LogIntervalProbability(const Evidence& e, double mean, double sigma) {
+// log P(L ∈ (lower, upper]) when the grasp's limit L is, with probability 1 − ε, log-normal
+// about the model's `mean` (σ), and with probability ε stronger: log-uniform between the
+// model's limit and kStrongerRange times it (a second contact, the finger's shell).
+double LogIntervalProbability(const Evidence& e, double mean, double sigma, double eps) {
   const double lm = std::log(mean);
+  const auto strong_cdf = [&](double x) {
+    return x <= 0 ? 0.0 : !std::isfinite(x) ? 1.0 : std::clamp((std::log(x) - lm) / std::log(kStrongerRange), 0.0, 1.0);
+  };
+  const double p_strong = strong_cdf(e.upper) - strong_cdf(e.lower);
   const double za = e.lower > 0 ? (std::log(e.lower) - lm) / sigma : -kInf;
   const double zb = std::isfinite(e.upper) ? (std::log(e.upper) - lm) / sigma : kInf;
   // Φ(zb) − Φ(za), from whichever tail keeps the difference accurate.
   double p;
   if (za > 0) p = 0.5 * (std::erfc(za / std::sqrt(2.0)) - std::erfc(zb / std::sqrt(2.0)));
   else p = 0.5 * (std::erfc(-zb / std::sqrt(2.0)) - std::erfc(-za / std::sqrt(2.0)));
-  return std::log(std::max(p, 1e-300));
+  return std::log(std::max((1 - eps) * p + eps * p_strong, 1e-300));
 }
 
 struct AxisEstimate {
-  double theta = 0, sigma = 0, loglik = -kInf;
+  double theta = 0, sigma = 0, eps = 0, loglik = -kInf;
 };
 
 double LogLikelihood(const std::vector<Evidence>& ev, const std::vector<double>& weight,
-                     double theta, double sigma) {
+                     double theta, double sigma, double eps) {
   double s = 0;
   for (size_t k = 0; k < ev.size(); ++k) {
     if (weight[k] == 0) continue;
     const double mean = ev[k].alpha * theta + ev[k].beta;
     if (!(mean > 0)) return -kInf;
-    s += weight[k] * LogIntervalProbability(ev[k], mean, sigma);
+    s += weight[k] * LogIntervalProbability(ev[k], mean, sigma, eps);
   }
   return s;
 }
@@ -218,29 +228,30 @@ ThetaSpace SpaceOf(const std::vector<Evidence>& ev) {
 
 constexpr double kSigmaMin = 0.01, kSigmaMax = 3.0;  // bounds of the grasps' log-spread
 
-// The maximum-likelihood θ and σ over [sp.lo, sp.hi]: a coarse scan of θ, then alternating
-// golden-section searches of σ and θ around the best scan point. With `sigma_fixed` finite,
-// σ is held there (the bootstrap re-fits θ only).
+// The maximum-likelihood θ, σ and ε over [sp.lo, sp.hi]: a coarse scan of θ, then
+// alternating golden-section searches of σ, ε and θ around the best scan point. With
+// `fixed` given, σ and ε are held at its values (the bootstrap re-fits θ only).
 AxisEstimate FitAxisEvidence(const std::vector<Evidence>& ev, const std::vector<double>& w,
-                             const ThetaSpace& sp, double sigma_fixed = std::nan("")) {
-  const bool fixed = std::isfinite(sigma_fixed);
-  const auto ll = [&](double s, double sigma) { return LogLikelihood(ev, w, sp.Theta(s), sigma); };
-  double sigma = fixed ? sigma_fixed : 0.3;
+                             const ThetaSpace& sp, const AxisEstimate* fixed = nullptr) {
+  const auto ll = [&](double s, double sigma, double eps) { return LogLikelihood(ev, w, sp.Theta(s), sigma, eps); };
+  double sigma = fixed ? fixed->sigma : 0.3, eps = fixed ? fixed->eps : 0.1;
   constexpr int kScan = 16;
   const double step = (sp.hi - sp.lo) / kScan;
   double s = sp.lo, best = -kInf;
   for (int i = 0; i <= kScan; ++i) {
-    const double v = ll(sp.lo + i * step, sigma);
+    const double v = ll(sp.lo + i * step, sigma, eps);
     if (v > best) best = v, s = sp.lo + i * step;
   }
   const double lo = std::max(sp.lo, s - step), hi = std::min(sp.hi, s + step);
   for (int round = 0; round < (fixed ? 1 : 4); ++round) {
-    if (!fixed)
-      sigma = std::exp(GoldenMax([&](double ls) { return ll(s, std::exp(ls)); }, std::log(kSigmaMin),
+    if (!fixed) {
+      sigma = std::exp(GoldenMax([&](double ls) { return ll(s, std::exp(ls), eps); }, std::log(kSigmaMin),
                                  std::log(kSigmaMax), 25));
-    s = GoldenMax([&](double x) { return ll(x, sigma); }, lo, hi, 30);
+      eps = GoldenMax([&](double e) { return ll(s, sigma, e); }, 0.0, kStrongerMax, 20);
+    }
+    s = GoldenMax([&](double x) { return ll(x, sigma, eps); }, lo, hi, 30);
   }
-  return {sp.Theta(s), sigma, ll(s, sigma)};
+  return {sp.Theta(s), sigma, eps, ll(s, sigma, eps)};
 }
 
 // ---- Evidence from the data --------------------------------------------------------
@@ -266,8 +277,9 @@ void GraspIndex::Renumber(std::vector<Evidence>& ev) const {
 // alpha, beta of the grasp's limit about `axis`: L = alpha·θ + beta.
 std::pair<double, double> LimitForm(TorqueModel model, int axis, const GraspFeatures& f) {
   if (model != TorqueModel::kContact) return {1.0, 0.0};
-  if (axis == 1) return {f.grip_force_N * f.pad_friction, 0.0};
-  return {f.grip_force_N, f.grip_force_N * f.pad_friction * f.separation_m};
+  Eigen::Vector3d beta;
+  const Eigen::Vector3d alpha = ContactLimitForm(f, &beta);
+  return {alpha[axis], beta[axis]};
 }
 
 // The axis a failure at load τ is put down to: the one loaded most relative to its limit.
@@ -347,7 +359,7 @@ void BootstrapAxis(const std::vector<Evidence>& ev, const ThetaSpace& sp, const 
     for (int i = 0; i < n_grasps; ++i) count[rng() % static_cast<std::uint64_t>(n_grasps)] += 1;
     std::vector<double> w(ev.size());
     for (size_t k = 0; k < ev.size(); ++k) w[k] = count[static_cast<size_t>(ev[k].grasp)];
-    thetas.push_back(FitAxisEvidence(ev, w, local, fit.sigma).theta);
+    thetas.push_back(FitAxisEvidence(ev, w, local, &fit).theta);
   }
   std::sort(thetas.begin(), thetas.end());
   const auto at = [&](double q) {
@@ -391,6 +403,7 @@ ParamFit FitAxis(const CalibrationData& data, Limits& limits, double prior, int 
   }
   const ThetaSpace sp = SpaceOf(ev);
   const AxisEstimate est = FitAxisEvidence(ev, std::vector<double>(ev.size(), 1.0), sp);
+
   CountBrackets(ev, est.theta, f);
   if (f.n_lower < params.min_bracketing || f.n_upper < params.min_bracketing) {
     CountBrackets(ev, prior, f);
@@ -411,72 +424,80 @@ ParamFit FitAxis(const CalibrationData& data, Limits& limits, double prior, int 
 
 // ---- The wedge factor ------------------------------------------------------------------
 
-ParamFit FitWedge(const std::vector<LabelledExample>& examples, Limits& limits) {
-  ParamFit f;
-  f.prior = f.value = limits.params.wedge_factor;
-  if (!KnowsTheTable(limits.model)) {
-    f.why = "not used: the thesis model's slides do not know the table";
-    return f;
-  }
-  // Each slide held by its torque flips to unstable once κ ≥ κ_k = μ*/μ_t.
-  std::vector<std::pair<double, char>> cut;
-  long long P = 0, N = 0;
-  for (const LabelledExample& e : examples) {
-    if (e.test != TestKind::kSlide) continue;
-    (e.stable ? P : N) += 1;
-    const double torque = TorqueMargin(e.tau_G, GraspLimits(limits.model, limits.params, e.features));
-    if (torque > 1) continue;
-    const double k = std::isfinite(e.critical_friction) && e.table_friction > 0
-                         ? e.critical_friction / e.table_friction : kInf;
-    if (std::isfinite(k)) cut.emplace_back(k, e.stable ? 1 : 0);
-  }
-  if (P == 0 || N == 0 || cut.empty()) {
-    f.why = "kept the prior: the slides hold one class only, or none can jam";
-    return f;
-  }
-  std::sort(cut.begin(), cut.end());
-  // Cut j: the first j values jam. Predicted stable: the rest (and the never-jamming ones,
-  // which add the same to every cut). Score = TP·N − FP·P.
-  std::vector<double> values;
-  std::vector<long long> score;
-  long long tp = 0, fp = 0;
-  for (const auto& c : cut) (c.second ? tp : fp) += 1;
-  values.push_back(0);
-  score.push_back(tp * N - fp * P);
-  for (size_t i = 0; i < cut.size(); ++i) {
-    (cut[i].second ? tp : fp) -= 1;
-    if (i + 1 < cut.size() && cut[i + 1].first == cut[i].first) continue;
-    values.push_back(cut[i].first);
-    score.push_back(tp * N - fp * P);
-  }
-  const long long best = *std::max_element(score.begin(), score.end());
-  std::vector<size_t> ties;
-  for (size_t j = 0; j < score.size(); ++j)
-    if (score[j] == best) ties.push_back(j);
-  const size_t j = ties[ties.size() / 2];
-  const size_t m = values.size() - 1;
-  f.n_upper = 0;
-  f.n_lower = 0;
-  for (const auto& c : cut) (c.first <= values[j] ? f.n_upper : f.n_lower) += 1;
-  if (j == 0 || j == m) {
-    f.why = std::string("kept the prior: the best cut lies ") + (j == 0 ? "below" : "above") +
-            " every slide's jamming point, so the data bound it from one side only";
-    return f;
-  }
-  f.identified = true;
-  f.value = j < m ? GapMidpoint(values[j], values[j + 1]) : values[j];
-  f.why = "identified: " + std::to_string(f.n_upper) + " slides jam below it and " + std::to_string(f.n_lower) +
-          " above (maximum slide balanced accuracy)";
-  limits.params.wedge_factor = f.value;
-  return f;
-}
-
 std::vector<LabelledExample> OfTest(const std::vector<LabelledExample>& examples, TestKind test) {
   std::vector<LabelledExample> out;
   for (const auto& e : examples)
     if ((test == TestKind::kSlide) == (e.test == TestKind::kSlide)) out.push_back(e);
   return out;
 }
+
+// Slide balanced accuracy of the limits (NaN without both classes).
+double SlideBalancedAccuracy(const std::vector<LabelledExample>& slides, const Limits& limits) {
+  ConfusionMatrix c;
+  for (const LabelledExample& e : slides) c.Add(PredictStable(e, limits), e);
+  return BalancedAccuracy(c);
+}
+
+// Fits the slide model's κ (wedge factor) and A (jam amplification) on the slides.
+std::pair<ParamFit, ParamFit> FitSlideModel(const std::vector<LabelledExample>& examples, Limits& limits,
+                                            int min_bracketing) {
+  ParamFit kappa, amp;
+  kappa.prior = kappa.value = limits.params.wedge_factor;
+  amp.prior = amp.value = limits.params.jam_amplification;
+  if (!KnowsTheTable(limits.model)) {
+    kappa.why = amp.why = "not used: the thesis model's slides do not know the table";
+    return {kappa, amp};
+  }
+  const std::vector<LabelledExample> slides = OfTest(examples, TestKind::kSlide);
+  const double prior_ba = SlideBalancedAccuracy(slides, limits);
+  if (!std::isfinite(prior_ba)) {
+    kappa.why = amp.why = "kept the prior: the slides hold one class only";
+    return {kappa, amp};
+  }
+  // A grid around the prior (κ over a factor 2 either way, A over a factor 30), then a finer
+  // one around its best point; distances in octaves of κ and decades of A.
+  Limits best = limits, trial = limits;
+  double best_ba = prior_ba, best_distance = 0, best_lk = 0, best_la = 0;
+  const auto search = [&](double lk0, double la0, double dk, double da, int n) {
+    for (int i = -n; i <= n; ++i)
+      for (int j = -n; j <= n; ++j) {
+        const double lk = lk0 + i * dk, la = la0 + j * da;  // log2 κ/κ0, log10 A/A0
+        if (std::abs(lk) > 1 + 1e-9 || std::abs(la) > std::log10(30.0) + 1e-9) continue;
+        trial.params.wedge_factor = kappa.prior * std::pow(2.0, lk);
+        trial.params.jam_amplification = amp.prior * std::pow(10.0, la);
+        const double ba = SlideBalancedAccuracy(slides, trial);
+        const double distance = std::hypot(lk, la);
+        if (ba > best_ba + 1e-12 || (std::abs(ba - best_ba) <= 1e-12 && distance < best_distance))
+          best = trial, best_ba = ba, best_distance = distance, best_lk = lk, best_la = la;
+      }
+  };
+  const double dk = 1.0 / 8, da = std::log10(30.0) / 12;
+  search(0, 0, dk, da, 12);
+  search(best_lk, best_la, dk / 4, da / 4, 4);
+  // Evidence on both sides of the fitted jam condition.
+  for (const LabelledExample& e : slides) {
+    const double jam = ExampleMargin(e, best);
+    if (!e.stable && jam > 1) ++kappa.n_upper;
+    if (e.stable && jam > 0.5 && jam <= 1) ++kappa.n_lower;
+  }
+  amp.n_upper = kappa.n_upper, amp.n_lower = kappa.n_lower;
+  if (!(best_ba > prior_ba) || kappa.n_upper < min_bracketing || kappa.n_lower < min_bracketing) {
+    kappa.why = amp.why = "kept the prior: no (κ, A) near it classifies the slides better, or too few slides (" +
+                          std::to_string(kappa.n_upper) + " jammed, " + std::to_string(kappa.n_lower) +
+                          " held within a factor 2) bracket the jam";
+    return {kappa, amp};
+  }
+  kappa.identified = amp.identified = true;
+  kappa.value = best.params.wedge_factor;
+  amp.value = best.params.jam_amplification;
+  kappa.why = amp.why = "identified: slide balanced accuracy " + FormatShort(prior_ba) + " at the prior, " +
+                        FormatShort(best_ba) + " fitted (" + std::to_string(kappa.n_upper) + " slides jam, " +
+                        std::to_string(kappa.n_lower) + " held within a factor 2)";
+  limits.params.wedge_factor = kappa.value;
+  limits.params.jam_amplification = amp.value;
+  return {kappa, amp};
+}
+
 
 }  // namespace
 
@@ -536,7 +557,7 @@ FitResult FitLimits(const CalibrationData& data, const Limits& prior, const Cali
   for (int a = 0; a < 3; ++a)
     if (!r.axes[static_cast<size_t>(a)].identified)
       r.warnings.push_back(std::string(kAxisNames[a]) + ": " + r.axes[static_cast<size_t>(a)].why);
-  r.wedge = FitWedge(data.examples, r.limits);
+  std::tie(r.wedge, r.jam) = FitSlideModel(data.examples, r.limits, params.min_bracketing);
   r.limits.margin_threshold = FitMarginThreshold(data.examples, r.limits, TestKind::kLift,
                                                  prior.margin_threshold, params.recall_floor);
   r.limits.slide_margin_threshold = FitMarginThreshold(data.examples, r.limits, TestKind::kSlide,
@@ -646,11 +667,13 @@ Limits LimitsOf(const GripperSpec& spec) {
 }
 
 GraspFeatures ReferenceFeatures(const CalibrationData& data) {
-  std::vector<double> F, mu, w;
+  std::vector<double> F, mu, w, o, s;
   const auto add = [&](const GraspFeatures& f) {
     F.push_back(f.grip_force_N);
     mu.push_back(f.pad_friction);
     w.push_back(f.separation_m);
+    o.push_back(f.pad_offset);
+    s.push_back(f.patch_share);
   };
   for (const auto& e : data.examples) add(e.features);
   for (const auto& c : data.loads) add(c.features);
@@ -663,6 +686,8 @@ GraspFeatures ReferenceFeatures(const CalibrationData& data) {
   ref.grip_force_N = median(F, ref.grip_force_N);
   ref.pad_friction = median(mu, ref.pad_friction);
   ref.separation_m = median(w, ref.separation_m);
+  ref.pad_offset = median(o, ref.pad_offset);
+  ref.patch_share = median(s, ref.patch_share);
   return ref;
 }
 
@@ -681,8 +706,8 @@ std::vector<std::string> IdentificationNotes(const FitResult& fit) {
                     ": " + f.why);
   }
   if (KnowsTheTable(fit.limits.model))
-    notes.push_back("wedge factor: " + std::string(fit.wedge.identified ? "identified, " : "kept the prior ") +
-                    FormatShort(fit.wedge.value) + ": " + fit.wedge.why);
+    notes.push_back("slide model: wedge factor " + FormatShort(fit.wedge.value) + ", jam amplification " +
+                    FormatShort(fit.jam.value) + (fit.wedge.identified ? " (fitted)" : " (prior)") + ": " + fit.wedge.why);
   return notes;
 }
 
@@ -743,6 +768,7 @@ nlohmann::json LimitsParamsToJson(const Limits& l) {
           {"tau_max_Nm", Vec3ToJson(l.params.tau_max_Nm)},
           {"contact_lever_m", Vec3ToJson(l.params.contact_lever_m)},
           {"wedge_factor", l.params.wedge_factor},
+          {"jam_amplification", l.params.jam_amplification},
           {"margin_threshold", l.margin_threshold},
           {"slide_margin_threshold", l.slide_margin_threshold}};
 }
@@ -767,13 +793,15 @@ nlohmann::json ParamFitsToJson(const FitResult& fit, const GraspFeatures& refere
     j["limit_Nm"] = GraspLimits(l.model, l.params, reference)[a];
     axes.push_back(std::move(j));
   }
-  nlohmann::json wedge = ParamFitToJson(fit.wedge);
   return {{"axes", std::move(axes)},
-          {"wedge_factor", std::move(wedge)},
+          {"wedge_factor", ParamFitToJson(fit.wedge)},
+          {"jam_amplification", ParamFitToJson(fit.jam)},
           {"reference_grasp",
            {{"grip_force_N", reference.grip_force_N},
             {"pad_friction", reference.pad_friction},
-            {"separation_m", reference.separation_m}}}};
+            {"separation_m", reference.separation_m},
+            {"pad_offset", reference.pad_offset},
+            {"patch_share", reference.patch_share}}}};
 }
 
 nlohmann::json CalibrationToJson(const Calibration& c) {
@@ -820,9 +848,9 @@ nlohmann::json CalibrationToJson(const Calibration& c) {
        "evidence: critical loads (onset interval, held above, failed below) and lift/hold labels "
        "(stable: above the load; rotated/dropped: below the load of the axis loaded most); slides "
        "and slips excluded; fitted only when bracketed from both sides, else the prior"},
-      {"wedge_objective",
-       "wedge_factor: maximise slide balanced accuracy over the cut at which each slide's jam index "
-       "reaches 1 (ties to the median cut, geometric midpoints); fitted only when bracketed"},
+      {"slide_objective",
+       "wedge_factor and jam_amplification: maximise slide balanced accuracy over a grid around the prior "
+       "(ties to the nearest the prior); fitted only when that beats the prior and slides bracket the jam"},
       {"margin_objective",
        "margin thresholds (lift from lift and hold, slide from slides): maximise the precision of "
        "recommended (margin <= m) subject to recall of stable examples >= recall_floor; ties to the "

@@ -4,9 +4,10 @@
 // simulator is involved. analyzer/CALIBRATION.md gives the objectives and why.
 //
 // Prediction (per example): margin = max(max_i |τ_G,i| / L_i, jam index) where L are the
-// grasp's limits under the model (torque.h GraspLimits) and the jam index is
-// wedge_factor·μ_t/μ* (slides of the table-aware models); stable iff margin ≤ 1,
-// recommended iff margin ≤ the test's margin threshold. "Stable" is the positive class.
+// grasp's limits under the model (torque.h GraspLimits) and the jam index is μ_t/μ* with
+// μ* = κ·r/h + L_v/(A·m·g·h) (slides of the table-aware models, torque.h TableSlide);
+// stable iff margin ≤ 1, recommended iff margin ≤ the test's margin threshold. "Stable" is
+// the positive class.
 //
 // Limits (per axis): a censored maximum-likelihood fit. Each grasp's limit about an axis is
 // modelled as log-normal around the model's L_i(θ) (θ: τmax_i, or the contact lever c_i);
@@ -18,9 +19,9 @@
 // it keeps its prior and says why. Fitted values carry a bootstrap interval (grasps
 // resampled).
 //
-// Wedge factor: maximise the slide balanced accuracy over the cut κ at which each slide's
-// jam index reaches 1 (exact cuts, ties to the median cut, geometric midpoints), fitted
-// only when failed and held slides lie on both sides of it.
+// Slide model (κ = wedge factor, A = jam amplification): maximise the slide balanced
+// accuracy over a grid of (κ, A) around the prior (ties to the nearest the prior); fitted
+// only when that beats the prior and failed and held slides lie on both sides of the cut.
 //
 // Margin thresholds (lift: lift and hold examples; slide: slides): maximise the precision
 // of "recommended" subject to its recall of the stable examples ≥ recall_floor; ties go to
@@ -60,7 +61,10 @@ struct LabelledExample {
   Eigen::Vector3d tau_G = Eigen::Vector3d::Zero();  // the model's load on the grasp, in G [N·m]
   GraspFeatures features;                           // what the contact model's limits use
   double table_friction = 0.0;                      // slides: μ_t [-]
-  double critical_friction = std::numeric_limits<double>::infinity();  // slides: μ* [-]
+  // Slides (table models): what the jam condition μ_t ≥ μ* is made of (torque.h, TableSlide).
+  double wedge_friction = std::numeric_limits<double>::infinity();  // r/h [-]
+  Eigen::Vector3d pitch_axis_G = Eigen::Vector3d::Zero();           // v = ẑ × u in G
+  double jam_weight_Nm = 0.0;                                       // m·g·h [N·m]
   bool stable = false;                              // observed label
   bool slipped = false;  // unstable because the object slipped (outside the torque model)
   std::string grasp_id;                             // for reports
@@ -196,7 +200,8 @@ struct ParamFit {
 struct FitResult {
   Limits limits;
   std::array<ParamFit, 3> axes;  // τmax_i (thesis, table) or the contact lever c_i (contact)
-  ParamFit wedge;                // wedge factor (table models; not identified for thesis)
+  ParamFit wedge;                // wedge factor κ (table models; not identified for thesis)
+  ParamFit jam;                  // jam amplification A (table models)
   std::vector<std::string> warnings;
 };
 

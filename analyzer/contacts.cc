@@ -11,11 +11,15 @@
 namespace graspscore {
 namespace {
 
-// The first contact of one pad: side +1 is the +y pad (closing along −y), −1 the −y pad.
-std::optional<Eigen::Vector3d> PadContact(const ObjectModel& object, const GripperSpec& gripper,
-                                          const Pose& X_OG, double opening_m, double side,
-                                          const std::vector<PartBound>* bounds,
-                                          const ContactSearch& s) {
+// The first contact of one pad (side +1 is the +y pad, closing along −y; −1 the −y pad) and
+// the share of the pad's rays that meet the object there.
+struct PadTouch {
+  Eigen::Vector3d p_G;
+  double share = 0;
+};
+std::optional<PadTouch> PadContact(const ObjectModel& object, const GripperSpec& gripper,
+                                   const Pose& X_OG, double opening_m, double side,
+                                   const std::vector<PartBound>* bounds, const ContactSearch& s) {
   const Eigen::Vector3d d_O = X_OG.linear() * Eigen::Vector3d(0, -side, 0);
   struct Hit {
     double t;
@@ -46,7 +50,7 @@ std::optional<Eigen::Vector3d> PadContact(const ObjectModel& object, const Gripp
     }
   Eigen::Vector3d c = sum / n;
   c.y() = side * 0.5 * opening_m - side * first;  // the face where the pad stops
-  return c;
+  return PadTouch{c, static_cast<double>(n) / (s.rays_along_x * s.rays_along_z)};
 }
 
 double Cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return a.x() * b.y() - a.y() * b.x(); }
@@ -77,8 +81,9 @@ GraspContacts FindContacts(const ObjectModel& object, const GripperSpec& gripper
     return c;
   }
   c.found = true;
-  c.plus_G = *plus;
-  c.minus_G = *minus;
+  c.plus_G = plus->p_G;
+  c.minus_G = minus->p_G;
+  c.patch_share = 0.5 * (plus->share + minus->share);
   c.pivot_G = 0.5 * (c.plus_G + c.minus_G);
   c.separation_m = std::max(0.0, c.plus_G.y() - c.minus_G.y());
   return c;

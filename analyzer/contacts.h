@@ -24,6 +24,7 @@ struct GraspContacts {
   // The pivot of the torque analysis: the contacts' midpoint (G's origin when not found).
   Eigen::Vector3d pivot_G = Eigen::Vector3d::Zero(); // [m]
   double separation_m = 0.0;  // distance between the contacts along y (the held width) [m]
+  double patch_share = 0.0;   // share of the pad face lying on the object at the first touch (mean of both pads) [-]
 };
 
 // Resolution of the contact search over one pad's face.

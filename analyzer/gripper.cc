@@ -118,6 +118,7 @@ void ReadModelParams(const nlohmann::json& j, const std::string& where, GripperS
   if (j.contains("contact_lever_m"))
     spec.params.contact_lever_m = PositiveVec3(j, "contact_lever_m", where);
   spec.params.wedge_factor = PositiveNumber(j, "wedge_factor", where, spec.params.wedge_factor);
+  spec.params.jam_amplification = PositiveNumber(j, "jam_amplification", where, spec.params.jam_amplification);
   if (j.contains("model")) {
     const auto& m = j["model"];
     const auto model = m.is_string() ? ParseTorqueModel(m.get<std::string>()) : std::nullopt;

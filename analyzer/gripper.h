@@ -68,7 +68,8 @@ void ApplyLimits(const std::string& path, GripperSpec& spec);
 // ApplyLimits of a parsed document (`where` names it in errors).
 void ApplyLimitsJson(const nlohmann::json& j, const std::string& where, GripperSpec& spec);
 
-// Reads the model parameters present in j (tau_max_Nm, contact_lever_m, wedge_factor, model)
+// Reads the model parameters present in j (tau_max_Nm, contact_lever_m, wedge_factor,
+// jam_amplification, model)
 // into spec, checking each (> 0, finite); `where` names the file in errors.
 void ReadModelParams(const nlohmann::json& j, const std::string& where, GripperSpec& spec);
 

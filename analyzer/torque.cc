@@ -1,5 +1,6 @@
 #include "analyzer/torque.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <utility>
@@ -8,7 +9,6 @@ namespace graspscore {
 namespace {
 
 constexpr double kSupportSlack_m = 5e-4;  // a point or line support is this wide [m]
-constexpr double kFrictionCeiling = 1e3;   // μ* above this counts as never jamming [-]
 
 // (cos θ_k, sin θ_k) for θ_k = 2πk/K, computed once per K and thread.
 const std::vector<std::pair<double, double>>& DirectionTable(int K) {
@@ -22,26 +22,20 @@ const std::vector<std::pair<double, double>>& DirectionTable(int K) {
   return table;
 }
 
-// True when some λ > 0 puts o + λ·d in the support.
-bool TableCanBalance(const SupportRegion& s, const Eigen::Vector2d& o, const Eigen::Vector2d& d) {
+// The parameter λ > 0 of the centre of pressure o + λ·d that stays in the support, nearest
+// λ = 1 (1 when d = 0); nullopt when none does.
+std::optional<double> CentreOfPressure(const SupportRegion& s, const Eigen::Vector2d& o, const Eigen::Vector2d& d) {
   const LineClip c = ClipLine(s.hull_W, o, d, kSupportSlack_m);
-  return !c.empty() && c.hi > 0;
+  if (c.empty() || c.hi <= 0) return std::nullopt;
+  if (d.norm() <= 1e-12) return 1.0;
+  return std::clamp(1.0, std::max(c.lo, 1e-9), c.hi);
 }
 
-// μ* of one slide direction: the largest μ for which a centre of pressure
-// p'_P + μ·h·u + λ·(p'_C − p'_P), λ > 0, lies in the support. NaN when not even μ = 0 has
-// one (the support does not carry the CoM: the object is not at rest on it).
-double CriticalFriction(const SupportRegion& s, const Eigen::Vector2d& p_P, double h,
-                        const Eigen::Vector2d& D, const Eigen::Vector2d& u) {
-  if (!TableCanBalance(s, p_P, D)) return std::nan("");
-  if (h <= 0 || TableCanBalance(s, p_P + kFrictionCeiling * h * u, D))
-    return std::numeric_limits<double>::infinity();
-  double lo = 0, hi = kFrictionCeiling;
-  for (int i = 0; i < 60; ++i) {
-    const double mid = 0.5 * (lo + hi);
-    (TableCanBalance(s, p_P + mid * h * u, D) ? lo : hi) = mid;
-  }
-  return lo;
+// How far the support reaches ahead of the pivot along u [m].
+double Reach(const SupportRegion& s, const Eigen::Vector2d& p_P, const Eigen::Vector2d& u) {
+  double r = -std::numeric_limits<double>::infinity();
+  for (const Eigen::Vector2d& q : s.hull_W) r = std::max(r, (q - p_P).dot(u));
+  return r;
 }
 
 }  // namespace
@@ -61,11 +55,20 @@ std::optional<TorqueModel> ParseTorqueModel(std::string_view name) {
   return std::nullopt;
 }
 
+Eigen::Vector3d ContactLimitForm(const GraspFeatures& f, Eigen::Vector3d* offset_N) {
+  const double F = f.grip_force_N, mu = f.pad_friction, w = f.separation_m;
+  const double centred = 1 - std::clamp(f.pad_offset, 0.0, 1.0);
+  const double s = std::min(1.0, std::max(0.0, f.patch_share) / kFullPatchShare);
+  const double torsion = F * mu * (kEdgeTorsionShare + (1 - kEdgeTorsionShare) * s);
+  if (offset_N != nullptr) *offset_N = Eigen::Vector3d::Zero();
+  return {F * (kPressureLeverX_m * centred + mu * w), torsion, F * (kPressureLeverZ_m * centred + mu * w)};
+}
+
 Eigen::Vector3d GraspLimits(TorqueModel model, const ModelParams& p, const GraspFeatures& f) {
   if (model != TorqueModel::kContact) return p.tau_max_Nm;
-  const double F = f.grip_force_N, mu = f.pad_friction, w = f.separation_m;
-  const Eigen::Vector3d& c = p.contact_lever_m;
-  return {F * (c.x() + mu * w), F * mu * c.y(), F * (c.z() + mu * w)};
+  Eigen::Vector3d beta;
+  const Eigen::Vector3d alpha = ContactLimitForm(f, &beta);
+  return alpha.cwiseProduct(p.contact_lever_m) + beta;
 }
 
 Eigen::Vector3d LiftTorque_G(const Eigen::Matrix3d& R_WG, const Eigen::Vector3d& p_WP,
@@ -83,35 +86,43 @@ Eigen::Vector3d SlideTorque_G(const Eigen::Matrix3d& R_WG, const Eigen::Vector3d
   return R_WG.transpose() * (p_W - p_WP).cross(F_W);
 }
 
+double LimitAlong(const Eigen::Vector3d& a_G, const Eigen::Vector3d& limits_G) {
+  const double k = a_G.cwiseAbs().cwiseQuotient(limits_G).maxCoeff();
+  return k > 0 ? 1.0 / k : std::numeric_limits<double>::infinity();
+}
+
+double CriticalFriction(double wedge_friction, const Eigen::Vector3d& pitch_axis_G, double jam_weight_Nm,
+                        const Eigen::Vector3d& limits_G, const ModelParams& params) {
+  if (!std::isfinite(wedge_friction) || !(jam_weight_Nm > 0)) return std::numeric_limits<double>::infinity();
+  return params.wedge_factor * wedge_friction +
+         LimitAlong(pitch_axis_G, limits_G) / (params.jam_amplification * jam_weight_Nm);
+}
+
 TableSlide TableSlideLoad(const Eigen::Matrix3d& R_WG, const Eigen::Vector3d& p_WP,
                           const Eigen::Vector3d& p_WC, double mass_kg, double mu,
-                          double theta_rad, const SupportRegion& support) {
+                          double theta_rad, const SupportRegion& support,
+                          const Eigen::Vector3d& limits_G, const ModelParams& params) {
   TableSlide r;
   const double mg = mass_kg * kGravity;
   const Eigen::Vector2d u(std::cos(theta_rad), std::sin(theta_rad));
+  const Eigen::Vector3d u3(u.x(), u.y(), 0.0), v3 = Eigen::Vector3d::UnitZ().cross(u3);
   const Eigen::Vector2d P = p_WP.head<2>(), D = p_WC.head<2>() - P;
   const double h = p_WP.z() - support.z_W;
-  r.critical_friction = CriticalFriction(support, P, h, D, u);
+  const double reach = Reach(support, P, u);
+  r.pitch_axis_G = R_WG.transpose() * v3;
+  r.jam_weight_Nm = mg * std::max(h, 0.0);
+  r.wedge_friction = reach > 0 && h > 0 ? reach / h : std::numeric_limits<double>::infinity();
+  r.critical_friction = CriticalFriction(r.wedge_friction, r.pitch_axis_G, r.jam_weight_Nm, limits_G, params);
   r.normal_force_N = mg;
-  if (!(mu < r.critical_friction)) {  // jams (or the support does not carry the object)
-    r.jammed = !std::isnan(r.critical_friction);
-    r.tau_G = SlideTorque_G(R_WG, p_WP, p_WC, mass_kg, mu, theta_rad);
+  const Eigen::Vector3d thesis_G = SlideTorque_G(R_WG, p_WP, p_WC, mass_kg, mu, theta_rad);
+  if (mu >= r.critical_friction) {
+    r.jammed = true;
+    r.tau_G = thesis_G;
     return r;
   }
-  double lambda = 1.0;
-  if (D.norm() > 1e-12) {
-    const LineClip c = ClipLine(support.hull_W, P + mu * h * u, D, kSupportSlack_m);
-    if (c.hi < 1.0) lambda = c.hi;
-    else if (c.lo > 1.0) lambda = c.lo;
-  }
-  r.normal_force_N = mg / lambda;
-  const Eigen::Vector2d q2 = P + mu * h * u + lambda * D;
-  const Eigen::Vector3d q(q2.x(), q2.y(), support.z_W);
-  const Eigen::Vector3d u3(u.x(), u.y(), 0.0);
-  const double N = r.normal_force_N;
-  const Eigen::Vector3d tau_W = (q - p_WP).cross(N * Eigen::Vector3d::UnitZ() - mu * N * u3) +
-                                (p_WC - p_WP).cross(Eigen::Vector3d(0, 0, -mg));
-  r.tau_G = R_WG.transpose() * tau_W;
+  // The table takes the moment about the pitch axis; the yaw stays on the grasp.
+  r.tau_G = thesis_G - r.pitch_axis_G * (mu * mg * h);
+  if (const auto lambda = CentreOfPressure(support, P + mu * h * u, D)) r.normal_force_N = mg / *lambda;
   return r;
 }
 
@@ -119,10 +130,9 @@ double TorqueMargin(const Eigen::Vector3d& tau_G, const Eigen::Vector3d& tau_max
   return tau_G.cwiseAbs().cwiseQuotient(tau_max_Nm).maxCoeff();
 }
 
-double JamIndex(double table_friction, double critical_friction, double wedge_factor) {
+double JamIndex(double table_friction, double critical_friction) {
   if (!(critical_friction < std::numeric_limits<double>::infinity())) return 0.0;  // ∞ or NaN
-  return critical_friction > 0 ? wedge_factor * table_friction / critical_friction
-                               : std::numeric_limits<double>::infinity();
+  return critical_friction > 0 ? table_friction / critical_friction : std::numeric_limits<double>::infinity();
 }
 
 std::vector<double> SlideDirections(int K) {
@@ -152,13 +162,15 @@ SlideDirection AnalyzeSlideDirection(const TorqueScene& scene, const Pose& X_OG,
     d.margin = TorqueMargin(d.tau_G, limits);
     return d;
   }
-  const TableSlide t = TableSlideLoad(X_WG.linear(), p_WP, p_WC, scene.mass_kg,
-                                      scene.table_friction, theta_rad, scene.support);
+  const TableSlide t = TableSlideLoad(X_WG.linear(), p_WP, p_WC, scene.mass_kg, scene.table_friction,
+                                      theta_rad, scene.support, limits, scene.params);
   d.tau_G = t.tau_G;
   d.normal_force_N = t.normal_force_N;
   d.critical_friction = t.critical_friction;
-  d.margin = std::max(TorqueMargin(d.tau_G, limits),
-                      JamIndex(scene.table_friction, t.critical_friction, scene.params.wedge_factor));
+  d.wedge_friction = t.wedge_friction;
+  d.jam_weight_Nm = t.jam_weight_Nm;
+  d.pitch_axis_G = t.pitch_axis_G;
+  d.margin = std::max(TorqueMargin(d.tau_G, limits), JamIndex(scene.table_friction, t.critical_friction));
   return d;
 }
 
@@ -185,7 +197,8 @@ SlideResult AnalyzeSlide(const TorqueScene& scene, const Pose& X_OG, const Grasp
       const Eigen::Vector3d tau = c * a_G + s * b_G;
       const double m = tau.cwiseAbs().cwiseProduct(inv_max).maxCoeff();
       if (per_direction != nullptr)
-        (*per_direction)[static_cast<size_t>(k)] = {tau, scene.mass_kg * kGravity, std::numeric_limits<double>::infinity(), m};
+        (*per_direction)[static_cast<size_t>(k)] = {tau, scene.mass_kg * kGravity, std::numeric_limits<double>::infinity(),
+                                                    std::numeric_limits<double>::infinity(), 0.0, Eigen::Vector3d::Zero(), m};
       if (m > r.margin) {
         r.margin = m;
         r.tau_G = tau;
@@ -197,7 +210,7 @@ SlideResult AnalyzeSlide(const TorqueScene& scene, const Pose& X_OG, const Grasp
     for (int k = 0; k < K; ++k) {
       const SlideDirection d = AnalyzeSlideDirection(scene, X_OG, g, theta[static_cast<size_t>(k)]);
       if (per_direction != nullptr) (*per_direction)[static_cast<size_t>(k)] = d;
-      r.jammed |= JamIndex(scene.table_friction, d.critical_friction, scene.params.wedge_factor) >= 1.0;
+      r.jammed |= JamIndex(scene.table_friction, d.critical_friction) >= 1.0;
       if (d.margin > r.margin) {
         r.margin = d.margin;
         r.tau_G = d.tau_G;

@@ -9,7 +9,10 @@
 //            object's support region (quasi-static), which absorbs what it can of the
 //            friction's moment and jams the object when μ_t·h reaches the support's reach.
 //   contact  the table's slide model with limits that follow from the contacts: about x and
-//            z the two pads' friction couple F·(c + μ·w), about y their torsion F·μ·c_y.
+//            z the two pads' friction couple μ·F·w plus a pressure couple F·ℓ·(1 − o) that
+//            shrinks as the contacts move towards the pad's end (o: their offset from the
+//            pad's centre in half lengths), scaled by c_x, c_z; about y the pads' torsion
+//            F·μ·c_y, halved for an edge or point contact (GraspLimits).
 #pragma once
 
 #include <Eigen/Core>
@@ -26,9 +29,15 @@ namespace graspscore {
 
 inline constexpr double kGravity = 9.81;  // [m/s²]
 
-// The grasp's torque limits about G's axes under a model [N·m]: the constant box, or
-// (F·(c_x + μ·w), F·μ·c_y, F·(c_z + μ·w)) for the contact model.
+// The grasp's torque limits about G's axes under a model [N·m]: the constant box, or for the
+// contact model (c_x·F·(ℓ_x·(1 − o) + μ·w), c_y·F·μ·(1 + s)/2, c_z·F·(ℓ_z·(1 − o) + μ·w))
+// with s = min(1, patch_share / kFullPatchShare) (kEdgeTorsionShare of the torsion at
+// s = 0) and ℓ the pressure levers of model.h.
 Eigen::Vector3d GraspLimits(TorqueModel model, const ModelParams& params, const GraspFeatures& f);
+
+// The contact model's limits are linear in its parameters: L_i = α_i·c_i + β_i (β = 0 for
+// this model). Returns α and writes β [N·m] when given.
+Eigen::Vector3d ContactLimitForm(const GraspFeatures& f, Eigen::Vector3d* beta_Nm = nullptr);
 
 // Lift: τ_G = R_WGᵀ ((p_WC − p_WP) × (0, 0, −m g)) about the pivot P [N·m].
 Eigen::Vector3d LiftTorque_G(const Eigen::Matrix3d& R_WG, const Eigen::Vector3d& p_WP,
@@ -40,31 +49,51 @@ Eigen::Vector3d SlideTorque_G(const Eigen::Matrix3d& R_WG, const Eigen::Vector3d
                               const Eigen::Vector3d& p_WC, double mass_kg, double table_friction,
                               double theta_rad);
 
-// The table-aware slide along u (analyzer/README.md, "Sliding on the table"): the table's
-// normal force N acts at a centre of pressure q in the support region, its friction −μ_t·N·u
-// at q. Quasi-statically the table takes every moment about horizontal axes that a centre
-// of pressure inside the support can balance: q = p'_P + μ_t·h·u + λ·(p'_C − p'_P)
-// (primes: projections on the table, h: the pivot's height above the support), N = m·g/λ,
-// with λ = 1 when that point is in the support and otherwise the nearest λ > 0 that keeps
-// q in it. The load left on the grasp is then the yaw μ_t·m·g·s (s: the CoM's offset
-// from the pivot across u). When no λ > 0 keeps q in the support the friction's moment
-// tips the support's leading edge into the table: the object jams. μ* is the table
-// friction at which this direction starts to jam (∞ when it never does).
+// The table-aware slide along u (analyzer/README.md, "Sliding on the table"). The table's
+// normal force N and friction −μ_t·N·u act on the object's support region.
+//
+// Below jamming the table takes the friction's tipping moment: its centre of pressure moves
+// towards the leading edge, q = p'_P + μ_t·h·u + λ·(p'_C − p'_P) (primes: projections on
+// the table, h: the pivot's height above the support), N = m·g/λ with λ = 1 while that
+// point is in the support and the nearest λ > 0 that keeps it there otherwise (the normal
+// force grows as the centre of pressure reaches the edge). The load left on the grasp is the
+// yaw μ_t·m·g·s about the vertical (s: the CoM's offset from the pivot across u): the
+// thesis' torque without its part about the horizontal pitch axis v = ẑ × u.
+//
+// Jamming: when μ_t·h exceeds the reach r of the support ahead of the pivot, the friction's
+// moment about the pivot, N·(μ_t·h − r), grows with the normal force at the leading edge;
+// a grasp that gives about v (its limit there L_v, from the grasp's limits) lets that edge
+// dig into the table, which builds up to A·m·g of normal force (A = jam_amplification). The
+// direction jams once the normal force that makes the grasp give, L_v / (μ_t·h − r), is
+// within reach: μ_t ≥ μ* = κ·r/h + L_v / (A·m·g·h) (κ = wedge_factor). μ* is ∞ when the
+// support lies behind the pivot (r ≤ 0: a trailing object is dragged, it cannot jam).
 struct TableSlide {
   Eigen::Vector3d tau_G = Eigen::Vector3d::Zero();  // load on the grasp about the pivot [N·m]
-  double normal_force_N = 0.0;   // table's normal force N [N]
+  double normal_force_N = 0.0;   // table's normal force below jamming [N]
   double critical_friction = std::numeric_limits<double>::infinity();  // μ* [-]
+  double wedge_friction = std::numeric_limits<double>::infinity();     // r/h (∞ for r ≤ 0) [-]
+  double jam_weight_Nm = 0.0;    // m·g·h [N·m]
+  Eigen::Vector3d pitch_axis_G = Eigen::Vector3d::Zero();  // v = ẑ × u in G
   bool jammed = false;           // μ_t ≥ μ* (the torque is then the thesis' one)
 };
 TableSlide TableSlideLoad(const Eigen::Matrix3d& R_WG, const Eigen::Vector3d& p_WP,
                           const Eigen::Vector3d& p_WC, double mass_kg, double table_friction,
-                          double theta_rad, const SupportRegion& support);
+                          double theta_rad, const SupportRegion& support,
+                          const Eigen::Vector3d& limits_G, const ModelParams& params);
+
+// The critical friction μ* = κ·μ_w + L_v / (A·w) of a direction from its wedge friction μ_w,
+// its pitch axis in G, its jam weight w = m·g·h and the grasp's limits (∞ when μ_w is).
+double CriticalFriction(double wedge_friction, const Eigen::Vector3d& pitch_axis_G, double jam_weight_Nm,
+                        const Eigen::Vector3d& limits_G, const ModelParams& params);
+
+// The largest couple along the unit axis a_G that the limits admit: 1 / max_i |a_i| / L_i.
+double LimitAlong(const Eigen::Vector3d& a_G, const Eigen::Vector3d& limits_G);
 
 // max_i |τ_G,i| / τmax_i (unitless; ≤ 1 is stable).
 double TorqueMargin(const Eigen::Vector3d& tau_G, const Eigen::Vector3d& tau_max_Nm);
 
-// The jam share wedge_factor·μ_t / μ* (0 when μ* = ∞; ≥ 1 jams).
-double JamIndex(double table_friction, double critical_friction, double wedge_factor);
+// The jam share μ_t / μ* (0 when μ* = ∞; ≥ 1 jams).
+double JamIndex(double table_friction, double critical_friction);
 
 // Slide direction angles θ_k = 2πk/K [rad], k = 0..K−1.
 std::vector<double> SlideDirections(int K);
@@ -81,6 +110,9 @@ struct SlideDirection {
   Eigen::Vector3d tau_G = Eigen::Vector3d::Zero();  // load on the grasp [N·m]
   double normal_force_N = 0.0;                      // table's normal force [N]
   double critical_friction = std::numeric_limits<double>::infinity();  // μ* (table models)
+  double wedge_friction = std::numeric_limits<double>::infinity();     // r/h (table models)
+  double jam_weight_Nm = 0.0;                       // m·g·h (table models) [N·m]
+  Eigen::Vector3d pitch_axis_G = Eigen::Vector3d::Zero();  // v = ẑ × u in G
   double margin = 0.0;  // max(torque margin, jam index)
 };
 

@@ -28,6 +28,7 @@ struct CalibrationArgs {
   double recall_floor = 0.5;
   int bootstrap = 100;
   std::string gripper;
+  std::string model;
   std::string pad_model;
   std::string scene;
   std::string params;
@@ -54,6 +55,7 @@ int RunCalibration(const CalibrationArgs& args) {
   o.calibration.recall_floor = args.recall_floor;
   o.calibration.bootstrap = args.bootstrap;
   o.gripper = LoadGripperArg(args.gripper, "");
+  o.model = ParseModelArg(args.model);
   if (!args.scene.empty()) o.scene = SceneOptionsFromJson(ReadJsonFile(args.scene), args.scene);
   if (!args.pad_model.empty()) o.scene.pad.model = PadModelFromName(args.pad_model, "--pad-model", "");
   if (!args.params.empty()) o.validator = ValidatorParamsFromJson(ReadJsonFile(args.params), args.params);
@@ -114,6 +116,9 @@ void AddExperiment(CLI::App& app, Runner& run) {
   cal->add_option("--gripper", args->gripper,
                   "graspscore.gripper/1 spec (default: shipped Fetch); its model is the default and its "
                   "parameters are every model's prior");
+  cal->add_option("--model", args->model,
+                  "the model whose fit is written to DIR/limits.json and named the default in the summary; every "
+                  "model is evaluated (" + ModelHelp() + ")");
   cal->add_option("--pad-model", args->pad_model, "pad contact model: dome, box or grid (default: the scene's)")
       ->check(CLI::IsMember({"dome", "box", "grid"}));
   cal->add_option("--scene", args->scene, "scene options JSON (see mjcf/README.md)");

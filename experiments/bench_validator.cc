@@ -46,13 +46,15 @@ int main(int argc, char** argv) {
   const int repeats = argc > 2 ? std::atoi(argv[2]) : 2;
   InstallMujocoHandlers();
 
-  const ObjectModel hammer = LoadObject("hammer", std::nullopt);
+  ObjectModel hammer = LoadObject("hammer", std::nullopt);
   const GripperSpec spec = DefaultGripperSpec();
+  const Scene scene = BuildScene(hammer, spec, SceneOptions{});
+  hammer.X_WO = scene.X_WO_settled;  // proposed where it came to rest, as the pipeline does
+  const ValidatorParams params;
   ProposerParams pp;
   pp.count = n_grasps;
+  pp.approach = params.Approach();
   const std::vector<Grasp> grasps = ProposalGrasps(ProposeGrasps(hammer, spec, pp));
-  const Scene scene = BuildScene(hammer, spec, SceneOptions{});
-  const ValidatorParams params;
   std::printf("hammer (%.2f kg), %zu proposed grasps, pad model %s, time step %.4f s, %u hardware threads\n\n",
               hammer.props_O.mass_kg, grasps.size(), PadModelName(scene.options.pad.model),
               scene.model->opt.timestep, std::thread::hardware_concurrency());
@@ -63,7 +65,7 @@ int main(int argc, char** argv) {
   std::vector<Grasp> feasible;
   for (const Grasp& g : grasps)
     if (runner.Prepare(g, 0).feasible) feasible.push_back(g);
-  const TestSpec lift{TestKind::kLift, -1, 0, 0}, hold{TestKind::kHold, -1, 0, 0};
+  const TestSpec lift{TestKind::kLift, -1, 0, 0, std::nullopt}, hold{TestKind::kHold, -1, 0, 0, std::nullopt};
   const std::vector<TestSpec> slides = MakeTests(false, false, true, 8);
   TestStats stats[3];
   for (int rep = 0; rep < repeats; ++rep) {
@@ -151,7 +153,31 @@ int main(int argc, char** argv) {
               "%.0f steps on average (%d grasp validations)\n",
               grasp_cpu / n, worst, static_cast<double>(grasp_steps) / n, n);
 
-  // 4. The batch runner on 1 and 2 threads (wall time; same records).
+  // 4. The critical loads of one grasp from one approach: (i) the weight ramp and (ii) the six
+  //    couples (target ≤ 2.5 s CPU), and (iii) the 8 friction ramps.
+  std::vector<TestSpec> weight_couples, frictions;
+  for (const TestSpec& t : MakeTests(TestSelection{false, false, false, true, false, 8}))
+    (t.critical->load == CriticalLoadKind::kFriction ? frictions : weight_couples).push_back(t);
+  double wc_cpu = 0, wc_worst = 0, fr_cpu = 0;
+  int m = 0;
+  for (int rep = 0; rep < repeats; ++rep)
+    for (const Grasp& g : feasible) {
+      double c0 = ThreadCpu();
+      const PreparedGrasp p = runner.Prepare(g, 0);
+      for (const TestSpec& t : weight_couples) benchmark::DoNotOptimize(runner.Run(p, t).steps);
+      const double c = ThreadCpu() - c0;
+      wc_cpu += c;
+      wc_worst = std::max(wc_worst, c);
+      c0 = ThreadCpu();
+      for (const TestSpec& t : frictions) benchmark::DoNotOptimize(runner.Run(p, t).steps);
+      fr_cpu += ThreadCpu() - c0;
+      ++m;
+    }
+  std::printf("\ncritical loads of one grasp: weight + 6 couples %.3f s CPU on average (%.3f s at most; target <= 2.5 s), "
+              "8 friction ramps %.3f s (%d grasps)\n",
+              wc_cpu / m, wc_worst, fr_cpu / m, m);
+
+  // 5. The batch runner on 1 and 2 threads (wall time; same records).
   BatchOptions options;
   options.tests = all;
   double wall[2] = {0, 0};

@@ -138,12 +138,7 @@ PipelineResult RunPipeline(const ObjectModel& object, const PipelineOptions& o, 
     if (r.calibration) {
       r.limits = LimitsToJson(*r.calibration, "graspscore run on " + object.name + " (in-sample: one object)");
       WriteJsonFile(path("limits.json"), *r.limits);
-      for (const std::string& n : IdentificationNotes(r.calibration->fit)) {
-        r.notes.push_back(n);
-        log("  " + n);
-      }
-    } else {
-      log("  " + r.notes.back());
+      for (const std::string& n : IdentificationNotes(r.calibration->fit)) r.notes.push_back(n);
     }
   }
 

@@ -649,7 +649,8 @@ ReportSummary WriteReport(const ReportInput& input, const ReportOptions& options
     if (L.value("model", std::string()) == "contact" && L.contains("contact_lever_m"))
       h += "<tr><th>contact levers c</th><td>" + Esc(JsonText(L["contact_lever_m"])) + " m</td></tr>";
     if (L.contains("wedge_factor") && L.value("model", std::string()) != "thesis")
-      h += "<tr><th>wedge factor</th><td>" + Esc(JsonText(L["wedge_factor"])) + "</td></tr>";
+      h += "<tr><th>slide model</th><td>wedge factor " + Esc(JsonText(L["wedge_factor"])) + ", jam amplification " +
+           Esc(JsonText(L.value("jam_amplification", nlohmann::json()))) + "</td></tr>";
     if (L.contains("margin_threshold") && L["margin_threshold"].is_number())
       h += "<tr><th>fitted margin threshold</th><td>" + FormatSig(L["margin_threshold"].get<double>(), 4) + "</td></tr>";
     if (L.contains("source") && L["source"].is_string())
@@ -675,11 +676,12 @@ ReportSummary WriteReport(const ReportInput& input, const ReportOptions& options
         h += "<table><tr><th>parameter</th><th>value</th><th>prior</th><th>identified</th><th>interval</th>"
              "<th>evidence below / above</th><th>why</th></tr>";
         std::vector<nlohmann::json> rows(L["fit"]["axes"].begin(), L["fit"]["axes"].end());
-        if (L["fit"].contains("wedge_factor")) {
-          nlohmann::json w = L["fit"]["wedge_factor"];
-          w["parameter"] = "wedge_factor";
-          rows.push_back(w);
-        }
+        for (const char* name : {"wedge_factor", "jam_amplification"})
+          if (L["fit"].contains(name)) {
+            nlohmann::json w = L["fit"][name];
+            w["parameter"] = name;
+            rows.push_back(w);
+          }
         for (const nlohmann::json& a : rows) {
           if (!a.is_object()) continue;
           const bool identified = a.value("identified", false);

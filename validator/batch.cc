@@ -39,24 +39,21 @@ std::optional<double> DirectionDeg(const TestSpec& t) {
   return 360.0 * t.direction_index / t.directions;
 }
 
-std::string CriticalKey(const std::string& grasp_id, CriticalLoadKind load, int signed_axis,
+std::string CriticalKey(const std::string& grasp_id, CriticalLoadKind load, const std::string& couple,
                         std::optional<double> direction_deg) {
-  return grasp_id + '\x1f' + "critical" + '\x1f' + CriticalLoadName(load) + '\x1f' +
-         std::to_string(signed_axis) + '\x1f' + DirectionText(direction_deg);
+  return grasp_id + '\x1f' + "critical" + '\x1f' + CriticalLoadName(load) + '\x1f' + couple + '\x1f' +
+         DirectionText(direction_deg);
 }
 
 std::string TestKey(const std::string& grasp_id, const TestSpec& t) {
   if (!t.critical) return RecordKey(grasp_id, t.kind, DirectionDeg(t));
   const CriticalSpec& c = *t.critical;
-  return CriticalKey(grasp_id, c.load, c.load == CriticalLoadKind::kCouple ? c.sign * (c.axis + 1) : 0,
-                     c.load == CriticalLoadKind::kFriction ? DirectionDeg(t) : std::nullopt);
+  return CriticalKey(grasp_id, c.load, c.couple, c.load == CriticalLoadKind::kFriction ? DirectionDeg(t) : std::nullopt);
 }
 
 std::string RecordKey(const RolloutResult& r) { return TestKey(r.grasp_id, r.test); }
 
 namespace {
-
-constexpr const char* kSignedAxes[3][2] = {{"+x", "-x"}, {"+y", "-y"}, {"+z", "-z"}};
 
 nlohmann::json CriticalToJson(const RolloutResult& r, const RecordContext& context) {
   const CriticalSpec& spec = *r.test.critical;
@@ -66,7 +63,7 @@ nlohmann::json CriticalToJson(const RolloutResult& r, const RecordContext& conte
   j["grasp_id"] = r.grasp_id;
   j["test"] = "critical";
   j["load"] = CriticalLoadName(spec.load);
-  if (spec.load == CriticalLoadKind::kCouple) j["axis"] = kSignedAxes[spec.axis][spec.sign < 0 ? 1 : 0];
+  if (spec.load == CriticalLoadKind::kCouple) j["axis"] = spec.couple;
   const std::optional<double> deg = DirectionDeg(r.test);
   if (spec.load == CriticalLoadKind::kFriction) j["direction_deg"] = deg ? *deg : 0.0;
   j["outcome"] = OutcomeName(r.outcome);
@@ -162,15 +159,14 @@ std::set<std::string> ReadDoneKeys(const std::string& path) {
     if (test == "critical") {
       const auto load = ParseCriticalLoad(j.value("load", ""));
       if (!load) ThrowInput(where, "load", "expected \"weight\", \"couple\" or \"friction\"");
-      int signed_axis = 0;
+      std::string couple;
       if (*load == CriticalLoadKind::kCouple) {
-        const std::string a = j.value("axis", "");
-        if (a.size() != 2 || a[1] < 'x' || a[1] > 'z') ThrowInput(where, "axis", "expected \"+x\" ... \"-z\"");
-        signed_axis = (a[0] == '-' ? -1 : 1) * (a[1] - 'x' + 1);
+        couple = j.value("axis", "");
+        if (!CoupleAxis(couple)) ThrowInput(where, "axis", "expected a couple axis (\"+x\", ..., \"+x-y\"), got \"" + couple + "\"");
       }
       std::optional<double> deg;
       if (*load == CriticalLoadKind::kFriction) deg = Number(j, "direction_deg", where, 0.0);
-      keys.insert(CriticalKey(grasp, *load, signed_axis, deg));
+      keys.insert(CriticalKey(grasp, *load, couple, deg));
       continue;
     }
     const auto kind = ParseTestKind(test.get<std::string>());

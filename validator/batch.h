@@ -53,8 +53,8 @@ BatchSummary RunBatch(const Scene& scene, const ValidatorParams& params,
 // Identifies a record for --resume: grasp id, test and (slides) direction.
 std::string RecordKey(const std::string& grasp_id, TestKind test, std::optional<double> direction_deg);
 
-// The key of one ramp of the critical test (signed_axis: ±1..3 for couples, else 0).
-std::string CriticalKey(const std::string& grasp_id, CriticalLoadKind load, int signed_axis,
+// The key of one ramp of the critical test (couple: its name, else "").
+std::string CriticalKey(const std::string& grasp_id, CriticalLoadKind load, const std::string& couple,
                         std::optional<double> direction_deg);
 
 // The key of a test of a grasp (RecordKey or CriticalKey).

@@ -48,6 +48,9 @@ const std::vector<DoubleField>& DoubleFields() {
       {"min_score_rotation_rad", &ValidatorParams::min_score_rotation_rad},
       {"critical_time_constant_s", &ValidatorParams::critical_time_constant_s},
       {"critical_relax_s", &ValidatorParams::critical_relax_s},
+      {"critical_search_time_constant_s", &ValidatorParams::critical_search_time_constant_s},
+      {"critical_search_rad", &ValidatorParams::critical_search_rad},
+      {"critical_restart_share", &ValidatorParams::critical_restart_share},
       {"critical_weight_start", &ValidatorParams::critical_weight_start},
       {"critical_weight_max", &ValidatorParams::critical_weight_max},
       {"critical_couple_start_Nm", &ValidatorParams::critical_couple_start_Nm},
@@ -84,6 +87,10 @@ void CheckValidatorParams(const ValidatorParams& p, const std::string& where) {
   Positive(p.infeasible_penetration_m, where, "infeasible_penetration_m");
   Positive(p.test_ramp_time_s, where, "test_ramp_time_s");
   Positive(p.critical_time_constant_s, where, "critical_time_constant_s");
+  Positive(p.critical_search_time_constant_s, where, "critical_search_time_constant_s");
+  Positive(p.critical_search_rad, where, "critical_search_rad");
+  if (!(p.critical_restart_share > 0 && p.critical_restart_share <= 1))
+    ThrowInput(where, "critical_restart_share", "must be in (0, 1], got " + FormatNumber(p.critical_restart_share));
   for (const auto& [lo, hi, name] :
        {std::tuple{p.critical_weight_start, p.critical_weight_max, "critical_weight_max"},
         std::tuple{p.critical_couple_start_Nm, p.critical_couple_max_Nm, "critical_couple_max_Nm"},

@@ -67,11 +67,19 @@ struct ValidatorParams {
   double rest_rotation_rate_radps = 1e-3;  // [rad/s]
   double rest_slip_rate_mps = 1e-4;     // [m/s]
 
-  // critical (validator/README.md, "Critical loads"): from the grasped state one load at a
-  // time grows exponentially, v(t) = v_start·e^{t/T}, until the object turns (rotated_rad),
-  // slips or drops, or the ramp reaches its maximum (censored: "held").
-  double critical_time_constant_s = 1.0;  // T of every ramp [s]
-  double critical_relax_s = 0.1;          // wait once the load is on the grasp, before a ramp [s]
+  // critical (validator/README.md, "Critical loads"): one load at a time grows exponentially
+  // from the grasped state, v(t) = v_start·e^{t/T}, until the object has turned rotated_rad
+  // (the one failure criterion), slips or drops, or the ramp reaches its maximum (censored:
+  // "held"). Each ramp runs twice: a quick search (T = critical_search_time_constant_s,
+  // stopped at critical_search_rad) finds roughly where the grasp gives, then from the
+  // grasped state again the load starts at critical_restart_share of that and grows slowly
+  // (T = critical_time_constant_s), so that the onset is that of a load held, not of a load
+  // racing past the limit while the object turns.
+  double critical_time_constant_s = 8.0;  // T of the measuring ramp [s]
+  double critical_search_time_constant_s = 0.25;  // T of the search [s]
+  double critical_search_rad = 1 * kDegree;       // the search stops once the object turned this [rad]
+  double critical_restart_share = 0.8;    // the measuring ramp starts at this share of the search's onset [-]
+  double critical_relax_s = 1.0;          // under the load before a ramp; failing here is "below" [s]
   double critical_weight_start = 0.25;    // weight at the object's CoM: from this multiple of m·g [-]
   double critical_weight_max = 64.0;      // ... up to this [-]
   double critical_couple_start_Nm = 0.02; // couple about a ±axis of G, gravity on: from [N·m]

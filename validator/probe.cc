@@ -56,8 +56,8 @@ std::vector<CriticalSpec> RampsOf(const ProbeParams& p) {
   std::vector<CriticalSpec> out;
   for (int a = 0; a < 3; ++a) {
     if (!p.axes[static_cast<size_t>(a)]) continue;
-    out.push_back({CriticalLoadKind::kCouple, a, 1});
-    if (p.both_signs) out.push_back({CriticalLoadKind::kCouple, a, -1});
+    out.push_back({CriticalLoadKind::kCouple, a, 1, CoupleName(a, 1)});
+    if (p.both_signs) out.push_back({CriticalLoadKind::kCouple, a, -1, CoupleName(a, -1)});
   }
   return out;
 }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <random>
 
 #include "analyzer/error.h"
@@ -77,23 +78,30 @@ std::vector<TestSpec> MakeTests(const TestSelection& sel) {
   if (sel.slide)
     for (int k = 0; k < K; ++k) tests.push_back({TestKind::kSlide, k, K, theta[static_cast<size_t>(k)], std::nullopt});
   if (sel.critical) {
-    tests.push_back({TestKind::kHold, -1, 0, 0, CriticalSpec{CriticalLoadKind::kWeight, -1, 1}});
+    tests.push_back({TestKind::kHold, -1, 0, 0, CriticalSpec{CriticalLoadKind::kWeight, -1, 1, ""}});
     for (int a = 0; a < 3; ++a)
       for (int sign : {1, -1})
-        tests.push_back({TestKind::kHold, -1, 0, 0, CriticalSpec{CriticalLoadKind::kCouple, a, sign}});
+        tests.push_back({TestKind::kHold, -1, 0, 0, CriticalSpec{CriticalLoadKind::kCouple, a, sign, CoupleName(a, sign)}});
+    if (sel.diagonals)
+      for (int a = 0; a < 3; ++a)
+        for (int b = a + 1; b < 3; ++b)
+          for (int sa : {1, -1})
+            for (int sb : {1, -1})
+              tests.push_back({TestKind::kHold, -1, 0, 0,
+                               CriticalSpec{CriticalLoadKind::kCouple, -1, 1, CoupleName(a, sa, b, sb)}});
     for (int k = 0; k < K; ++k)
       tests.push_back({TestKind::kSlide, k, K, theta[static_cast<size_t>(k)],
-                       CriticalSpec{CriticalLoadKind::kFriction, -1, 1}});
+                       CriticalSpec{CriticalLoadKind::kFriction, -1, 1, ""}});
   }
   return tests;
 }
 
 std::vector<TestSpec> MakeTests(bool lift, bool hold, bool slide, int slide_directions) {
-  return MakeTests(TestSelection{lift, hold, slide, false, slide_directions});
+  return MakeTests(TestSelection{lift, hold, slide, false, false, slide_directions});
 }
 
 TestSelection ParseTests(const std::string& list, int slide_directions, const std::string& where) {
-  TestSelection sel{false, false, false, false, slide_directions};
+  TestSelection sel{false, false, false, false, false, slide_directions};
   size_t start = 0;
   while (start <= list.size()) {
     const size_t comma = std::min(list.find(',', start), list.size());
@@ -102,7 +110,8 @@ TestSelection ParseTests(const std::string& list, int slide_directions, const st
     else if (name == "hold") sel.hold = true;
     else if (name == "slide") sel.slide = true;
     else if (name == "critical") sel.critical = true;
-    else ThrowInput(where, "", "unknown test \"" + name + "\" (expected lift, hold, slide or critical)");
+    else if (name == "diagonals") sel.critical = sel.diagonals = true;
+    else ThrowInput(where, "", "unknown test \"" + name + "\" (expected lift, hold, slide, critical or diagonals)");
     start = comma + 1;
   }
   return sel;
@@ -493,8 +502,8 @@ RolloutResult RolloutRunner::RunTest(const PreparedGrasp& prepared, const TestSp
   return r;
 }
 
-// What a step of a critical ramp shows: nothing yet, or the onset (rotated, slipped,
-// dropped) or a simulation error.
+// What a step of a critical ramp shows: nothing yet, or the onset (rotated beyond
+// `onset_rad`, slipped, dropped) or a simulation error.
 struct RolloutRunner::Monitor {
   RolloutRunner& runner;
   const PreparedGrasp& prepared;
@@ -502,7 +511,7 @@ struct RolloutRunner::Monitor {
   int no_contact = 0;
   std::string error;
 
-  Outcome Check() {
+  Outcome Check(double onset_rad) {
     mjData* d = runner.d_.get();
     if (DataWarningCount(d) > 0) {
       error = "MuJoCo warning: " + DataWarningText(d);
@@ -519,7 +528,7 @@ struct RolloutRunner::Monitor {
     bool plus, minus, palm, table;
     no_contact = runner.PadContacts(&plus, &minus, &palm, &table) ? 0 : no_contact + 1;
     if (no_contact >= n_drop || slip > p.dropped_slip_m) return Outcome::kDropped;
-    if (RotationAngle(prepared.X_GO_ref.linear(), X_GO.linear()) > p.rotated_rad) return Outcome::kRotated;
+    if (RotationAngle(prepared.X_GO_ref.linear(), X_GO.linear()) > onset_rad) return Outcome::kRotated;
     if (slip > p.slipped_m) return Outcome::kSlipped;
     return Outcome::kStable;
   }
@@ -530,7 +539,7 @@ RolloutResult RolloutRunner::RunCritical(const PreparedGrasp& prepared, const Te
   const mjModel* m = scene_.model.get();
   mjData* d = d_.get();
   const SceneIds& ids = scene_.ids;
-  const double dt = m->opt.timestep, T = p_.critical_time_constant_s;
+  const double dt = m->opt.timestep;
   const double weight_N = -m->body_mass[ids.object_body] * m->opt.gravity[2];
   mj_kinematics(m, d);
   const Eigen::Matrix3d R_WG = BodyPose(d, ids.gripper_body).linear();
@@ -538,121 +547,148 @@ RolloutResult RolloutRunner::RunCritical(const PreparedGrasp& prepared, const Te
   const Eigen::Vector3d lever_G = prepared.X_GO_ref * scene_.object.props_O.com_m - prepared.pivot_G;
   const Eigen::Vector3d weight_tau_G = lever_G.cross(R_WG.transpose() * Eigen::Vector3d(0, 0, -weight_N));
   Monitor monitor{*this, prepared, std::max(1, Steps(p_.dropped_no_contact_s, dt)), 0, ""};
+  const mjModel* model = m;  // the friction ramps step a copy whose table friction they change
+  double* table_mu = nullptr;
+  if (spec.load == CriticalLoadKind::kFriction) {
+    if (!own_model_) own_model_.reset(mj_copyModel(nullptr, m));
+    model = own_model_.get();
+    table_mu = own_model_->geom_friction + 3 * ids.table_geom;
+  }
+
+  // The ramped load: what setting it to v does each step, and the torque about the pivot it
+  // gives (none for friction).
+  double v_start = 0, v_max = 0;
+  std::function<void(double)> apply;
+  std::function<Eigen::Vector3d(double)> load = [](double) -> Eigen::Vector3d { return Eigen::Vector3d::Zero(); };
+  Eigen::Vector3d couple_G = Eigen::Vector3d::Zero();
+  const Eigen::Vector3d u(std::cos(test.direction_rad), std::sin(test.direction_rad), 0);
+  Eigen::Vector3d hand0 = Eigen::Vector3d::Zero();
+  int hand_step = 0;
+  const Motion slide(p_.slide_speed_mps * 1e3, p_.slide_speed_mps, p_.test_ramp_time_s);  // long: the ramp ends first
+  const auto move_hand = [&] {
+    const Eigen::Vector3d p = hand0 + u * slide.At(++hand_step * dt);
+    mju_copy3(d->mocap_pos + 3 * ids.hand_mocap, p.data());
+  };
+  switch (spec.load) {
+    case CriticalLoadKind::kWeight:
+      v_start = p_.critical_weight_start, v_max = p_.critical_weight_max;
+      apply = [&](double k) { SetObjectForce((1 - k) * weight_N); };
+      load = [&](double k) -> Eigen::Vector3d { return k * weight_tau_G; };
+      break;
+    case CriticalLoadKind::kCouple:
+      v_start = p_.critical_couple_start_Nm, v_max = p_.critical_couple_max_Nm;
+      couple_G = CoupleAxis(spec.couple).value();
+      apply = [&](double c) { SetObjectTorque(c * (BodyPose(d, ids.gripper_body).linear() * couple_G)); };
+      load = [&](double c) -> Eigen::Vector3d { return weight_tau_G + c * couple_G; };
+      break;
+    case CriticalLoadKind::kFriction:
+      v_start = p_.critical_friction_start, v_max = p_.critical_friction_max;
+      apply = [&](double mu) {
+        move_hand();
+        *table_mu = mu;
+      };
+      break;
+  }
+
+  int steps = 0;
+  // Steps n times (pre(i) before each) and returns the first onset beyond onset_rad.
+  const auto run = [&](int n, double onset_rad, const auto& pre) {
+    for (int i = 1; i <= n; ++i) {
+      pre(i);
+      mj_step(model, d);
+      ++total_steps_;
+      ++steps;
+      if (const Outcome o = monitor.Check(onset_rad); o != Outcome::kStable) return o;
+    }
+    return Outcome::kStable;
+  };
+  // From the grasped state: brings the load onto the grasp at the ramp's first value v0 and
+  // waits critical_relax_s (for friction: the hand gets up to speed at μ = v0).
+  const auto setup = [&](double v0) {
+    Restore(snapshot_);
+    monitor.no_contact = 0;
+    mj_kinematics(m, d);
+    hand0 = Eigen::Vector3d(d->mocap_pos + 3 * ids.hand_mocap);
+    hand_step = 0;
+    const int n_relax = Steps(p_.critical_relax_s, dt);
+    switch (spec.load) {
+      case CriticalLoadKind::kWeight:
+        TableAway();
+        return run(n_relax, p_.rotated_rad, [&](int) { apply(v0); });
+      case CriticalLoadKind::kCouple: {
+        TableAway();
+        const int n_load = Steps(p_.hold_load_ramp_s, dt);
+        return run(n_load + n_relax, p_.rotated_rad, [&](int i) {
+          SetObjectForce(i >= n_load ? 0.0 : weight_N * 0.5 * (1 + std::cos(kPi * i / n_load)));
+          apply(v0);
+        });
+      }
+      case CriticalLoadKind::kFriction:
+        return run(Steps(p_.test_ramp_time_s, dt), p_.rotated_rad, [&](int) { apply(v0); });
+    }
+    return Outcome::kSimError;
+  };
+  // The exponential ramp from v0 (T, stopped at onset_rad): the outcome and the last two values.
+  struct Onset {
+    Outcome outcome = Outcome::kStable;
+    double value = 0, prev = 0;
+    bool first_step = false;
+  };
+  const auto ramp = [&](double v0, double T, double onset_rad) {
+    Onset on;
+    const int n = static_cast<int>(std::ceil(T * std::log(v_max / v0) / dt));
+    double v = v0, prev = v0;
+    int i = 0;
+    on.outcome = run(n, onset_rad, [&](int k) {
+      prev = v;
+      v = std::min(v_max, v0 * std::exp(k * dt / T));
+      apply(v);
+      i = k;
+    });
+    on.value = on.outcome == Outcome::kStable ? v_max : v;
+    on.prev = on.outcome == Outcome::kStable ? v_max : prev;
+    on.first_step = i <= 1;
+    return on;
+  };
 
   RolloutResult r;
   r.critical = CriticalResult{};
   CriticalResult& c = *r.critical;
-  int steps = 0;
-  // Steps once (with `model`) and reports the onset, if any.
-  const auto step = [&](const mjModel* model) {
-    mj_step(model, d);
-    ++total_steps_;
-    ++steps;
-    return monitor.Check();
-  };
-  const auto finish = [&](Outcome o, Censoring censoring) {
+  const auto finish = [&](Outcome o, Censoring censoring, double value, double prev) {
     r.outcome = o;
-    c.censoring = censoring;
     r.steps = steps;
+    c.censoring = censoring;
+    c.value = value;
+    c.value_prev = prev;
+    c.tau_G = load(value);
+    c.tau_prev_G = load(prev);
     r.reason = o == Outcome::kSimError ? monitor.error
                : censoring == Censoring::kHeld ? "held to the ramp's maximum"
                : censoring == Censoring::kBelow ? std::string("failed before the ramp: ") + OutcomeName(o)
                                                 : std::string("onset: ") + OutcomeName(o);
-    if (o == Outcome::kRotated || o == Outcome::kSlipped || o == Outcome::kDropped) r.rotation_rad = 0;
     return r;
   };
-  // Runs the ramp v(i) = start·e^{i·dt/T} ≤ max; `apply` sets the load for a value, `load`
-  // gives the torque about the pivot for it.
-  const auto ramp = [&](double start, double max, const mjModel* model, const auto& apply, const auto& load) {
-    const int n = static_cast<int>(std::ceil(T * std::log(max / start) / dt));
-    double prev = start;
-    for (int i = 1; i <= n; ++i) {
-      const double v = std::min(max, start * std::exp(i * dt / T));
-      apply(v);
-      const Outcome o = step(model);
-      if (o != Outcome::kStable) {
-        c.value = v, c.value_prev = prev, c.tau_G = load(v), c.tau_prev_G = load(prev);
-        return finish(o, o == Outcome::kSimError ? Censoring::kNone : Censoring::kNone);
-      }
-      prev = v;
-    }
-    c.value = c.value_prev = max, c.tau_G = c.tau_prev_G = load(max);
-    return finish(Outcome::kStable, Censoring::kHeld);
-  };
-  // Waits n steps under a load being applied; reports an onset there as "below".
-  const auto wait = [&](int n, double start, const auto& apply, const auto& load) -> std::optional<RolloutResult> {
-    for (int i = 1; i <= n; ++i) {
-      apply(i);
-      const Outcome o = step(m);
-      if (o == Outcome::kStable) continue;
-      c.value = start, c.value_prev = 0, c.tau_G = load(start), c.tau_prev_G = c.tau_G;
-      return finish(o, o == Outcome::kSimError ? Censoring::kNone : Censoring::kBelow);
-    }
-    return std::nullopt;
-  };
-  const int n_relax = Steps(p_.critical_relax_s, dt);
   try {
-    switch (spec.load) {
-      case CriticalLoadKind::kWeight: {
-        const double k0 = p_.critical_weight_start;
-        const auto load = [&](double k) -> Eigen::Vector3d { return k * weight_tau_G; };
-        const auto apply = [&](double k) { SetObjectForce((1 - k) * weight_N); };
-        TableAway();
-        if (auto early = wait(n_relax, k0, [&](int) { apply(k0); }, load)) return *early;
-        return ramp(k0, p_.critical_weight_max, m, apply, load);
-      }
-      case CriticalLoadKind::kCouple: {
-        const double c0 = p_.critical_couple_start_Nm;
-        const Eigen::Vector3d axis_G = spec.sign * Eigen::Vector3d::Unit(spec.axis);
-        const auto load = [&](double v) -> Eigen::Vector3d { return weight_tau_G + v * axis_G; };
-        const auto apply = [&](double v) {
-          const Pose X_WG = BodyPose(d, ids.gripper_body);  // the couple follows the hand
-          SetObjectTorque(v * (X_WG.linear() * axis_G));
-        };
-        TableAway();
-        const int n_load = Steps(p_.hold_load_ramp_s, dt);
-        const auto transfer = [&](int i) {
-          SetObjectForce(i >= n_load ? 0.0 : weight_N * 0.5 * (1 + std::cos(kPi * i / n_load)));
-        };
-        if (auto early = wait(n_load + n_relax, c0, transfer, [&](double) -> Eigen::Vector3d { return weight_tau_G; }))
-          return *early;
-        return ramp(c0, p_.critical_couple_max_Nm, m, apply, load);
-      }
-      case CriticalLoadKind::kFriction: {
-        if (!own_model_) own_model_.reset(mj_copyModel(nullptr, m));
-        mjModel* mm = own_model_.get();
-        double* mu = mm->geom_friction + 3 * ids.table_geom;
-        const double mu0 = p_.critical_friction_start;
-        const Eigen::Vector3d u(std::cos(test.direction_rad), std::sin(test.direction_rad), 0);
-        double* mocap = d->mocap_pos + 3 * ids.hand_mocap;
-        const Eigen::Vector3d p0(mocap[0], mocap[1], mocap[2]);
-        const double t_ramp = p_.test_ramp_time_s;
-        const double t_total = t_ramp + T * std::log(p_.critical_friction_max / mu0) + 1.0;
-        const Motion motion(p_.slide_speed_mps * t_total, p_.slide_speed_mps, t_ramp);
-        int i = 0;
-        const auto move = [&] {
-          ++i;
-          const Eigen::Vector3d p = p0 + u * motion.At(i * dt);
-          mju_copy3(mocap, p.data());
-        };
-        const auto none = [](double) -> Eigen::Vector3d { return Eigen::Vector3d::Zero(); };
-        *mu = mu0;
-        for (int k = 0, n = Steps(t_ramp, dt); k < n; ++k) {  // up to speed at the lowest friction
-          move();
-          const Outcome o = step(mm);
-          if (o == Outcome::kStable) continue;
-          c.value = mu0, c.value_prev = 0;
-          return finish(o, o == Outcome::kSimError ? Censoring::kNone : Censoring::kBelow);
-        }
-        return ramp(mu0, p_.critical_friction_max, mm, [&](double v) { move(); *mu = v; }, none);
-      }
+    // Search.
+    if (const Outcome o = setup(v_start); o != Outcome::kStable)
+      return finish(o, o == Outcome::kSimError ? Censoring::kNone : Censoring::kBelow, v_start, 0.0);
+    const Onset search = ramp(v_start, p_.critical_search_time_constant_s, p_.critical_search_rad);
+    if (search.outcome == Outcome::kSimError) return finish(Outcome::kSimError, Censoring::kNone, search.value, search.prev);
+    if (search.outcome == Outcome::kStable) return finish(Outcome::kStable, Censoring::kHeld, v_max, v_max);
+    // Measure, slowly, from below where the search saw the grasp give.
+    const double v0 = std::max(v_start, p_.critical_restart_share * search.prev);
+    if (const Outcome o = setup(v0); o != Outcome::kStable) {
+      if (o == Outcome::kSimError) return finish(o, Censoring::kNone, v0, 0.0);
+      return v0 > v_start ? finish(o, Censoring::kNone, v0, 0.0) : finish(o, Censoring::kBelow, v_start, 0.0);
     }
+    const Onset slow = ramp(v0, p_.critical_time_constant_s, p_.rotated_rad);
+    if (slow.outcome == Outcome::kStable) return finish(Outcome::kStable, Censoring::kHeld, v_max, v_max);
+    return finish(slow.outcome, Censoring::kNone, slow.value, slow.first_step ? 0.0 : slow.prev);
   } catch (const MujocoError& e) {
     d->pstack = 0;
     monitor.error = e.what();
-    return finish(Outcome::kSimError, Censoring::kNone);
+    return finish(Outcome::kSimError, Censoring::kNone, v_start, 0.0);
   }
-  return finish(Outcome::kSimError, Censoring::kNone);
 }
 
 std::vector<RolloutResult> ValidateGrasp(const Scene& scene, const ValidatorParams& params,

@@ -21,8 +21,9 @@ namespace graspscore {
 // One ramp of the `critical` test.
 struct CriticalSpec {
   CriticalLoadKind load = CriticalLoadKind::kWeight;
-  int axis = -1;  // couple: about ±axis of G (0, 1, 2)
-  int sign = 1;   // couple: +1 or −1
+  int axis = -1;       // couple about one axis: ±axis of G (0, 1, 2); −1 for a diagonal
+  int sign = 1;        // couple about one axis: +1 or −1
+  std::string couple;  // couple: its name ("+x", ..., "+x-y": CoupleAxis)
 };
 
 // One test to run on a grasp; slides (and friction ramps) carry their direction
@@ -39,10 +40,12 @@ struct TestSpec {
 struct TestSelection {
   bool lift = true, hold = true, slide = true;
   bool critical = false;      // the critical loads: weight, six couples, K friction ramps
+  bool diagonals = false;     // ... and the 12 couples between two axes (±x±y, ±x±z, ±y±z)
   int slide_directions = 8;   // K
 };
 
-// "lift,hold,slide[,critical]" → selection; throws InputError naming `where` otherwise.
+// "lift,hold,slide[,critical[,diagonals]]" → selection; throws InputError naming `where`
+// otherwise.
 TestSelection ParseTests(const std::string& list, int slide_directions, const std::string& where);
 
 // The tests of a run in their canonical order: lift, hold, slides k = 0..K−1, then the

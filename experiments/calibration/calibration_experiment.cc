@@ -49,7 +49,8 @@ nlohmann::json Settings(const CalibrationExperimentOptions& o, const GripperSpec
           {"seed", o.seed},
           {"tests",
            {{"lift", o.tests.lift}, {"hold", o.tests.hold}, {"slide", o.tests.slide},
-            {"critical", o.tests.critical}, {"slide_directions", o.tests.slide_directions}}},
+            {"critical", o.tests.critical}, {"diagonals", o.tests.diagonals},
+            {"slide_directions", o.tests.slide_directions}}},
           {"gripper",
            {{"name", gripper.name}, {"grip_force_N", gripper.grip_force_N}, {"max_opening_m", gripper.max_opening_m}}},
           {"scene", SceneOptionsToJson(o.scene)},
@@ -109,7 +110,7 @@ std::array<AxisSummary, 3> ProbeOfCouples(const std::vector<ObjectRun>& runs) {
   for (const ObjectRun& r : runs) {
     std::map<std::string, GraspProbe> by_grasp;
     for (const CriticalRecord& c : r.rollouts.critical) {
-      if (c.load != CriticalLoadKind::kCouple) continue;
+      if (c.load != CriticalLoadKind::kCouple || c.axis < 0) continue;  // diagonals are not a probe axis
       GraspProbe& p = by_grasp[c.grasp_id];
       p.object = r.name;
       p.grasp_id = c.grasp_id;
@@ -243,6 +244,24 @@ nlohmann::json AxesAgainstProbe(const Calibration& box, const std::array<AxisSum
   return axes;
 }
 
+// How well a fit's limits follow each grasp's probed ones: per axis, quantiles of the ratio
+// of the grasp's limit under the fit to its couple ramp's onset (ramps about the axis only).
+nlohmann::json PerGraspRatio(const CalibrationData& data, const Limits& limits) {
+  std::array<std::vector<double>, 3> ratios;
+  for (const CriticalLoad& c : data.loads) {
+    if (c.axis < 0 || c.censoring != Censoring::kNone || c.slipped) continue;
+    const double onset = std::abs(c.tau_G[c.axis]);
+    if (onset > 0) ratios[static_cast<size_t>(c.axis)].push_back(GraspLimits(limits.model, limits.params, c.features)[c.axis] / onset);
+  }
+  nlohmann::json j = nlohmann::json::object();
+  for (size_t a = 0; a < 3; ++a)
+    j[kAxisNames[a]] = {{"n", ratios[a].size()},
+                        {"q1", FiniteOrNull(Quantile(ratios[a], 0.25))},
+                        {"median", FiniteOrNull(Quantile(ratios[a], 0.5))},
+                        {"q3", FiniteOrNull(Quantile(ratios[a], 0.75))}};
+  return j;
+}
+
 void WriteText(const fs::path& path, const std::string& text) {
   std::FILE* f = std::fopen(path.string().c_str(), "wb");
   if (f == nullptr) ThrowInput(path.string(), "", "cannot open for writing");
@@ -284,6 +303,7 @@ nlohmann::json RunCalibrationExperiment(const CalibrationExperimentOptions& o) {
 
   CalibrationParams cp = o.calibration;
   cp.folds = o.folds;
+  const TorqueModel default_model = o.model.value_or(gripper.model);
   nlohmann::json models = nlohmann::json::object(), held_out = nlohmann::json::object();
   std::map<TorqueModel, Calibration> fits;
   for (TorqueModel m : kTorqueModels) {
@@ -294,9 +314,10 @@ nlohmann::json RunCalibrationExperiment(const CalibrationExperimentOptions& o) {
     nlohmann::json limits = LimitsToJson(c, std::string("graspscore experiment calibration (") + TorqueModelName(m) +
                                                 " model, " + std::to_string(runs.size()) + " objects)");
     WriteJsonFile((dir / (std::string("limits_") + TorqueModelName(m) + ".json")).string(), limits);
-    if (m == gripper.model) WriteJsonFile((dir / "limits.json").string(), limits);
+    if (m == default_model) WriteJsonFile((dir / "limits.json").string(), limits);
     held_out[TorqueModelName(m)] = HeldOutOf(c);
     models[TorqueModelName(m)] = {{"fit", ParamFitsToJson(c.fit, c.reference)},
+                                  {"limit_over_probed_onset", PerGraspRatio(data, c.fit.limits)},
                                   {"calibrated", LimitsParamsToJson(c.fit.limits)},
                                   {"prior", LimitsParamsToJson(prior)},
                                   {"per_fold", CalibrationToJson(c)["per_fold"]},
@@ -335,7 +356,7 @@ nlohmann::json RunCalibrationExperiment(const CalibrationExperimentOptions& o) {
       {"validator", ValidatorParamsToJson(o.validator)},
       {"grip_force_N", gripper.grip_force_N},
       {"summary",
-       {{"model", TorqueModelName(gripper.model)},
+       {{"model", TorqueModelName(default_model)},
         {"held_out", held_out},
         {"tau_max_calibrated_Nm", tau_cal},
         {"tau_max_probe_Nm", tau_probe},
@@ -385,13 +406,25 @@ std::string CalibrationMarkdown(const nlohmann::json& r) {
        << " | " << (a["within_10_percent"].get<bool>() ? "yes" : "no") << " | "
        << (a["identified"].get<bool>() ? "yes" : "no: " + a["why"].get<std::string>()) << " |\n";
   }
+  md << "\n## Each grasp's limit under the fit ÷ its probed onset (couple ramps about the axis)\n\n"
+        "| model | x: median (IQR) | y | z |\n|---|---|---|---|\n";
+  for (const auto& [model, m] : r["models"].items()) {
+    md << "| " << model;
+    for (const char* a : {"x", "y", "z"}) {
+      const nlohmann::json& q = m["limit_over_probed_onset"][a];
+      md << " | " << Fixed(Num(q["median"])) << " (" << Fixed(Num(q["q1"])) << "–" << Fixed(Num(q["q3"])) << ")";
+    }
+    md << " |\n";
+  }
   md << "\n## Fitted parameters per model\n\n| model | parameter | value | interval | identified | why |\n"
         "|---|---|---|---|---|---|\n";
   for (const auto& [model, m] : r["models"].items()) {
     std::vector<nlohmann::json> rows(m["fit"]["axes"].begin(), m["fit"]["axes"].end());
-    nlohmann::json w = m["fit"]["wedge_factor"];
-    w["parameter"] = "wedge_factor";
-    rows.push_back(w);
+    for (const char* name : {"wedge_factor", "jam_amplification"}) {
+      nlohmann::json w = m["fit"][name];
+      w["parameter"] = name;
+      rows.push_back(w);
+    }
     for (const auto& p : rows)
       md << "| " << model << " | " << p["parameter"].get<std::string>()
          << (p.contains("axis") ? "[" + p["axis"].get<std::string>() + "]" : std::string()) << " | "

@@ -39,10 +39,11 @@ struct CalibrationExperimentOptions {
   int count = 40;                       // grasps proposed per object [-]
   int threads = 2;                      // worker threads (results do not depend on it)
   std::uint64_t seed = 1;               // proposer and rollout seed
-  TestSelection tests{true, true, true, true, 8};  // lift, hold, K slides, critical loads
+  TestSelection tests{true, true, true, true, false, 8};  // lift, hold, K slides, critical loads
   int folds = 4;                        // k of the k-fold validation by object
   CalibrationParams calibration;        // recall floor, bracketing, bootstrap (folds from above)
   std::optional<GripperSpec> gripper;   // default: DefaultGripperSpec(); its parameters are the prior
+  std::optional<TorqueModel> model;     // the default model (limits.json, summary); default: the gripper's
   SceneOptions scene;                   // pad model, table friction, time step
   ValidatorParams validator;            // rollout protocols
   std::string command;                  // the command line, for the reports

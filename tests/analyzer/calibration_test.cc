@@ -134,12 +134,16 @@ TEST(ExampleMargin, TableModelsAddTheJamIndexToSlidesOnly) {
   Limits l = Box(Eigen::Vector3d(1, 1, 1));
   LabelledExample slide = Example("a", TestKind::kSlide, {0.2, 0, 0}, true);
   slide.table_friction = 0.5;
-  slide.critical_friction = 0.25;  // jams at half the friction
+  slide.wedge_friction = 0.2;                // r/h
+  slide.pitch_axis_G = Eigen::Vector3d(0, 1, 0);
+  slide.jam_weight_Nm = 1.0;                 // m·g·h
   EXPECT_DOUBLE_EQ(ExampleMargin(slide, l), 0.2);  // the thesis model ignores the table
   l.model = TorqueModel::kTable;
+  l.params.jam_amplification = 20;
+  // μ* = 0.2 + 1 / (20 · 1) = 0.25: it jams at half the friction.
   EXPECT_DOUBLE_EQ(ExampleMargin(slide, l), 2.0);
-  l.params.wedge_factor = 0.25;
-  EXPECT_DOUBLE_EQ(ExampleMargin(slide, l), 0.5);
+  l.params.wedge_factor = 4.5;               // μ* = 0.9 + 0.05
+  EXPECT_NEAR(ExampleMargin(slide, l), 0.5 / 0.95, 1e-12);
   LabelledExample lift = slide;
   lift.test = TestKind::kLift;
   EXPECT_DOUBLE_EQ(ExampleMargin(lift, l), 0.2);
@@ -266,22 +270,31 @@ TEST(FitLimits, IsIndependentOfDataOrderAndRepeatable) {
   for (int k = 0; k < 3; ++k) EXPECT_EQ(a.axes[static_cast<size_t>(k)].interval_lo, b.axes[static_cast<size_t>(k)].interval_lo);
 }
 
-TEST(FitLimits, FitsTheWedgeFactorWhereFailedAndHeldSlidesBracketIt) {
-  // Slides whose μ*/μ_t spans 0.2–3; the truth jams them below μ*/μ_t = 1.5 (wedge 1.5).
+TEST(FitLimits, FitsTheSlideModelWhereFailedAndHeldSlidesBracketTheJam) {
+  // Slides whose geometric wedge friction r/h spans 0.1–1.5, tipping about the grasp's
+  // closing axis (limit 1 N·m). The truth: wedge factor 1.8, A = 5.
   std::vector<LabelledExample> ex;
-  for (int i = 0; i < 100; ++i) {
+  ModelParams truth;
+  truth.wedge_factor = 1.8;
+  truth.jam_amplification = 5;
+  for (int i = 0; i < 200; ++i) {
     LabelledExample e = Example("o" + std::to_string(i % 5), TestKind::kSlide, {0, 0, 0}, false);
     e.table_friction = 0.5;
-    e.critical_friction = 0.5 * (0.2 + 0.028 * i);
-    e.stable = 1.5 * e.table_friction < e.critical_friction;
+    e.wedge_friction = 0.1 + 0.007 * i;
+    e.pitch_axis_G = Eigen::Vector3d(0, 1, 0);
+    e.jam_weight_Nm = 2.0 + (i % 7) * 0.5;
+    e.stable = e.table_friction < CriticalFriction(e.wedge_friction, e.pitch_axis_G, e.jam_weight_Nm,
+                                                   Eigen::Vector3d(1, 1, 3), truth);
     ex.push_back(e);
   }
-  Limits prior = Box(Eigen::Vector3d(1, 1, 1));
+  Limits prior = Box(Eigen::Vector3d(1, 1, 3));
   prior.model = TorqueModel::kTable;
   const FitResult fit = FitLimits(CalibrationData{ex, {}, {}}, prior, CalibrationParams{});
   EXPECT_TRUE(fit.wedge.identified) << fit.wedge.why;
-  EXPECT_NEAR(fit.limits.params.wedge_factor, 1.5, 0.03);
-  EXPECT_DOUBLE_EQ(BalancedAccuracy(Agreement(ex, fit.limits).all), 1.0);
+  const double fitted = BalancedAccuracy(Agreement(ex, fit.limits).all);
+  EXPECT_GT(fitted, 0.97);
+  EXPECT_GT(fitted, BalancedAccuracy(Agreement(ex, prior).all) + 0.04);
+  EXPECT_NEAR(fit.limits.params.wedge_factor, 1.8, 0.15);
   // The thesis model has no wedge to fit.
   const FitResult thesis = FitLimits(CalibrationData{ex, {}, {}}, Box(Eigen::Vector3d(1, 1, 1)), CalibrationParams{});
   EXPECT_FALSE(thesis.wedge.identified);

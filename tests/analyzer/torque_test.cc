@@ -193,13 +193,20 @@ SupportRegion Square(double r, double cx = 0, double cy = 0) {
 // A side grasp at height h: approach +x_W, closing +y_W (G = W rotated, at (px, py, h)).
 Eigen::Vector3d Pivot(double px, double py, double h) { return {px, py, h}; }
 
+const Eigen::Vector3d kLimits(2.5, 0.12, 3.2);  // a Fetch-like box [N·m]
+
+TableSlide Slide(const Eigen::Matrix3d& R_WG, const Eigen::Vector3d& p_WP, const Eigen::Vector3d& p_WC, double m,
+                 double mu, double theta, const SupportRegion& s, const ModelParams& params = {}) {
+  return TableSlideLoad(R_WG, p_WP, p_WC, m, mu, theta, s, kLimits, params);
+}
+
 TEST(TableSlide, InsideTheSupportTheTableTakesTheTippingMomentAndLeavesTheYaw) {
   // CoM above the square's centre, grasped 3 cm above it and 1 cm to the side; pushing
   // along +x needs the centre of pressure μ·h = 1.5 cm ahead of the CoM: inside the
-  // 5 cm square, so N = m·g and only the yaw μ·m·g·s about z stays on the grasp.
+  // 10 cm square, so N = m·g and only the yaw μ·m·g·s about z stays on the grasp.
   const double m = 0.4, mu = 0.5, h = 0.03, s = -0.01;
   const Eigen::Vector3d p_WC(0, 0, 0.02), p_WP = Pivot(0, -s, h);
-  const TableSlide t = TableSlideLoad(Eigen::Matrix3d::Identity(), p_WP, p_WC, m, mu, 0.0, Square(0.05));
+  const TableSlide t = Slide(Eigen::Matrix3d::Identity(), p_WP, p_WC, m, mu, 0.0, Square(0.05));
   EXPECT_FALSE(t.jammed);
   EXPECT_NEAR(t.normal_force_N, m * kGravity, 1e-9);
   EXPECT_NEAR(t.tau_G.x(), 0.0, 1e-12);
@@ -209,17 +216,17 @@ TEST(TableSlide, InsideTheSupportTheTableTakesTheTippingMomentAndLeavesTheYaw) {
   EXPECT_NEAR(t.tau_G.z(), s * mu * m * kGravity, 1e-12);
 }
 
-TEST(TableSlide, ReducesToTheThesisYawWhenTheSupportCarriesTheCentreOfPressure) {
-  // Where the centre of pressure stays inside the support, the load on the grasp is the
-  // thesis' torque with its moment about horizontal axes taken by the table: the vertical
-  // (yaw) component in W is the thesis' one.
+TEST(TableSlide, ReducesToTheThesisYawWhenTheTableTakesTheTipping) {
+  // Below jamming, the load on the grasp is the thesis' torque with its moment about the
+  // horizontal pitch axis taken by the table: the vertical (yaw) component in W is the
+  // thesis' one.
   std::mt19937_64 rng(21);
   for (int i = 0; i < 100; ++i) {
     const Pose X_WG = RandomPose(rng, 0.01);
     const Eigen::Vector3d p_WP(X_WG.translation().x(), X_WG.translation().y(), 0.02);
     const Eigen::Vector3d p_WC(0.003, -0.002, 0.03);
     const double theta = 0.29 * i;
-    const TableSlide t = TableSlideLoad(X_WG.linear(), p_WP, p_WC, 0.3, 0.4, theta, Square(0.1));
+    const TableSlide t = Slide(X_WG.linear(), p_WP, p_WC, 0.3, 0.4, theta, Square(0.1));
     const Eigen::Vector3d thesis_W = X_WG.linear() * SlideTorque_G(X_WG.linear(), p_WP, p_WC, 0.3, 0.4, theta);
     const Eigen::Vector3d table_W = X_WG.linear() * t.tau_G;
     ASSERT_FALSE(t.jammed);
@@ -229,18 +236,29 @@ TEST(TableSlide, ReducesToTheThesisYawWhenTheSupportCarriesTheCentreOfPressure) 
 }
 
 TEST(TableSlide, JamsWhenFrictionTimesHeightReachesTheSupportAhead) {
-  // A tall box (support half side 2 cm) grasped 10 cm above the table at its axis: pushing
-  // along +x, the leading edge is r = 2 cm ahead; μ·h = 0.5 · 0.1 = 5 cm > r: it jams, and
-  // μ* = r / h = 0.2.
+  // A tall box (support half side 2 cm) grasped 10 cm above the table, closing along y: pushed
+  // along +x the leading edge is r = 2 cm ahead and μ·h = 0.5 · 0.1 = 5 cm > r; the pitch axis
+  // ẑ × x̂ = ŷ is the grasp's weak closing axis (0.12 N·m): it jams at μ* = r/h + 0.12/(A·m·g·h).
+  const double m = 0.2, A = ModelParams{}.jam_amplification;
   const Eigen::Vector3d p_WC(0, 0, 0.05), p_WP = Pivot(0, 0, 0.10);
-  const TableSlide tall = TableSlideLoad(Eigen::Matrix3d::Identity(), p_WP, p_WC, 0.2, 0.5, 0.0, Square(0.02));
+  const TableSlide tall = Slide(Eigen::Matrix3d::Identity(), p_WP, p_WC, m, 0.5, 0.0, Square(0.02));
   EXPECT_TRUE(tall.jammed);
-  EXPECT_NEAR(tall.critical_friction, 0.2, 1e-9);
+  EXPECT_NEAR(tall.wedge_friction, 0.2, 1e-12);
+  EXPECT_NEAR(tall.critical_friction, 0.2 + 0.12 / (A * m * kGravity * 0.10), 1e-12);
+  // Pushed along +y the pitch axis is −x̂, the grasp's strong approach axis (2.5 N·m): the
+  // normal force that would make it give is more than the jam builds, so it slides.
+  const TableSlide along_y = Slide(Eigen::Matrix3d::Identity(), p_WP, p_WC, m, 0.5, kPi / 2, Square(0.02));
+  EXPECT_FALSE(along_y.jammed);
+  EXPECT_NEAR(along_y.critical_friction, 0.2 + 2.5 / (A * m * kGravity * 0.10), 1e-12);
   // The same box grasped 2 cm above the table: μ·h = 1 cm < r: it slides.
-  const TableSlide low = TableSlideLoad(Eigen::Matrix3d::Identity(), Pivot(0, 0, 0.02), Eigen::Vector3d(0, 0, 0.01),
-                                        0.2, 0.5, 0.0, Square(0.02));
+  const TableSlide low = Slide(Eigen::Matrix3d::Identity(), Pivot(0, 0, 0.02), Eigen::Vector3d(0, 0, 0.01), m, 0.5,
+                               0.0, Square(0.02));
   EXPECT_FALSE(low.jammed);
-  EXPECT_NEAR(low.critical_friction, 1.0, 1e-9);
+  EXPECT_GT(low.critical_friction, 1.0);
+  // A larger wedge factor scales the support's reach.
+  ModelParams wide;
+  wide.wedge_factor = 3.0;
+  EXPECT_FALSE(Slide(Eigen::Matrix3d::Identity(), p_WP, p_WC, m, 0.5, 0.0, Square(0.02), wide).jammed);
 }
 
 TEST(TableSlide, BelowJammingTheNormalForceIsAmplified) {
@@ -249,9 +267,7 @@ TEST(TableSlide, BelowJammingTheNormalForceIsAmplified) {
   // N = m·g·d / (r − μ·h) = m·g · 1.5 / 1 (quasi-static moment balance about the pivot).
   const double m = 0.2, mu = 0.5;
   const Eigen::Vector3d p_WC(0.015, 0, 0.01), p_WP = Pivot(0, 0, 0.02);
-  SupportRegion s;
-  s.hull_W = {{-0.02, -0.02}, {0.02, -0.02}, {0.02, 0.02}, {-0.02, 0.02}};
-  const TableSlide t = TableSlideLoad(Eigen::Matrix3d::Identity(), p_WP, p_WC, m, mu, 0.0, s);
+  const TableSlide t = Slide(Eigen::Matrix3d::Identity(), p_WP, p_WC, m, mu, 0.0, Square(0.02));
   EXPECT_FALSE(t.jammed);
   EXPECT_NEAR(t.normal_force_N, m * kGravity * 0.015 / (0.02 - mu * 0.02), 1e-6);
   EXPECT_NEAR(t.tau_G.head<2>().norm(), 0.0, 1e-12);
@@ -262,15 +278,15 @@ TEST(TableSlide, PullingAnObjectThatTrailsBehindTheGraspNeverJams) {
   const Eigen::Vector3d p_WC(-0.1, 0, 0.01), p_WP = Pivot(0, 0, 0.03);
   SupportRegion s;
   s.hull_W = {{-0.2, -0.01}, {-0.005, -0.01}, {-0.005, 0.01}, {-0.2, 0.01}};
-  const TableSlide t = TableSlideLoad(Eigen::Matrix3d::Identity(), p_WP, p_WC, 0.2, 0.8, 0.0, s);
+  const TableSlide t = Slide(Eigen::Matrix3d::Identity(), p_WP, p_WC, 0.2, 0.8, 0.0, s);
   EXPECT_FALSE(t.jammed);
   EXPECT_TRUE(std::isinf(t.critical_friction));
 }
 
-TEST(JamIndex, IsScaledFrictionOverCriticalFriction) {
-  EXPECT_DOUBLE_EQ(JamIndex(0.5, 0.25, 1.0), 2.0);
-  EXPECT_DOUBLE_EQ(JamIndex(0.5, 1.0, 1.2), 0.6);
-  EXPECT_DOUBLE_EQ(JamIndex(0.5, std::numeric_limits<double>::infinity(), 1.0), 0.0);
+TEST(JamIndex, IsFrictionOverCriticalFriction) {
+  EXPECT_DOUBLE_EQ(JamIndex(0.5, 0.25), 2.0);
+  EXPECT_DOUBLE_EQ(JamIndex(0.5, 1.0), 0.5);
+  EXPECT_DOUBLE_EQ(JamIndex(0.5, std::numeric_limits<double>::infinity()), 0.0);
 }
 
 TEST(GraspLimits, ContactModelGrowsWithSeparationAndGripForce) {

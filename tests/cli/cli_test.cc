@@ -171,6 +171,28 @@ TEST(Cli, RunDoesTheWholeJobIntoOneFolder) {
   EXPECT_NE(html.find(".png"), std::string::npos);
 }
 
+// A run whose rollouts never fail about some axis keeps the prior there, says so, and the
+// limits file does not pass the prior off as a measurement.
+TEST(Cli, RunKeepsThePriorOnAnAxisItsRolloutsNeverLoadToFailure) {
+  const auto d = Dir("run_prior");
+  // The hammer's lifts fail about the closing axis y; nothing loads x or z to failure.
+  const Result r = RunCli("run --object hammer --count 8 --tests lift,hold,slide --slide-directions 2 --threads 2 --out " +
+                          d.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  const nlohmann::json j = nlohmann::json::parse(ReadAll((d / "limits.json").string()));
+  int kept = 0;
+  for (const nlohmann::json& axis : j["fit"]["axes"]) {
+    if (axis["identified"].get<bool>()) continue;
+    ++kept;
+    EXPECT_EQ(axis["value"], axis["prior"]);
+    EXPECT_TRUE(axis["interval_Nm"].is_null());
+    EXPECT_NE(r.output.find(axis["axis"].get<std::string>() + ": kept the prior"), std::string::npos) << r.output;
+  }
+  EXPECT_FALSE(j["fit"]["axes"][0]["identified"].get<bool>());
+  EXPECT_FALSE(j["fit"]["axes"][2]["identified"].get<bool>());
+  EXPECT_EQ(kept, 2 + !j["fit"]["axes"][1]["identified"].get<bool>());
+}
+
 TEST(Cli, ReportOfANonBuiltInObjectNeedsTheObject) {
   const auto d = Dir("report_custom");
   const std::string obj = Write(d / "brick.json", R"({"schema":"graspscore.object/1","name":"brick",

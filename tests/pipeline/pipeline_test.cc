@@ -25,7 +25,7 @@ PipelineOptions Quick(int count) {
   PipelineOptions o;
   o.count = count;
   o.threads = 2;
-  o.tests = TestSelection{true, false, false, false, 2};
+  o.tests = TestSelection{true, false, false, false, false, 2};
   o.report = false;
   o.calibration.bootstrap = 10;
   return o;
@@ -66,7 +66,7 @@ TEST_F(PipelineTest, AnObjectThatTurnsWhileSettlingIsReportedEverywhere) {
 TEST_F(PipelineTest, AnObjectAtRestIsAnalysedWhereItSettledWithTheRolloutsDirections) {
   const ObjectModel box = testing::BoxObject({0.02, 0.03, 0.04}, 0.2, 0.8, "box");
   PipelineOptions o = Quick(3);
-  o.tests = TestSelection{true, false, true, false, 4};
+  o.tests = TestSelection{true, false, true, false, false, 4};
   const PipelineResult r = RunPipeline(box, o, Dir("box").string());
   EXPECT_TRUE(r.scene.settle.ok()) << r.scene.settle.Message("box");
   EXPECT_TRUE(r.notes.empty() || r.notes[0].find("came to rest") == std::string::npos);

@@ -141,7 +141,7 @@ TEST_F(HammerBatchTest, ResumeAfterAKilledRunGivesTheSameFile) {
 TEST(RecordTest, KeysAndJsonFields) {
   RolloutResult r;
   r.grasp_id = "g1";
-  r.test = {TestKind::kSlide, 3, 8, 0};
+  r.test = {TestKind::kSlide, 3, 8, 0, std::nullopt};
   r.outcome = Outcome::kRotated;
   r.rotation_rad = 0.2;
   r.stability = 5;
@@ -155,7 +155,7 @@ TEST(RecordTest, KeysAndJsonFields) {
   EXPECT_EQ(RecordKey(r), RecordKey("g1", TestKind::kSlide, 135.0));
   EXPECT_NE(RecordKey(r), RecordKey("g1", TestKind::kSlide, 90.0));
   RolloutResult lift = r;
-  lift.test = {TestKind::kLift, -1, 0, 0};
+  lift.test = {TestKind::kLift, -1, 0, 0, std::nullopt};
   EXPECT_TRUE(RolloutToJson(lift, {}).at("direction_deg").is_null());
 }
 
