@@ -124,6 +124,7 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr const char* kAxisNames[3] = {"x", "y", "z"};
 constexpr double kInformative = 4.0;  // bounds within this factor of the fit bracket it
+constexpr double kStronger = 3.0;         // an onset beyond this times the median one is a stronger grasp's
 constexpr double kStrongerRange = 100.0;  // the stronger grasps' limits spread log-uniformly up to this times the model's
 constexpr double kStrongerMax = 0.3;      // at most this share of the grasps is stronger than the model
 
@@ -228,13 +229,39 @@ ThetaSpace SpaceOf(const std::vector<Evidence>& ev) {
 
 constexpr double kSigmaMin = 0.01, kSigmaMax = 3.0;  // bounds of the grasps' log-spread
 
-// The maximum-likelihood θ, σ and ε over [sp.lo, sp.hi]: a coarse scan of θ, then
-// alternating golden-section searches of σ, ε and θ around the best scan point. With
-// `fixed` given, σ and ε are held at its values (the bootstrap re-fits θ only).
+// The maximum-likelihood θ and σ over [sp.lo, sp.hi] with the stronger share ε from the
+// onsets: a coarse scan of θ, then alternating golden-section searches of σ and θ around the
+// best scan point. With `fixed` given, σ and ε are held at its values (the bootstrap
+// re-fits θ only).
+// The share of stronger grasps: of the onsets seen (intervals bounded on both sides), those
+// beyond kStronger times the median onset (in the model's units), at most kStrongerMax.
+// Estimated from the onsets alone: censored evidence cannot tell a stronger grasp from the
+// upper tail of the typical ones.
+double StrongerShare(const std::vector<Evidence>& ev, const std::vector<double>& w) {
+  std::vector<std::pair<double, double>> onsets;  // θ implied, weight
+  double total = 0;
+  for (size_t k = 0; k < ev.size(); ++k)
+    if (w[k] > 0 && ev[k].lower > 0 && std::isfinite(ev[k].upper)) {
+      onsets.emplace_back((ev[k].upper - ev[k].beta) / ev[k].alpha, w[k]);
+      total += w[k];
+    }
+  if (total == 0) return 0.0;
+  std::sort(onsets.begin(), onsets.end());
+  double acc = 0, median = onsets.back().first;
+  for (const auto& [t, wk] : onsets)
+    if ((acc += wk) >= 0.5 * total) {
+      median = t;
+      break;
+    }
+  double strong = 0;
+  for (const auto& [t, wk] : onsets) strong += t > kStronger * median ? wk : 0.0;
+  return std::min(kStrongerMax, strong / total);
+}
+
 AxisEstimate FitAxisEvidence(const std::vector<Evidence>& ev, const std::vector<double>& w,
                              const ThetaSpace& sp, const AxisEstimate* fixed = nullptr) {
   const auto ll = [&](double s, double sigma, double eps) { return LogLikelihood(ev, w, sp.Theta(s), sigma, eps); };
-  double sigma = fixed ? fixed->sigma : 0.3, eps = fixed ? fixed->eps : 0.1;
+  double sigma = fixed ? fixed->sigma : 0.3, eps = fixed ? fixed->eps : StrongerShare(ev, w);
   constexpr int kScan = 16;
   const double step = (sp.hi - sp.lo) / kScan;
   double s = sp.lo, best = -kInf;
@@ -244,11 +271,9 @@ AxisEstimate FitAxisEvidence(const std::vector<Evidence>& ev, const std::vector<
   }
   const double lo = std::max(sp.lo, s - step), hi = std::min(sp.hi, s + step);
   for (int round = 0; round < (fixed ? 1 : 4); ++round) {
-    if (!fixed) {
+    if (!fixed)
       sigma = std::exp(GoldenMax([&](double ls) { return ll(s, std::exp(ls), eps); }, std::log(kSigmaMin),
                                  std::log(kSigmaMax), 25));
-      eps = GoldenMax([&](double e) { return ll(s, sigma, e); }, 0.0, kStrongerMax, 20);
-    }
     s = GoldenMax([&](double x) { return ll(x, sigma, eps); }, lo, hi, 30);
   }
   return {sp.Theta(s), sigma, eps, ll(s, sigma, eps)};

@@ -152,13 +152,13 @@ TEST(ExampleMargin, TableModelsAddTheJamIndexToSlidesOnly) {
 TEST(ExampleMargin, ContactModelJudgesEachGraspAgainstItsOwnLimits) {
   Limits l = Box(Eigen::Vector3d(1, 1, 1));
   l.model = TorqueModel::kContact;
-  l.params.contact_lever_m = Eigen::Vector3d(0.005, 0.001, 0.02);
+  l.params.contact_lever_m = Eigen::Vector3d(1.0, 0.001, 1.0);
   LabelledExample narrow = Example("a", TestKind::kLift, {1.0, 0, 0}, true);
-  narrow.features = {100, 0.8, 0.01};  // τmax_x = 100 · (0.005 + 0.008) = 1.3
+  narrow.features = {100, 0.8, 0.01, 0.5, 1.0};  // τmax_x = 100 · (0.02 · 0.5 + 0.008) = 1.8
   LabelledExample wide = narrow;
-  wide.features.separation_m = 0.05;   // τmax_x = 100 · (0.005 + 0.04) = 4.5
-  EXPECT_NEAR(ExampleMargin(narrow, l), 1.0 / 1.3, 1e-12);
-  EXPECT_NEAR(ExampleMargin(wide, l), 1.0 / 4.5, 1e-12);
+  wide.features.separation_m = 0.05;   // τmax_x = 100 · (0.01 + 0.04) = 5
+  EXPECT_NEAR(ExampleMargin(narrow, l), 1.0 / 1.8, 1e-12);
+  EXPECT_NEAR(ExampleMargin(wide, l), 1.0 / 5.0, 1e-12);
 }
 
 TEST(AssignFolds, SortedObjectNamesRoundRobinCappedAtObjectCount) {
@@ -206,15 +206,15 @@ TEST(FitLimits, RecoversThemWithinFivePercentUnderCensoringAndNoise) {
 }
 
 TEST(FitLimits, RecoversContactLeversFromGraspsOfDifferentWidths) {
-  // Limits F·(c_x + μ·w), F·μ·c_y, F·(c_z + μ·w) for widths 1–8 cm: the fit must separate the
-  // lever from the width term.
-  const Eigen::Vector3d lever(0.004, 0.0015, 0.02);
+  // Limits c_x·F·(ℓ_x·(1 − o) + μ·w), c_y·F·μ·(1 + s)/2, c_z·F·(ℓ_z·(1 − o) + μ·w) for widths
+  // 1–8 cm, pad offsets 0–0.9 and patches from points to faces.
+  const Eigen::Vector3d lever(0.7, 0.0015, 0.6);
   std::mt19937_64 rng(5);
   std::uniform_real_distribution<double> width(0.01, 0.08);
   std::normal_distribution<double> n01(0.0, 1.0);
   CalibrationData d;
   for (int g = 0; g < 300; ++g) {
-    const GraspFeatures f{100.0, 0.8, width(rng)};
+    const GraspFeatures f{100.0, 0.8, width(rng), 0.1 * (g % 10), 0.02 * (g % 8)};
     ModelParams p;
     p.contact_lever_m = lever;
     const Eigen::Vector3d limit = GraspLimits(TorqueModel::kContact, p, f);
@@ -231,11 +231,9 @@ TEST(FitLimits, RecoversContactLeversFromGraspsOfDifferentWidths) {
   }
   Limits prior = Box(Eigen::Vector3d(1, 1, 1));
   prior.model = TorqueModel::kContact;
-  prior.params.contact_lever_m = Eigen::Vector3d(0.01, 0.01, 0.01);
+  prior.params.contact_lever_m = Eigen::Vector3d(1.0, 0.01, 1.0);
   const FitResult fit = FitLimits(d, prior, CalibrationParams{});
-  EXPECT_NEAR(fit.limits.params.contact_lever_m.x(), lever.x(), 0.1 * lever.x());
-  EXPECT_NEAR(fit.limits.params.contact_lever_m.y(), lever.y(), 0.02 * lever.y());
-  EXPECT_NEAR(fit.limits.params.contact_lever_m.z(), lever.z(), 0.03 * lever.z());
+  ExpectWithinRelative(fit.limits.params.contact_lever_m, lever, 0.02);
 }
 
 TEST(FitLimits, AnAxisWithoutTwoSidedDataKeepsItsPrior) {

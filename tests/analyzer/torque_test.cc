@@ -291,15 +291,19 @@ TEST(JamIndex, IsFrictionOverCriticalFriction) {
 
 TEST(GraspLimits, ContactModelGrowsWithSeparationAndGripForce) {
   ModelParams p;
-  p.contact_lever_m = Eigen::Vector3d(0.004, 0.0013, 0.018);
-  const GraspFeatures f{100.0, 0.8, 0.04};
+  p.contact_lever_m = Eigen::Vector3d(0.6, 0.0013, 0.5);
+  const GraspFeatures f{100.0, 0.8, 0.04, 0.5, 0.2};  // contacts half-way to the tip, on a face
   const Eigen::Vector3d L = GraspLimits(TorqueModel::kContact, p, f);
-  EXPECT_NEAR(L.x(), 100 * (0.004 + 0.8 * 0.04), 1e-12);
+  EXPECT_NEAR(L.x(), 0.6 * 100 * (kPressureLeverX_m * 0.5 + 0.8 * 0.04), 1e-12);
   EXPECT_NEAR(L.y(), 100 * 0.8 * 0.0013, 1e-12);
-  EXPECT_NEAR(L.z(), 100 * (0.018 + 0.8 * 0.04), 1e-12);
-  const Eigen::Vector3d wider = GraspLimits(TorqueModel::kContact, p, {100.0, 0.8, 0.08});
+  EXPECT_NEAR(L.z(), 0.5 * 100 * (kPressureLeverZ_m * 0.5 + 0.8 * 0.04), 1e-12);
+  const Eigen::Vector3d wider = GraspLimits(TorqueModel::kContact, p, {100.0, 0.8, 0.08, 0.5, 0.2});
   EXPECT_GT(wider.x(), L.x());
   EXPECT_DOUBLE_EQ(wider.y(), L.y());
+  // Contacts at the fingertip: no pressure couple left; an edge: half the torsion.
+  const Eigen::Vector3d tip = GraspLimits(TorqueModel::kContact, p, {100.0, 0.8, 0.04, 1.0, 0.0});
+  EXPECT_NEAR(tip.x(), 0.6 * 100 * 0.8 * 0.04, 1e-12);
+  EXPECT_NEAR(tip.y(), 0.5 * L.y(), 1e-12);
   EXPECT_EQ(GraspLimits(TorqueModel::kThesis, p, f), p.tau_max_Nm);
 }
 
