@@ -1,11 +1,10 @@
-// graspscore validate: MuJoCo rollouts (lift, hold, slide) of a grasp set on the Fetch gripper.
+// graspscore validate: MuJoCo rollouts (lift, hold, slide, critical loads) of a grasp set on the Fetch gripper.
 #ifdef GRASPSCORE_HAVE_VALIDATOR
 
 #include <array>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <optional>
-#include <sstream>
 #include <thread>
 
 #include "analyzer/error.h"
@@ -23,7 +22,7 @@ struct ValidateArgs {
   std::optional<double> mass_kg;
   std::string grasps;
   std::string gripper;
-  std::string tests = "lift,hold,slide";
+  std::string tests = "lift,hold,slide";  // critical and diagonals on request
   int slide_directions = 8;
   int threads = 0;
   std::uint64_t seed = 0;
@@ -35,25 +34,12 @@ struct ValidateArgs {
   std::string out;
 };
 
-std::vector<TestSpec> ParseTests(const std::string& list, int directions) {
-  bool lift = false, hold = false, slide = false;
-  std::stringstream s(list);
-  std::string name;
-  while (std::getline(s, name, ',')) {
-    if (name == "lift") lift = true;
-    else if (name == "hold") hold = true;
-    else if (name == "slide") slide = true;
-    else ThrowInput("--tests", "", "expected a comma-separated list of lift, hold, slide; got \"" + name + "\"");
-  }
-  if (!lift && !hold && !slide) ThrowInput("--tests", "", "names no test");
-  return MakeTests(lift, hold, slide, directions);
-}
-
 int RunValidate(const ValidateArgs& args) {
   const GripperSpec gripper = LoadGripperArg(args.gripper, "");
   const ObjectModel object = LoadObjectArg(args.object, args.mass_kg);
   const std::vector<Grasp> grasps = ReadGrasps(args.grasps, &gripper);
-  const std::vector<TestSpec> tests = ParseTests(args.tests, args.slide_directions);
+  const std::vector<TestSpec> tests = MakeTests(ParseTests(args.tests, args.slide_directions, "--tests"));
+  if (tests.empty()) ThrowInput("--tests", "", "names no test");
   const ValidatorParams params =
       args.params.empty() ? ValidatorParams{} : ValidatorParamsFromJson(ReadJsonFile(args.params), args.params);
   SceneOptions scene_options =
@@ -67,7 +53,6 @@ int RunValidate(const ValidateArgs& args) {
                                      : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   options.seed = args.seed;
   options.tests = tests;
-  if (args.resume) options.skip = ReadDoneKeys(args.out);
   const bool terminal = StderrIsTerminal();
   if (terminal)
     options.progress = [](const BatchProgress& p) {
@@ -77,13 +62,13 @@ int RunValidate(const ValidateArgs& args) {
     };
 
   const Scene scene = BuildScene(object, gripper, scene_options);
-  RolloutWriter writer(args.out, args.resume);
-  const RecordContext context{object.name, PadModelName(scene_options.pad.model), args.seed};
   std::array<std::array<int, kNumOutcomes>, kNumTestKinds> counts{};
-  const BatchSummary summary = RunBatch(scene, params, grasps, options, [&](const RolloutResult& r) {
-    writer.Write(RolloutToJson(r, context));
-    ++counts[static_cast<size_t>(r.test.kind)][static_cast<size_t>(r.outcome)];
-  });
+  int critical = 0;
+  const BatchSummary summary =
+      RunBatchToFile(scene, params, grasps, options, args.out, args.resume, [&](const RolloutResult& r) {
+        if (r.test.critical) ++critical;
+        else ++counts[static_cast<size_t>(r.test.kind)][static_cast<size_t>(r.outcome)];
+      });
   if (terminal) std::cerr << '\n';
 
   std::cout << "validated " << grasps.size() << " grasps on " << object.name << " ("
@@ -101,6 +86,7 @@ int RunValidate(const ValidateArgs& args) {
       if (counts[t][o] > 0) std::cout << ' ' << OutcomeName(static_cast<Outcome>(o)) << ' ' << counts[t][o];
     std::cout << '\n';
   }
+  if (critical > 0) std::cout << "  critical: " << critical << " load ramps\n";
   return 0;
 }
 
@@ -108,14 +94,14 @@ void AddValidate(CLI::App& app, Runner& run) {
   auto args = std::make_shared<ValidateArgs>();
   CLI::App* cmd = app.add_subcommand(
       "validate",
-      "MuJoCo rollouts of a grasp set on the Fetch gripper (lift, hold, slide), one JSON line "
+      "MuJoCo rollouts of a grasp set on the Fetch gripper (lift, hold, slide, critical loads), one JSON line "
       "per rollout (graspscore.rollout/1)");
   cmd->add_option("--object", args->object, ObjectHelp())->required();
   cmd->add_option("--mass", args->mass_kg, "object mass [kg] (required for a bare mesh)");
   cmd->add_option("--grasps", args->grasps, "graspscore.grasps/1 file (poses in the object frame)")
       ->required();
   cmd->add_option("--gripper", args->gripper, "graspscore.gripper/1 spec (default: shipped Fetch)");
-  cmd->add_option("--tests", args->tests, "comma-separated tests: lift, hold, slide (default: all)");
+  cmd->add_option("--tests", args->tests, "comma-separated tests: lift, hold, slide, critical (the critical loads), diagonals (critical with the 12 diagonal couples); default lift,hold,slide");
   cmd->add_option("--slide-directions", args->slide_directions,
                   "number K of slide directions θ_k = 2πk/K in the world frame (default 8)")
       ->check(CLI::Range(1, 3600));

@@ -30,18 +30,7 @@ std::int64_t Validate(const Scene& scene, const std::vector<Grasp>& grasps, cons
   bo.seed = o.seed;
   bo.tests = MakeTests(o.tests);
   bo.progress = o.progress;
-  const bool append = o.resume && fs::exists(path);
-  if (append) bo.skip = ReadDoneKeys(path);
-  RolloutWriter writer(path, append);
-  if (!append || fs::file_size(path) == 0)
-    writer.Write({{"schema", "graspscore.rollout/1"},
-                  {"object", scene.object.name},
-                  {"pad_model", PadModelName(scene.options.pad.model)},
-                  {"settle", SettleToJson(scene.settle)}});
-  const RecordContext context{scene.object.name, PadModelName(scene.options.pad.model), o.seed};
-  return RunBatch(scene, o.validator, grasps, bo, [&](const RolloutResult& r) {
-           writer.Write(RolloutToJson(r, context));
-         }).rollouts;
+  return RunBatchToFile(scene, o.validator, grasps, bo, path, o.resume).rollouts;
 }
 
 // Calibrates on one object's data when it holds both classes (or critical loads).

@@ -289,4 +289,23 @@ BatchSummary RunBatch(const Scene& scene, const ValidatorParams& params,
   return summary;
 }
 
+BatchSummary RunBatchToFile(const Scene& scene, const ValidatorParams& params,
+                            const std::vector<Grasp>& grasps, BatchOptions options,
+                            const std::string& path, bool resume,
+                            const std::function<void(const RolloutResult&)>& also) {
+  const bool append = resume && std::filesystem::exists(path);
+  if (append) options.skip = ReadDoneKeys(path);
+  RolloutWriter writer(path, append);
+  if (!append || std::filesystem::file_size(path) == 0)
+    writer.Write({{"schema", "graspscore.rollout/1"},
+                  {"object", scene.object.name},
+                  {"pad_model", PadModelName(scene.options.pad.model)},
+                  {"settle", SettleToJson(scene.settle)}});
+  const RecordContext context{scene.object.name, PadModelName(scene.options.pad.model), options.seed};
+  return RunBatch(scene, params, grasps, options, [&](const RolloutResult& r) {
+    writer.Write(RolloutToJson(r, context));
+    if (also) also(r);
+  });
+}
+
 }  // namespace graspscore

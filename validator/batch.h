@@ -98,4 +98,13 @@ class RolloutWriter {
   std::FILE* file_ = nullptr;
 };
 
+// Runs the batch into a rollouts file: a header line (schema, object, pad model, how the
+// object settled) when the file is new or empty, then every record as it finishes. With
+// `resume` the records already in the file are kept and only the missing ones run (a last
+// line cut short by a killed run is dropped first). `also` (optional) sees every result.
+BatchSummary RunBatchToFile(const Scene& scene, const ValidatorParams& params,
+                            const std::vector<Grasp>& grasps, BatchOptions options,
+                            const std::string& path, bool resume,
+                            const std::function<void(const RolloutResult&)>& also = {});
+
 }  // namespace graspscore

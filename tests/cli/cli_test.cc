@@ -193,6 +193,33 @@ TEST(Cli, RunKeepsThePriorOnAnAxisItsRolloutsNeverLoadToFailure) {
   EXPECT_EQ(kept, 2 + !j["fit"]["axes"][1]["identified"].get<bool>());
 }
 
+// `validate` runs the critical loads on request and starts its file with how the object
+// settled; an unknown test is bad usage.
+TEST(Cli, ValidateRunsCriticalLoadsAndRecordsTheSettle) {
+  const auto d = Dir("validate");
+  const std::string grasps = (d / "g.json").string(), out = (d / "r.jsonl").string();
+  ASSERT_EQ(RunCli("propose --object can --count 1 --out " + grasps).code, 0);
+  const Result r = RunCli("validate --object can --grasps " + grasps +
+                          " --tests lift,critical --slide-directions 1 --threads 1 --out " + out);
+  ASSERT_EQ(r.code, 0) << r.output;
+  std::ifstream in(out);
+  std::string header;
+  ASSERT_TRUE(std::getline(in, header));
+  EXPECT_TRUE(nlohmann::json::parse(header)["settle"]["at_rest"].get<bool>()) << header;
+  int lifts = 0, ramps = 0;
+  for (std::string line; std::getline(in, line);) {
+    const nlohmann::json j = nlohmann::json::parse(line);
+    if (j["test"] == "critical") ++ramps;
+    else if (j["test"] == "lift") ++lifts;
+  }
+  EXPECT_EQ(lifts, 1);
+  EXPECT_EQ(ramps, 1 + 6 + 1);  // the weight, six couples, one friction ramp
+  const Result bad = RunCli("validate --object can --grasps " + grasps + " --tests lift,spin --out " +
+                            (d / "bad.jsonl").string());
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.output.find("spin"), std::string::npos) << bad.output;
+}
+
 TEST(Cli, ReportOfANonBuiltInObjectNeedsTheObject) {
   const auto d = Dir("report_custom");
   const std::string obj = Write(d / "brick.json", R"({"schema":"graspscore.object/1","name":"brick",
