@@ -229,14 +229,10 @@ ThetaSpace SpaceOf(const std::vector<Evidence>& ev) {
 
 constexpr double kSigmaMin = 0.01, kSigmaMax = 3.0;  // bounds of the grasps' log-spread
 
-// The maximum-likelihood θ and σ over [sp.lo, sp.hi] with the stronger share ε from the
-// onsets: a coarse scan of θ, then alternating golden-section searches of σ and θ around the
-// best scan point. With `fixed` given, σ and ε are held at its values (the bootstrap
-// re-fits θ only).
-// The share of stronger grasps: of the onsets seen (intervals bounded on both sides), those
-// beyond kStronger times the median onset (in the model's units), at most kStrongerMax.
-// Estimated from the onsets alone: censored evidence cannot tell a stronger grasp from the
-// upper tail of the typical ones.
+// The share of stronger grasps: of the onsets seen (intervals bounded on both sides) and the
+// loads held beyond kStronger times the median onset (in the model's units), those beyond it,
+// at most kStrongerMax. A load held below that bound cannot tell a stronger grasp from the
+// upper tail of the typical ones, so it does not count.
 double StrongerShare(const std::vector<Evidence>& ev, const std::vector<double>& w) {
   std::vector<std::pair<double, double>> onsets;  // θ implied, weight
   double total = 0;
@@ -255,20 +251,33 @@ double StrongerShare(const std::vector<Evidence>& ev, const std::vector<double>&
     }
   double strong = 0;
   for (const auto& [t, wk] : onsets) strong += t > kStronger * median ? wk : 0.0;
+  for (size_t k = 0; k < ev.size(); ++k)
+    if (w[k] > 0 && !std::isfinite(ev[k].upper) && (ev[k].lower - ev[k].beta) / ev[k].alpha > kStronger * median) {
+      strong += w[k];
+      total += w[k];
+    }
   return std::min(kStrongerMax, strong / total);
 }
 
+// The maximum-likelihood θ and σ over [sp.lo, sp.hi] with the stronger share ε from the
+// onsets: a coarse scan of θ and σ, then alternating golden-section searches of σ and θ
+// around the best scan point. With `fixed` given, σ and ε are held at its values (the bootstrap
+// re-fits θ only).
 AxisEstimate FitAxisEvidence(const std::vector<Evidence>& ev, const std::vector<double>& w,
                              const ThetaSpace& sp, const AxisEstimate* fixed = nullptr) {
   const auto ll = [&](double s, double sigma, double eps) { return LogLikelihood(ev, w, sp.Theta(s), sigma, eps); };
-  double sigma = fixed ? fixed->sigma : 0.3, eps = fixed ? fixed->eps : StrongerShare(ev, w);
+  const double eps = fixed ? fixed->eps : StrongerShare(ev, w);
+  // The coarse scan covers σ too: with a mixture the likelihood can have a mode per σ.
+  const std::vector<double> sigmas = fixed ? std::vector<double>{fixed->sigma}
+                                           : std::vector<double>{0.05, 0.1, 0.2, 0.4, 0.8, 1.6};
   constexpr int kScan = 16;
   const double step = (sp.hi - sp.lo) / kScan;
-  double s = sp.lo, best = -kInf;
-  for (int i = 0; i <= kScan; ++i) {
-    const double v = ll(sp.lo + i * step, sigma, eps);
-    if (v > best) best = v, s = sp.lo + i * step;
-  }
+  double s = sp.lo, sigma = sigmas.front(), best = -kInf;
+  for (double sg : sigmas)
+    for (int i = 0; i <= kScan; ++i) {
+      const double v = ll(sp.lo + i * step, sg, eps);
+      if (v > best) best = v, s = sp.lo + i * step, sigma = sg;
+    }
   const double lo = std::max(sp.lo, s - step), hi = std::min(sp.hi, s + step);
   for (int round = 0; round < (fixed ? 1 : 4); ++round) {
     if (!fixed)

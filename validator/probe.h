@@ -4,9 +4,10 @@
 // A grasp is prepared as for a rollout (approach, close, settle); then, for each axis of G
 // and sign, the `critical` test's couple ramp runs from that state: the table goes away,
 // the object's weight comes onto the grasp (gravity on, held as in a lift), and a couple
-// about the axis grows exponentially (ValidatorParams critical_couple_*: 0.02 N·m ·
-// e^{t / 1 s} up to 12 N·m) until the object has turned rotated_rad (5°) in the fingers
-// relative to where it sat after closing, or slips or drops. The limit of that axis and
+// about the axis grows exponentially from 0.02 N·m up to 12 N·m (ValidatorParams
+// critical_*: a quick search to 1° of turn, then a slow ramp from 80 % of that load) until
+// the object has turned rotated_rad (5°) in the fingers relative to where it sat after
+// closing, or slips or drops. The limit of that axis and
 // sign is |τ_G,i| about the pivot at onset: the couple plus the gravity torque.
 #pragma once
 

@@ -44,6 +44,7 @@ struct Synth {
   double cap_factor = 100.0;  // a ramp ends at this multiple of the true limit (held beyond)
   double noise = 0.0;         // relative noise on the recorded onset
   double step = 1e-3;         // relative growth of the ramp per step
+  double stronger = 0.0;      // share of grasp axes held far above the limit (a second contact)
 };
 
 // Couple ramps about ±x, ±y, ±z on every grasp whose limit is the true box times a
@@ -56,7 +57,11 @@ CalibrationData SyntheticCritical(std::mt19937_64& rng, const Synth& s,
   for (int o = 0; o < s.objects; ++o)
     for (int g = 0; g < s.grasps; ++g) {
       Eigen::Vector3d limit;
-      for (int a = 0; a < 3; ++a) limit[a] = truth[a] * std::exp(s.spread * n01(rng));
+      for (int a = 0; a < 3; ++a) {
+        limit[a] = truth[a] * std::exp(s.spread * n01(rng));
+        if (std::uniform_real_distribution<double>(0, 1)(rng) < s.stronger)
+          limit[a] *= std::exp(std::uniform_real_distribution<double>(std::log(3.0), std::log(30.0))(rng));
+      }
       const Eigen::Vector3d gravity = 0.2 * truth.cwiseProduct(Eigen::Vector3d(n01(rng), n01(rng), n01(rng)))
                                               .cwiseMax(-0.3 * truth)
                                               .cwiseMin(0.3 * truth);
@@ -203,6 +208,28 @@ TEST(FitLimits, RecoversThemWithinFivePercentUnderCensoringAndNoise) {
   EXPECT_GT(held, static_cast<int>(d.loads.size()) / 5);
   const FitResult fit = FitLimits(d, Box(Eigen::Vector3d(1, 1, 1)), CalibrationParams{});
   ExpectWithinRelative(fit.limits.params.tau_max_Nm, kTrueTauMax, 0.05);
+}
+
+// A fifth of the grasps hold 3–30× their limit on an axis (a second contact): the fit still
+// finds the typical grasps' limit, and its bootstrap interval holds the fit.
+TEST(FitLimits, RecoversTheTypicalLimitWhenSomeGraspsAreFarStronger) {
+  std::mt19937_64 rng(7);
+  Synth s;
+  s.spread = 0.3;
+  s.cap_factor = 4.0;
+  s.noise = 0.05;
+  s.step = 0.02;
+  s.stronger = 0.2;
+  const CalibrationData d = SyntheticCritical(rng, s);
+  CalibrationParams p;
+  p.bootstrap = 40;
+  const FitResult fit = FitLimits(d, Box(Eigen::Vector3d(1, 1, 1)), p);
+  ExpectWithinRelative(fit.limits.params.tau_max_Nm, kTrueTauMax, 0.08);
+  for (int a = 0; a < 3; ++a) {
+    const ParamFit& f = fit.axes[static_cast<size_t>(a)];
+    EXPECT_LE(f.interval_lo, f.value) << "axis " << a;
+    EXPECT_GE(f.interval_hi, f.value) << "axis " << a;
+  }
 }
 
 TEST(FitLimits, RecoversContactLeversFromGraspsOfDifferentWidths) {
