@@ -57,7 +57,6 @@ double Cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return a.x() 
 
 // A polygon of positive area around a degenerate hull (a point or a segment), `r` wide.
 std::vector<Eigen::Vector2d> Thicken(const std::vector<Eigen::Vector2d>& hull, double r) {
-  if (hull.size() >= 3) return hull;
   const Eigen::Vector2d a = hull.front(), b = hull.back();
   Eigen::Vector2d t = b - a;
   t = t.norm() > 0 ? Eigen::Vector2d(t.normalized()) : Eigen::Vector2d(1, 0);
@@ -113,7 +112,9 @@ LineClip ClipLine(const std::vector<Eigen::Vector2d>& hull_in, const Eigen::Vect
                   const Eigen::Vector2d& d, double slack_m) {
   LineClip clip{-std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
   if (hull_in.empty()) return {1.0, 0.0};
-  const std::vector<Eigen::Vector2d> hull = Thicken(hull_in, std::max(slack_m, 1e-12));
+  std::vector<Eigen::Vector2d> thickened;
+  if (hull_in.size() < 3) thickened = Thicken(hull_in, std::max(slack_m, 1e-12));
+  const std::vector<Eigen::Vector2d>& hull = hull_in.size() < 3 ? thickened : hull_in;
   const double tolerance = 1e-12;  // edges of a polygon are exact; degenerate hulls were thickened
   for (size_t i = 0; i < hull.size(); ++i) {
     const Eigen::Vector2d a = hull[i], b = hull[(i + 1) % hull.size()];
