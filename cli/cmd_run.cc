@@ -27,6 +27,7 @@ struct RunArgs {
   double table_friction = 0.5;
   int slide_directions = 8;
   int threads = 0;
+  bool resume = false;
   std::string out = "graspscore-report";
 };
 
@@ -39,6 +40,7 @@ int RunRun(const RunArgs& args) {
   o.scene.table_friction = args.table_friction;
   o.scene.pad.model = PadModelFromName(args.pad_model, "--pad-model", "");
   o.tests = ParseTests(args.tests, args.slide_directions, "--tests");
+  o.resume = args.resume;
   o.threads = args.threads > 0 ? args.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   const ObjectModel object = LoadObjectArg(args.object, args.mass_kg);
   int step = 0;
@@ -100,6 +102,8 @@ void AddRun(CLI::App& app, Runner& run) {
       ->check(CLI::Range(1, 360));
   cmd->add_option("--threads", args->threads, "rollout threads (default: all cores)")
       ->check(CLI::Range(1, 1024));
+  cmd->add_flag("--resume", args->resume,
+                "keep the rollouts already in the output folder (same object, grasps and tests) and run only the missing ones");
   cmd->add_option("--out", args->out, "output folder (default ./graspscore-report)");
   cmd->footer(
       "Settles the object in simulation first and proposes and analyses at the pose it came to rest in. "
