@@ -245,20 +245,25 @@ nlohmann::json AxesAgainstProbe(const Calibration& box, const std::array<AxisSum
 }
 
 // How well a fit's limits follow each grasp's probed ones: per axis, quantiles of the ratio
-// of the grasp's limit under the fit to its couple ramp's onset (ramps about the axis only).
+// of the grasp's limit under the fit to its couple ramp's onset (ramps about the axis only),
+// and the median over those ramps of the fit's limit, beside the probe's median onset.
 nlohmann::json PerGraspRatio(const CalibrationData& data, const Limits& limits) {
-  std::array<std::vector<double>, 3> ratios;
+  std::array<std::vector<double>, 3> ratios, limit_Nm;
   for (const CriticalLoad& c : data.loads) {
     if (c.axis < 0 || c.censoring != Censoring::kNone || c.slipped) continue;
     const double onset = std::abs(c.tau_G[c.axis]);
-    if (onset > 0) ratios[static_cast<size_t>(c.axis)].push_back(GraspLimits(limits.model, limits.params, c.features)[c.axis] / onset);
+    if (!(onset > 0)) continue;
+    const double limit = GraspLimits(limits.model, limits.params, c.features)[c.axis];
+    ratios[static_cast<size_t>(c.axis)].push_back(limit / onset);
+    limit_Nm[static_cast<size_t>(c.axis)].push_back(limit);
   }
   nlohmann::json j = nlohmann::json::object();
   for (size_t a = 0; a < 3; ++a)
     j[kAxisNames[a]] = {{"n", ratios[a].size()},
                         {"q1", FiniteOrNull(Quantile(ratios[a], 0.25))},
                         {"median", FiniteOrNull(Quantile(ratios[a], 0.5))},
-                        {"q3", FiniteOrNull(Quantile(ratios[a], 0.75))}};
+                        {"q3", FiniteOrNull(Quantile(ratios[a], 0.75))},
+                        {"limit_median_Nm", FiniteOrNull(Quantile(limit_Nm[a], 0.5))}};
   return j;
 }
 
@@ -407,13 +412,18 @@ std::string CalibrationMarkdown(const nlohmann::json& r) {
        << (a["identified"].get<bool>() ? "yes" : "no: " + a["why"].get<std::string>()) << " |\n";
   }
   md << "\n## Each grasp's limit under the fit ÷ its probed onset (couple ramps about the axis)\n\n"
-        "| model | x: median (IQR) | y | z |\n|---|---|---|---|\n";
+        "The ratio's median (IQR) per axis, and the median over the probed grasps of the fit's limit "
+        "beside the probe's median onset [N·m].\n\n"
+        "| model | x: ratio | y | z | x: limit / probe | y | z |\n|---|---|---|---|---|---|---|\n";
   for (const auto& [model, m] : r["models"].items()) {
     md << "| " << model;
     for (const char* a : {"x", "y", "z"}) {
       const nlohmann::json& q = m["limit_over_probed_onset"][a];
       md << " | " << Fixed(Num(q["median"])) << " (" << Fixed(Num(q["q1"])) << "–" << Fixed(Num(q["q3"])) << ")";
     }
+    for (const char* a : {"x", "y", "z"})
+      md << " | " << FormatShort(Num(m["limit_over_probed_onset"][a]["limit_median_Nm"]), 3) << " / "
+         << FormatShort(Num(r["probe"][a]["median_Nm"]), 3);
     md << " |\n";
   }
   md << "\n## Fitted parameters per model\n\n| model | parameter | value | interval | identified | why |\n"
