@@ -70,6 +70,170 @@ std::vector<double> LinearTicks(double lo, double hi) {
   return ticks;
 }
 
+// The points a plot can draw: finite, and positive on a logarithmic x axis.
+std::vector<const ScatterPoint*> DrawablePoints(const ScatterPlot& plot) {
+  std::vector<const ScatterPoint*> shown;
+  for (const ScatterPoint& p : plot.points)
+    if (std::isfinite(p.x) && std::isfinite(p.y) && (!plot.log_x || p.x > 0)) shown.push_back(&p);
+  return shown;
+}
+
+// The ranges of a plot's axes: x in [x_lo, x_hi], y in [0, y_hi].
+struct AxisRanges {
+  double x_lo = 0;
+  double x_hi = 1;
+  double y_hi = 1;
+};
+
+// x over the points and the vertical rules, y up to the highest point (or y_max when set);
+// without points, a default x range.
+AxisRanges DataRanges(const ScatterPlot& plot, const std::vector<const ScatterPoint*>& shown) {
+  AxisRanges r{plot.log_x ? 0.1 : 0.0, plot.log_x ? 10.0 : 1.0, plot.y_max};
+  if (shown.empty()) return r;
+  r.x_lo = r.x_hi = shown.front()->x;
+  double y_top = 0;
+  for (const ScatterPoint* p : shown) {
+    r.x_lo = std::min(r.x_lo, p->x);
+    r.x_hi = std::max(r.x_hi, p->x);
+    y_top = std::max(y_top, p->y);
+  }
+  for (double rule : plot.x_rules)
+    if (!plot.log_x || rule > 0) {
+      r.x_lo = std::min(r.x_lo, rule);
+      r.x_hi = std::max(r.x_hi, rule);
+    }
+  if (r.y_hi <= 0) r.y_hi = y_top;
+  return r;
+}
+
+// The data's ranges with room: y up to the horizontal rules (automatic top only) and 5 %
+// above, x padded by 4 % and from 0 at most, or out to whole decades on a logarithmic axis.
+AxisRanges PlotRanges(const ScatterPlot& plot, const std::vector<const ScatterPoint*>& shown) {
+  AxisRanges r = DataRanges(plot, shown);
+  for (double rule : plot.y_rules) r.y_hi = std::max(r.y_hi, plot.y_max > 0 ? 0.0 : rule);
+  if (!(r.y_hi > 0)) r.y_hi = 1;
+  r.y_hi *= 1.05;
+  if (plot.log_x) {
+    r.x_lo = std::pow(10.0, std::floor(std::log10(r.x_lo)));
+    r.x_hi = std::pow(10.0, std::ceil(std::log10(r.x_hi)));
+    if (r.x_hi <= r.x_lo) r.x_hi = 10 * r.x_lo;
+  } else {
+    if (!(r.x_hi > r.x_lo)) r.x_hi = r.x_lo + 1;
+    const double pad = 0.04 * (r.x_hi - r.x_lo);
+    r.x_lo = std::min(0.0, r.x_lo - pad);
+    r.x_hi += pad;
+  }
+  return r;
+}
+
+// Where a plot's values fall in its SVG: the plot area inside fixed margins [px].
+struct PlotFrame {
+  PlotFrame(const ScatterPlot& plot, const AxisRanges& ranges)
+      : W(plot.width_px), H(plot.height_px), log_x(plot.log_x), r(ranges) {}
+
+  // Pixel x of a value on the x axis.
+  double X(double x) const {
+    const double t = log_x ? (std::log10(x) - std::log10(r.x_lo)) /
+                                 (std::log10(r.x_hi) - std::log10(r.x_lo))
+                           : (x - r.x_lo) / (r.x_hi - r.x_lo);
+    return left + t * pw;
+  }
+  // Pixel y of a value on the y axis (values above the top at the top).
+  double Y(double y) const { return top + ph - std::min(y, r.y_hi) / r.y_hi * ph; }
+
+  const double W, H;  // the whole SVG
+  static constexpr double left = 62, right = 12, top = 28, bottom = 46;
+  const double pw = W - left - right, ph = H - top - bottom;  // the plot area
+  const bool log_x;
+  const AxisRanges r;
+};
+
+// The <svg> element's opening, the plot area and the title.
+std::string OpenSvg(const ScatterPlot& plot, const PlotFrame& f) {
+  std::string s = "<svg class=\"plot\" width=\"" + Num(f.W) +
+                  "\" height=\"" + Num(f.H) + "\" viewBox=\"0 0 " + Num(f.W) + " " + Num(f.H) +
+                  "\" role=\"img\" aria-label=\"" + HtmlEscape(plot.title) + "\">\n";
+  s += "<rect x=\"" + Num(f.left) + "\" y=\"" + Num(f.top) + "\" width=\"" + Num(f.pw) +
+       "\" height=\"" + Num(f.ph) + "\" fill=\"#ffffff\" stroke=\"#888888\"/>\n";
+  s += "<text x=\"" + Num(f.left) + "\" y=\"18\" font-size=\"13\" font-weight=\"bold\">" +
+       HtmlEscape(plot.title) + "</text>\n";
+  return s;
+}
+
+// Tick marks and their values on both axes (decades on a logarithmic x axis).
+std::string TicksSvg(const PlotFrame& f) {
+  std::vector<double> xt;
+  if (f.log_x) {
+    for (double t = f.r.x_lo; t <= f.r.x_hi * 1.0001; t *= 10) xt.push_back(t);
+  } else {
+    xt = LinearTicks(f.r.x_lo, f.r.x_hi);
+  }
+  std::string s;
+  for (double t : xt) {
+    const double x = f.X(t);
+    s += "<line x1=\"" + Num(x) + "\" y1=\"" + Num(f.top + f.ph) + "\" x2=\"" + Num(x) +
+         "\" y2=\"" + Num(f.top + f.ph + 4) + "\" stroke=\"#888888\"/><text x=\"" + Num(x) +
+         "\" y=\"" + Num(f.top + f.ph + 16) + "\" font-size=\"11\" text-anchor=\"middle\">" +
+         FormatSig(t, 3) + "</text>\n";
+  }
+  for (double t : LinearTicks(0, f.r.y_hi)) {
+    const double y = f.Y(t);
+    s += "<line x1=\"" + Num(f.left - 4) + "\" y1=\"" + Num(y) + "\" x2=\"" + Num(f.left) +
+         "\" y2=\"" + Num(y) + "\" stroke=\"#888888\"/><text x=\"" + Num(f.left - 6) +
+         "\" y=\"" + Num(y + 4) + "\" font-size=\"11\" text-anchor=\"end\">" + FormatSig(t, 3) +
+         "</text>\n";
+  }
+  return s;
+}
+
+// The axis labels: x below the plot, y turned along the left side.
+std::string AxisLabelsSvg(const ScatterPlot& plot, const PlotFrame& f) {
+  return "<text x=\"" + Num(f.left + f.pw / 2) + "\" y=\"" + Num(f.H - 8) +
+         "\" font-size=\"12\" text-anchor=\"middle\">" + HtmlEscape(plot.x_label) + "</text>\n" +
+         "<text x=\"14\" y=\"" + Num(f.top + f.ph / 2) +
+         "\" font-size=\"12\" text-anchor=\"middle\" transform=\"rotate(-90 14 " +
+         Num(f.top + f.ph / 2) + ")\">" + HtmlEscape(plot.y_label) + "</text>\n";
+}
+
+// The dashed threshold lines that fall inside the plot.
+std::string RulesSvg(const ScatterPlot& plot, const PlotFrame& f) {
+  std::string s;
+  for (double r : plot.x_rules)
+    if ((!plot.log_x || r > 0) && r >= f.r.x_lo && r <= f.r.x_hi)
+      s += "<line x1=\"" + Num(f.X(r)) + "\" y1=\"" + Num(f.top) + "\" x2=\"" + Num(f.X(r)) +
+           "\" y2=\"" + Num(f.top + f.ph) + "\" stroke=\"#444444\" stroke-dasharray=\"4 3\"/>\n";
+  for (double r : plot.y_rules)
+    if (r <= f.r.y_hi)
+      s += "<line x1=\"" + Num(f.left) + "\" y1=\"" + Num(f.Y(r)) + "\" x2=\"" +
+           Num(f.left + f.pw) + "\" y2=\"" + Num(f.Y(r)) +
+           "\" stroke=\"#444444\" stroke-dasharray=\"4 3\"/>\n";
+  return s;
+}
+
+// The points with their tooltips; points above the top are drawn there as triangles.
+std::string PointsSvg(const std::vector<const ScatterPoint*>& shown, const PlotFrame& f) {
+  std::string s;
+  for (const ScatterPoint* p : shown) {
+    const bool clipped = p->y > f.r.y_hi;
+    s += "<g>" + Marker(clipped ? "triangle" : p->shape, f.X(p->x), f.Y(p->y), p->colour) +
+         "<title>" + HtmlEscape(p->tooltip) + "</title></g>\n";
+  }
+  return s;
+}
+
+// The legend, top right inside the plot.
+std::string LegendSvg(const std::vector<ScatterLegend>& legend, const PlotFrame& f) {
+  std::string s;
+  double ly = f.top + 14;
+  for (const ScatterLegend& l : legend) {
+    const double lx = f.left + f.pw - 130;
+    s += Marker(l.shape, lx, ly - 4, l.colour) + "<text x=\"" + Num(lx + 10) + "\" y=\"" +
+         Num(ly) + "\" font-size=\"11\">" + HtmlEscape(l.label) + "</text>\n";
+    ly += 15;
+  }
+  return s;
+}
+
 }  // namespace
 
 std::string HtmlEscape(std::string_view text) {
@@ -120,107 +284,11 @@ std::string FormatFixed(double v, int decimals) {
 }
 
 std::string ScatterSvg(const ScatterPlot& plot) {
-  const double W = plot.width_px, H = plot.height_px;
-  const double left = 62, right = 12, top = 28, bottom = 46;
-  const double pw = W - left - right, ph = H - top - bottom;
-
-  // Axis ranges.
-  std::vector<const ScatterPoint*> shown;
-  for (const ScatterPoint& p : plot.points)
-    if (std::isfinite(p.x) && std::isfinite(p.y) && (!plot.log_x || p.x > 0)) shown.push_back(&p);
-  double x_lo = plot.log_x ? 0.1 : 0.0, x_hi = plot.log_x ? 10.0 : 1.0;
-  double y_hi = plot.y_max;
-  if (!shown.empty()) {
-    x_lo = x_hi = shown.front()->x;
-    double y_top = 0;
-    for (const ScatterPoint* p : shown) {
-      x_lo = std::min(x_lo, p->x);
-      x_hi = std::max(x_hi, p->x);
-      y_top = std::max(y_top, p->y);
-    }
-    for (double r : plot.x_rules)
-      if (!plot.log_x || r > 0) {
-        x_lo = std::min(x_lo, r);
-        x_hi = std::max(x_hi, r);
-      }
-    if (y_hi <= 0) y_hi = y_top;
-  }
-  for (double r : plot.y_rules) y_hi = std::max(y_hi, plot.y_max > 0 ? 0.0 : r);
-  if (!(y_hi > 0)) y_hi = 1;
-  y_hi *= 1.05;
-  if (plot.log_x) {
-    x_lo = std::pow(10.0, std::floor(std::log10(x_lo)));
-    x_hi = std::pow(10.0, std::ceil(std::log10(x_hi)));
-    if (x_hi <= x_lo) x_hi = 10 * x_lo;
-  } else {
-    if (!(x_hi > x_lo)) x_hi = x_lo + 1;
-    const double pad = 0.04 * (x_hi - x_lo);
-    x_lo = std::min(0.0, x_lo - pad);
-    x_hi += pad;
-  }
-  const auto sx = [&](double x) {
-    const double t = plot.log_x ? (std::log10(x) - std::log10(x_lo)) / (std::log10(x_hi) - std::log10(x_lo))
-                                : (x - x_lo) / (x_hi - x_lo);
-    return left + t * pw;
-  };
-  const auto sy = [&](double y) { return top + ph - std::min(y, y_hi) / y_hi * ph; };
-
-  std::string s = "<svg class=\"plot\" width=\"" + Num(W) +
-                  "\" height=\"" + Num(H) + "\" viewBox=\"0 0 " + Num(W) + " " + Num(H) +
-                  "\" role=\"img\" aria-label=\"" + HtmlEscape(plot.title) + "\">\n";
-  s += "<rect x=\"" + Num(left) + "\" y=\"" + Num(top) + "\" width=\"" + Num(pw) + "\" height=\"" +
-       Num(ph) + "\" fill=\"#ffffff\" stroke=\"#888888\"/>\n";
-  s += "<text x=\"" + Num(left) + "\" y=\"18\" font-size=\"13\" font-weight=\"bold\">" +
-       HtmlEscape(plot.title) + "</text>\n";
-  // Ticks.
-  std::vector<double> xt;
-  if (plot.log_x) {
-    for (double t = x_lo; t <= x_hi * 1.0001; t *= 10) xt.push_back(t);
-  } else {
-    xt = LinearTicks(x_lo, x_hi);
-  }
-  for (double t : xt) {
-    const double x = sx(t);
-    s += "<line x1=\"" + Num(x) + "\" y1=\"" + Num(top + ph) + "\" x2=\"" + Num(x) + "\" y2=\"" +
-         Num(top + ph + 4) + "\" stroke=\"#888888\"/><text x=\"" + Num(x) + "\" y=\"" +
-         Num(top + ph + 16) + "\" font-size=\"11\" text-anchor=\"middle\">" + FormatSig(t, 3) +
-         "</text>\n";
-  }
-  for (double t : LinearTicks(0, y_hi)) {
-    const double y = sy(t);
-    s += "<line x1=\"" + Num(left - 4) + "\" y1=\"" + Num(y) + "\" x2=\"" + Num(left) + "\" y2=\"" +
-         Num(y) + "\" stroke=\"#888888\"/><text x=\"" + Num(left - 6) + "\" y=\"" + Num(y + 4) +
-         "\" font-size=\"11\" text-anchor=\"end\">" + FormatSig(t, 3) + "</text>\n";
-  }
-  s += "<text x=\"" + Num(left + pw / 2) + "\" y=\"" + Num(H - 8) +
-       "\" font-size=\"12\" text-anchor=\"middle\">" + HtmlEscape(plot.x_label) + "</text>\n";
-  s += "<text x=\"14\" y=\"" + Num(top + ph / 2) + "\" font-size=\"12\" text-anchor=\"middle\" " +
-       "transform=\"rotate(-90 14 " + Num(top + ph / 2) + ")\">" + HtmlEscape(plot.y_label) +
-       "</text>\n";
-  for (double r : plot.x_rules)
-    if ((!plot.log_x || r > 0) && r >= x_lo && r <= x_hi)
-      s += "<line x1=\"" + Num(sx(r)) + "\" y1=\"" + Num(top) + "\" x2=\"" + Num(sx(r)) +
-           "\" y2=\"" + Num(top + ph) + "\" stroke=\"#444444\" stroke-dasharray=\"4 3\"/>\n";
-  for (double r : plot.y_rules)
-    if (r <= y_hi)
-      s += "<line x1=\"" + Num(left) + "\" y1=\"" + Num(sy(r)) + "\" x2=\"" + Num(left + pw) +
-           "\" y2=\"" + Num(sy(r)) + "\" stroke=\"#444444\" stroke-dasharray=\"4 3\"/>\n";
-  // Points.
-  for (const ScatterPoint* p : shown) {
-    const bool clipped = p->y > y_hi;
-    s += "<g>" + Marker(clipped ? "triangle" : p->shape, sx(p->x), sy(p->y), p->colour) +
-         "<title>" + HtmlEscape(p->tooltip) + "</title></g>\n";
-  }
-  // Legend, top right inside the plot.
-  double ly = top + 14;
-  for (const ScatterLegend& l : plot.legend) {
-    const double lx = left + pw - 130;
-    s += Marker(l.shape, lx, ly - 4, l.colour) + "<text x=\"" + Num(lx + 10) + "\" y=\"" +
-         Num(ly) + "\" font-size=\"11\">" + HtmlEscape(l.label) + "</text>\n";
-    ly += 15;
-  }
-  s += "</svg>\n";
-  return s;
+  const std::vector<const ScatterPoint*> shown = DrawablePoints(plot);
+  const PlotFrame frame(plot, PlotRanges(plot, shown));
+  return OpenSvg(plot, frame) + TicksSvg(frame) + AxisLabelsSvg(plot, frame) +
+         RulesSvg(plot, frame) + PointsSvg(shown, frame) + LegendSvg(plot.legend, frame) +
+         "</svg>\n";
 }
 
 }  // namespace graspscore

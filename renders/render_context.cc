@@ -50,6 +50,133 @@ std::uint64_t AssetFingerprint(const mjModel& m) {
   return h;
 }
 
+// A shallow copy of the model that carries the view settings (its arrays are the model's own):
+// the supersampled image size, the field of view, the headlight, and distances that MuJoCo
+// scales by the model's extent made absolute (depth range from the camera distance, shadows
+// over a fixed box around the light's target).
+mjModel ViewModel(const mjModel& m, const RenderSettings& settings, const FreeCamera& camera) {
+  mjModel view = m;
+  const int ss = settings.supersample;
+  view.vis.global.offwidth = ss * settings.width_px;
+  view.vis.global.offheight = ss * settings.height_px;
+  view.vis.global.fovy = static_cast<float>(settings.fovy_deg);
+  view.vis.quality.offsamples = 0;  // antialiasing by supersampling (OSMesa has no MSAA)
+  view.vis.quality.shadowsize = settings.shadow_map_px;
+  const double extent = m.stat.extent > 0 ? m.stat.extent : 1.0;
+  view.vis.map.znear = static_cast<float>(0.02 * camera.distance_m / extent);
+  view.vis.map.zfar = static_cast<float>(20.0 * camera.distance_m / extent);
+  view.vis.map.shadowclip = static_cast<float>(settings.shadow_clip_m / extent);
+  view.vis.headlight.active = 1;
+  for (int i = 0; i < 3; ++i) {
+    view.vis.headlight.ambient[i] = 0.25f;
+    view.vis.headlight.diffuse[i] = 0.35f;
+    view.vis.headlight.specular[i] = 0.1f;
+  }
+  return view;
+}
+
+// MuJoCo's free camera for `camera`.
+mjvCamera MujocoCamera(const FreeCamera& camera) {
+  mjvCamera cam;
+  mjv_defaultCamera(&cam);
+  cam.type = mjCAMERA_FREE;
+  for (int i = 0; i < 3; ++i) cam.lookat[i] = camera.lookat_W[i];
+  cam.distance = camera.distance_m;
+  cam.azimuth = camera.azimuth_deg;
+  cam.elevation = camera.elevation_deg;
+  return cam;
+}
+
+// Removes the geoms of hidden bodies from the scene and recolours the overridden model geoms.
+void ApplyGeomEdits(const mjModel& m, const ViewEdits& edits, mjvScene& scn) {
+  const std::set<int> hidden(edits.hidden_bodies.begin(), edits.hidden_bodies.end());
+  int kept = 0;
+  for (int i = 0; i < scn.ngeom; ++i) {
+    mjvGeom& g = scn.geoms[i];
+    if (g.objtype == mjOBJ_GEOM && g.objid >= 0 && g.objid < m.ngeom) {
+      if (hidden.count(m.geom_bodyid[g.objid])) continue;
+      const auto it = edits.geom_rgba.find(g.objid);
+      if (it != edits.geom_rgba.end()) std::copy(it->second.begin(), it->second.end(), g.rgba);
+    }
+    if (kept != i) scn.geoms[kept] = g;
+    ++kept;
+  }
+  scn.ngeom = kept;
+}
+
+// Appends the decoration geoms, as many as the scene has room for.
+void AddDecor(const std::vector<DecorGeom>& decor, mjvScene& scn) {
+  for (const DecorGeom& dg : decor) {
+    if (scn.ngeom >= scn.maxgeom) break;
+    mjvGeom* g = scn.geoms + scn.ngeom++;
+    mjtNum size[3] = {dg.size[0], dg.size[1], dg.size[2]};
+    mjtNum pos[3], mat[9];
+    for (int r = 0; r < 3; ++r) {
+      pos[r] = dg.X_WD.translation()[r];
+      for (int c = 0; c < 3; ++c) mat[3 * r + c] = dg.X_WD.linear()(r, c);
+    }
+    mjv_initGeom(g, dg.type, size, pos, mat, dg.rgba.data());
+    g->category = mjCAT_DECOR;
+    g->emission = dg.emission;
+    g->specular = 0.2f;
+    g->shininess = 0.3f;
+  }
+}
+
+// A key light from above and behind the camera's left shoulder, casting shadows when asked
+// (none when the scene has no room for another light).
+void AddKeyLight(const FreeCamera& camera, bool shadows, mjvScene& scn) {
+  if (scn.nlight >= mjMAXLIGHT) return;
+  mjvLight& l = scn.lights[scn.nlight++];
+  std::memset(&l, 0, sizeof l);
+  const double az = (camera.azimuth_deg + 35.0) * kPi / 180.0;
+  Eigen::Vector3d dir(-std::cos(az) * 0.45, -std::sin(az) * 0.45, -1.0);
+  dir.normalize();
+  const Eigen::Vector3d pos = camera.lookat_W - 2.0 * dir;
+  for (int i = 0; i < 3; ++i) {
+    l.pos[i] = static_cast<float>(pos[i]);
+    l.dir[i] = static_cast<float>(dir[i]);
+    l.diffuse[i] = 0.30f;
+    l.specular[i] = 0.15f;
+  }
+  l.attenuation[0] = 1.0f;
+  l.cutoff = 180.0f;
+  l.directional = 1;
+  l.castshadow = shadows ? 1 : 0;
+}
+
+// The w × h image of RGBA pixels drawn at ss times that size, rows bottom-up: every ss × ss
+// block is averaged (antialiasing) and, as MuJoCo clears to transparent black so that alpha
+// is each pixel's coverage, composited over the background.
+Image Downsample(const std::vector<unsigned char>& rgba, int w, int h, int ss,
+                 const std::array<float, 3>& background) {
+  const int W = ss * w, H = ss * h;
+  Image im;
+  im.width = w;
+  im.height = h;
+  im.rgb.resize(3 * static_cast<size_t>(w) * h);
+  double bg[3];
+  for (int c = 0; c < 3; ++c) bg[c] = 255.0 * std::clamp(background[c], 0.0f, 1.0f);
+  const double n = ss * ss;
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      unsigned sum[4] = {0, 0, 0, 0};
+      for (int sy = 0; sy < ss; ++sy) {
+        const int row = H - 1 - (ss * y + sy);  // rows come bottom-up
+        const unsigned char* p = &rgba[4 * (static_cast<size_t>(row) * W + ss * x)];
+        for (int sx = 0; sx < ss; ++sx, p += 4)
+          for (int c = 0; c < 4; ++c) sum[c] += p[c];
+      }
+      const double uncovered = 1.0 - sum[3] / (255.0 * n);
+      unsigned char* dst = &im.rgb[3 * (static_cast<size_t>(y) * w + x)];
+      for (int c = 0; c < 3; ++c)
+        dst[c] = static_cast<unsigned char>(
+            std::clamp(std::lround(sum[c] / n + bg[c] * uncovered), 0L, 255L));
+    }
+  }
+  return im;
+}
+
 }  // namespace
 
 struct RenderContext::OsMesa {
@@ -146,29 +273,10 @@ Image RenderContext::Render(const mjModel* m, mjData* d, const FreeCamera& camer
                             const ViewEdits& edits) {
   const auto start = std::chrono::steady_clock::now();
   MakeCurrent();
-
-  // A shallow copy of the model carries the view settings; its arrays are the model's own.
-  mjModel view = *m;
-  const int ss = settings_.supersample;
-  view.vis.global.offwidth = ss * settings_.width_px;
-  view.vis.global.offheight = ss * settings_.height_px;
-  view.vis.global.fovy = static_cast<float>(settings_.fovy_deg);
-  view.vis.quality.offsamples = 0;  // antialiasing by supersampling (OSMesa has no MSAA)
-  view.vis.quality.shadowsize = settings_.shadow_map_px;
-  // Distances that MuJoCo scales by the model's extent, made absolute: depth range from the
-  // camera distance, shadows over a fixed box around the light's target.
-  const double extent = m->stat.extent > 0 ? m->stat.extent : 1.0;
-  view.vis.map.znear = static_cast<float>(0.02 * camera.distance_m / extent);
-  view.vis.map.zfar = static_cast<float>(20.0 * camera.distance_m / extent);
-  view.vis.map.shadowclip = static_cast<float>(settings_.shadow_clip_m / extent);
-  view.vis.headlight.active = 1;
-  for (int i = 0; i < 3; ++i) {
-    view.vis.headlight.ambient[i] = 0.25f;
-    view.vis.headlight.diffuse[i] = 0.35f;
-    view.vis.headlight.specular[i] = 0.1f;
-  }
+  mjModel view = ViewModel(*m, settings_, camera);
   Bind(view);
 
+  // The abstract scene: the model's geoms as edited, decoration, lights.
   const int capacity = m->ngeom + static_cast<int>(edits.decor.size()) + 64;
   if (capacity > scn_capacity_) {
     mjv_freeScene(&scn_);
@@ -178,79 +286,22 @@ Image RenderContext::Render(const mjModel* m, mjData* d, const FreeCamera& camer
   mjvOption opt;
   mjv_defaultOption(&opt);
   for (int g = 0; g < mjNGROUP; ++g) opt.sitegroup[g] = 0;
-  mjvCamera cam;
-  mjv_defaultCamera(&cam);
-  cam.type = mjCAMERA_FREE;
-  for (int i = 0; i < 3; ++i) cam.lookat[i] = camera.lookat_W[i];
-  cam.distance = camera.distance_m;
-  cam.azimuth = camera.azimuth_deg;
-  cam.elevation = camera.elevation_deg;
+  mjvCamera cam = MujocoCamera(camera);
   mjv_updateScene(&view, d, &opt, nullptr, &cam, mjCAT_ALL, &scn_);
-
-  // Hidden bodies and colour overrides.
-  const std::set<int> hidden(edits.hidden_bodies.begin(), edits.hidden_bodies.end());
-  int kept = 0;
-  for (int i = 0; i < scn_.ngeom; ++i) {
-    mjvGeom& g = scn_.geoms[i];
-    if (g.objtype == mjOBJ_GEOM && g.objid >= 0 && g.objid < m->ngeom) {
-      if (hidden.count(m->geom_bodyid[g.objid])) continue;
-      const auto it = edits.geom_rgba.find(g.objid);
-      if (it != edits.geom_rgba.end()) std::copy(it->second.begin(), it->second.end(), g.rgba);
-    }
-    if (kept != i) scn_.geoms[kept] = g;
-    ++kept;
-  }
-  scn_.ngeom = kept;
-
-  // Decoration geoms.
-  for (const DecorGeom& dg : edits.decor) {
-    if (scn_.ngeom >= scn_.maxgeom) break;
-    mjvGeom* g = scn_.geoms + scn_.ngeom++;
-    mjtNum size[3] = {dg.size[0], dg.size[1], dg.size[2]};
-    mjtNum pos[3], mat[9];
-    for (int r = 0; r < 3; ++r) {
-      pos[r] = dg.X_WD.translation()[r];
-      for (int c = 0; c < 3; ++c) mat[3 * r + c] = dg.X_WD.linear()(r, c);
-    }
-    mjv_initGeom(g, dg.type, size, pos, mat, dg.rgba.data());
-    g->category = mjCAT_DECOR;
-    g->emission = dg.emission;
-    g->specular = 0.2f;
-    g->shininess = 0.3f;
-  }
-
-  // A key light from above and behind the camera's left shoulder, casting shadows.
-  if (scn_.nlight < mjMAXLIGHT) {
-    mjvLight& l = scn_.lights[scn_.nlight++];
-    std::memset(&l, 0, sizeof l);
-    const double az = (camera.azimuth_deg + 35.0) * kPi / 180.0;
-    Eigen::Vector3d dir(-std::cos(az) * 0.45, -std::sin(az) * 0.45, -1.0);
-    dir.normalize();
-    const Eigen::Vector3d pos = camera.lookat_W - 2.0 * dir;
-    for (int i = 0; i < 3; ++i) {
-      l.pos[i] = static_cast<float>(pos[i]);
-      l.dir[i] = static_cast<float>(dir[i]);
-      l.diffuse[i] = 0.30f;
-      l.specular[i] = 0.15f;
-    }
-    l.attenuation[0] = 1.0f;
-    l.cutoff = 180.0f;
-    l.directional = 1;
-    l.castshadow = edits.shadows ? 1 : 0;
-  }
+  ApplyGeomEdits(*m, edits, scn_);
+  AddDecor(edits.decor, scn_);
+  AddKeyLight(camera, edits.shadows, scn_);
   scn_.flags[mjRND_FOG] = 0;
   scn_.flags[mjRND_SHADOW] = edits.shadows ? 1 : 0;
   scn_.flags[mjRND_SKYBOX] = 0;
   scn_.flags[mjRND_REFLECTION] = 0;
 
+  // Draw offscreen and read back colour with coverage.
+  const int ss = settings_.supersample;
+  const int W = ss * settings_.width_px, H = ss * settings_.height_px;
   mjr_setBuffer(mjFB_OFFSCREEN, &con_);
-  const mjrRect viewport = {0, 0, ss * settings_.width_px, ss * settings_.height_px};
+  const mjrRect viewport = {0, 0, W, H};
   mjr_render(viewport, &scn_, &con_);
-  // Read colour and coverage: MuJoCo clears to transparent black, so alpha is the coverage
-  // of each pixel; every ss × ss block is averaged (antialiasing) and the background is
-  // composited under it.
-  const int w = settings_.width_px, h = settings_.height_px;
-  const int W = ss * w, H = ss * h;
   const OsMesa& gl = *osmesa_;
   gl.bind_framebuffer(GL_READ_FRAMEBUFFER, con_.offFBO);
   gl.read_buffer(GL_COLOR_ATTACHMENT0);
@@ -259,29 +310,7 @@ Image RenderContext::Render(const mjModel* m, mjData* d, const FreeCamera& camer
   gl.read_pixels(0, 0, W, H, GL_RGBA, GL_UNSIGNED_BYTE, rgba.data());
   gl.bind_framebuffer(GL_FRAMEBUFFER, con_.offFBO);
 
-  Image im;
-  im.width = w;
-  im.height = h;
-  im.rgb.resize(3 * static_cast<size_t>(w) * h);
-  double bg[3];
-  for (int c = 0; c < 3; ++c) bg[c] = 255.0 * std::clamp(settings_.background[c], 0.0f, 1.0f);
-  const double n = ss * ss;
-  for (int y = 0; y < h; ++y) {
-    for (int x = 0; x < w; ++x) {
-      unsigned sum[4] = {0, 0, 0, 0};
-      for (int sy = 0; sy < ss; ++sy) {
-        const int row = H - 1 - (ss * y + sy);  // rows come bottom-up
-        const unsigned char* p = &rgba[4 * (static_cast<size_t>(row) * W + ss * x)];
-        for (int sx = 0; sx < ss; ++sx, p += 4)
-          for (int c = 0; c < 4; ++c) sum[c] += p[c];
-      }
-      const double uncovered = 1.0 - sum[3] / (255.0 * n);
-      unsigned char* dst = &im.rgb[3 * (static_cast<size_t>(y) * w + x)];
-      for (int c = 0; c < 3; ++c)
-        dst[c] = static_cast<unsigned char>(
-            std::clamp(std::lround(sum[c] / n + bg[c] * uncovered), 0L, 255L));
-    }
-  }
+  Image im = Downsample(rgba, settings_.width_px, settings_.height_px, ss, settings_.background);
   ++render_count_;
   render_ms_ += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
                     .count();

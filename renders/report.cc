@@ -245,6 +245,765 @@ struct Disagreement {
   bool predicted_stable = false;
 };
 
+
+// A grasp's rollout records, by test.
+using TestRecords = std::array<std::vector<const RolloutRecord*>, kNumTestKinds>;
+
+// The rollouts paired with the analysis: each rollout's labelled example, each grasp's records
+// and the rollouts whose outcome the analysis got wrong, the most confident first (ties by
+// file order). Moves keep the pointers into `pairing` valid.
+struct RolloutData {
+  Pairing pairing;
+  std::unordered_map<std::string, const LabelledExample*> example_of;  // by RolloutKey
+  std::vector<TestRecords> records_of;                                 // by grasp index
+  std::vector<Disagreement> false_stable;    // predicted stable, not stable: lowest margin first
+  std::vector<Disagreement> false_unstable;  // predicted unstable, held: highest margin first
+};
+
+// What every part of the report reads: the inputs and what is derived from them.
+struct ReportData {
+  const ReportInput& input;
+  const ReportOptions& options;
+  const Analysis& analysis;
+  const ObjectModel* object = nullptr;  // for the parts table; null when unknown
+  Limits limits;                        // the analysis' limits and torque model
+  ValidatorParams protocol;             // of the rollouts
+  std::optional<RolloutData> rollouts;  // with input.rollouts
+};
+
+// An image of the report with its caption (HTML).
+struct Figure {
+  std::string file;
+  std::string caption;
+};
+
+// The rendered part of the report.
+struct ReportImages {
+  bool drawn = false;               // images were asked for and there is a scene
+  std::vector<Figure> overview;     // top and oblique views, coloured by class
+  std::vector<Figure> torque;       // lift and slide torques
+  std::vector<std::string> strips;  // each filmstrip as HTML
+};
+
+// The report's folder, where its PNG files go, and the list of those written.
+struct ImageSink {
+  std::filesystem::path dir;
+  std::vector<std::string>* written = nullptr;
+
+  // Writes DIR/name and returns name, the page's link to it.
+  std::string Save(const std::string& name, const Image& image) const {
+    const std::string path = (dir / name).string();
+    WritePng(path, image);
+    written->push_back(path);
+    return name;
+  }
+};
+
+// ---- Preparing the data.
+
+std::string ObjectName(const Analysis& analysis) {
+  return analysis.object_name.empty() ? "(unnamed object)" : analysis.object_name;
+}
+
+// Creates the report's folder (and its parents) when needed.
+std::filesystem::path MakeReportFolder(const std::string& out_dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(out_dir, ec);
+  if (ec) ThrowInput(out_dir, "", "cannot create the report folder: " + ec.message());
+  return std::filesystem::path(out_dir);
+}
+
+// A rollout of grasp `grasp_index` against what the analysis predicts for it.
+Disagreement Judge(const LabelledExample& example, const RolloutRecord& record, int grasp_index,
+                   const Limits& limits) {
+  Disagreement d;
+  d.example = &example;
+  d.record = &record;
+  d.grasp_index = grasp_index;
+  d.margin = ExampleMargin(example, limits);
+  d.predicted_stable = d.margin <= 1.0;
+  return d;
+}
+
+// Pairs the rollouts with the analytic torques and sorts them by grasp and by agreement.
+RolloutData PairWithAnalysis(const ReportInput& input, const Limits& limits) {
+  const Analysis& analysis = *input.analysis;
+  std::unordered_map<std::string, int> grasp_index;
+  for (size_t i = 0; i < analysis.grasps.size(); ++i)
+    grasp_index.emplace(analysis.grasps[i].grasp.id, static_cast<int>(i));
+  RolloutData r;
+  r.pairing = PairRollouts(
+      analysis, input.analysis_source.empty() ? "analysis" : input.analysis_source,
+      RolloutFile{*input.rollouts, {}},
+      input.rollouts_source.empty() ? "rollouts" : input.rollouts_source, PairingOptions{});
+  for (const LabelledExample& e : r.pairing.data.examples)
+    r.example_of.emplace(RolloutKey(e.grasp_id, e.test, e.direction_deg), &e);
+  r.records_of.resize(analysis.grasps.size());
+  for (const RolloutRecord& rec : *input.rollouts) {
+    const auto gi = grasp_index.find(rec.grasp_id);
+    if (gi == grasp_index.end()) continue;
+    r.records_of[static_cast<size_t>(gi->second)][static_cast<size_t>(rec.test)].push_back(&rec);
+    const auto ex = r.example_of.find(RolloutKey(rec.grasp_id, rec.test, rec.direction_deg));
+    if (ex == r.example_of.end()) continue;
+    const Disagreement d = Judge(*ex->second, rec, gi->second, limits);
+    if (d.predicted_stable && !d.example->stable) r.false_stable.push_back(d);
+    if (!d.predicted_stable && d.example->stable) r.false_unstable.push_back(d);
+  }
+  const auto lower = [](const Disagreement& a, const Disagreement& b) {
+    return a.margin < b.margin;
+  };
+  const auto higher = [](const Disagreement& a, const Disagreement& b) {
+    return a.margin > b.margin;
+  };
+  std::stable_sort(r.false_stable.begin(), r.false_stable.end(), lower);
+  std::stable_sort(r.false_unstable.begin(), r.false_unstable.end(), higher);
+  return r;
+}
+
+// The inputs with the analysis' limits, the rollouts' protocol and the pairing.
+ReportData PrepareData(const ReportInput& input, const ReportOptions& options) {
+  const Analysis& analysis = *input.analysis;
+  Limits limits = LimitsOf(analysis.gripper);
+  limits.model = analysis.model();
+  ReportData data{input,
+                  options,
+                  analysis,
+                  input.object ? input.object : input.scene ? &input.scene->object : nullptr,
+                  limits,
+                  input.validator ? *input.validator : ValidatorParams{},
+                  std::nullopt};
+  if (input.rollouts) data.rollouts = PairWithAnalysis(input, data.limits);
+  return data;
+}
+
+// ---- Rendering.
+
+// The overview (top, oblique) and torque (lift, slide) images of a sample of the grasps.
+void RenderGraspFigures(RenderContext& context, const ReportData& data, const ImageSink& sink,
+                        ReportImages& images) {
+  const Scene& scene = *data.input.scene;
+  const Analysis& analysis = data.analysis;
+  const std::vector<int> shown = SelectGlyphGrasps(analysis, data.options.max_glyphs);
+  const std::string shown_text =
+      shown.size() == analysis.grasps.size()
+          ? "all " + std::to_string(shown.size()) + " grasps"
+          : std::to_string(shown.size()) + " of " + std::to_string(analysis.grasps.size()) +
+                " grasps (every recommended one and an even sample of each class)";
+  const auto view = [&](const std::string& name, GlyphColouring colouring,
+                        const FreeCamera& camera) {
+    return sink.Save(name, RenderGraspView(context, scene, analysis, shown, colouring, camera));
+  };
+  const FreeCamera top = TopCamera(scene, analysis, shown, context.settings());
+  const FreeCamera oblique = ObliqueCamera(scene, analysis, shown, context.settings());
+  images.overview.push_back(
+      {view("overview_top.png", GlyphColouring::kClass, top),
+       "Top view: " + shown_text + " drawn as gripper outlines at their poses (fingers, base, "
+       "approach stem), coloured by class."});
+  images.overview.push_back({view("overview_oblique.png", GlyphColouring::kClass, oblique),
+                             "Oblique view of the same grasps."});
+  images.torque.push_back(
+      {view("torque_lift.png", GlyphColouring::kLiftTorque, top),
+       "Lift torque: colour = (|τx|/τmax,x, |τy|/τmax,y, |τz|/τmax,z) as (R, G, B), clipped at "
+       "1. Black: little torque; a saturated channel: that axis at or over its limit."});
+  images.torque.push_back(
+      {view("torque_slide.png", GlyphColouring::kSlideTorque, top),
+       "Slide torque at each grasp's worst direction, coloured the same way."});
+}
+
+// Up to `count` disagreements worth a filmstrip: the most informative first, alternating the
+// two kinds, one per grasp.
+std::vector<const Disagreement*> ChooseFilmstrips(const std::optional<RolloutData>& rollouts,
+                                                  int count) {
+  std::vector<const Disagreement*> chosen;
+  if (!rollouts) return chosen;
+  const std::vector<Disagreement>& false_stable = rollouts->false_stable;
+  const std::vector<Disagreement>& false_unstable = rollouts->false_unstable;
+  std::set<int> grasps_used;
+  size_t a = 0, b = 0;
+  while (static_cast<int>(chosen.size()) < count &&
+         (a < false_stable.size() || b < false_unstable.size())) {
+    const bool take_a =
+        a < false_stable.size() && (chosen.size() % 2 == 0 || b >= false_unstable.size());
+    const Disagreement* d = take_a ? &false_stable[a++] : &false_unstable[b++];
+    if (grasps_used.count(d->grasp_index)) continue;
+    grasps_used.insert(d->grasp_index);
+    chosen.push_back(d);
+  }
+  return chosen;
+}
+
+// The heading of the k-th filmstrip (from 0): grasp, test, and what the analysis and the
+// rollout said.
+std::string FilmstripHeading(size_t k, const Disagreement& d, const Grasp& grasp) {
+  std::string test_text = TestKindName(d.record->test);
+  if (d.record->test == TestKind::kSlide)
+    test_text += " at θ = " + FormatSig(d.record->direction_deg, 4) + "°";
+  return "<h3>" + std::to_string(k + 1) + ". grasp " + Esc(grasp.id) + ", " + Esc(test_text) +
+         ": analysis says " + (d.predicted_stable ? "stable" : "unstable") + " (margin " +
+         FormatSig(d.margin, 3) + "), rollout " + OutcomeName(d.record->outcome) + "</h3>\n";
+}
+
+// The frames of the k-th filmstrip (from 0), written as film_<k+1>_<frame>.png.
+std::string FilmstripFramesHtml(size_t k, const std::vector<FilmstripFrame>& frames,
+                                const ImageSink& sink) {
+  std::string h = "<div class=\"strip\">";
+  for (size_t f = 0; f < frames.size(); ++f) {
+    const FilmstripFrame& fr = frames[f];
+    const std::string name = "film_" + std::to_string(k + 1) + "_" + std::to_string(f + 1) + ".png";
+    sink.Save(name, fr.image);
+    h += "<figure><img src=\"" + name + "\" alt=\"" + Esc(fr.label) +
+         "\" width=\"420\"><figcaption>" + Esc(fr.label) + ", t = " +
+         FormatFixed(fr.test_time_s, 2) + " s, ΔR = " +
+         FormatFixed(fr.rotation_rad * kRadToDeg, 1) + "°</figcaption></figure>";
+  }
+  h += "</div>";
+  return h;
+}
+
+// What the replay found: its outcome, the test played out to its end, and the load.
+std::string ReplayHtml(const Filmstrip& film, const Disagreement& d,
+                       const Eigen::Vector3d& tau_max) {
+  const double decided_s = film.result.decided_at_s;
+  return "<p class=\"muted\">Replayed: " + std::string(OutcomeName(film.result.outcome)) +
+         (decided_s >= 0 ? " at t = " + FormatFixed(decided_s, 2) + " s" : "") +
+         "; played out to the end of the test: max ΔR " +
+         FormatFixed(film.played.max_rotation_rad * kRadToDeg, 1) + "°, slip " +
+         FormatFixed(film.played.slip_m * 1000, 1) + " mm, ended " +
+         OutcomeName(film.played.outcome) + ". τ_G = " + Vec3Text(d.example->tau_G) +
+         " N·m against τmax = " + Vec3Text(tau_max) + " N·m.</p>";
+}
+
+// The k-th filmstrip (from 0) of a disagreement, rendered, its frames written, as HTML.
+std::string FilmstripHtml(RenderContext& context, const ReportData& data, size_t k,
+                          const Disagreement& d, const ImageSink& sink) {
+  const GraspAnalysis& ga = data.analysis.grasps[static_cast<size_t>(d.grasp_index)];
+  FilmstripOptions fo;
+  fo.seed = data.input.seed;
+  const Filmstrip film = RenderFilmstrip(context, *data.input.scene, data.protocol, ga.grasp,
+                                         d.record->test, d.record->direction_deg, fo);
+  std::string h = FilmstripHeading(k, d, ga.grasp);
+  if (!film.feasible)
+    return h + "<p class=\"note\">The grasp could not be replayed: " + Esc(film.result.reason) +
+           "</p>";
+  if (film.result.outcome != d.record->outcome)
+    h += "<p class=\"note\">The replay ended " + std::string(OutcomeName(film.result.outcome)) +
+         ", not " + OutcomeName(d.record->outcome) +
+         " as recorded: the rollouts were made with other scene or protocol settings.</p>";
+  h += FilmstripFramesHtml(k, film.frames, sink);
+  h += ReplayHtml(film, d, data.analysis.gripper.params.tau_max_Nm);
+  return h;
+}
+
+// Renders every image of the report with `context` (else with one of its own) and notes in
+// the summary what was written and how long it took.
+ReportImages RenderImages(const ReportData& data, RenderContext* context,
+                          const std::filesystem::path& dir, ReportSummary& summary) {
+  std::unique_ptr<RenderContext> own_context;
+  if (!context) {
+    own_context = std::make_unique<RenderContext>(data.options.render);
+    context = own_context.get();
+  }
+  const int renders_before = context->render_count();
+  const double render_ms_before = context->render_ms();
+  const ImageSink sink{dir, &summary.images};
+  ReportImages images;
+  images.drawn = true;
+  RenderGraspFigures(*context, data, sink, images);
+
+  const auto film_start = Clock::now();
+  const double film_render_before = context->render_ms();
+  const std::vector<const Disagreement*> chosen =
+      ChooseFilmstrips(data.rollouts, data.options.filmstrips);
+  for (size_t k = 0; k < chosen.size(); ++k)
+    images.strips.push_back(FilmstripHtml(*context, data, k, *chosen[k], sink));
+  const double film_render_ms = context->render_ms() - film_render_before;
+  summary.filmstrip_sim_ms = MsSince(film_start) - film_render_ms;
+  summary.renders = context->render_count() - renders_before;
+  summary.render_ms = context->render_ms() - render_ms_before;
+  return images;
+}
+
+// ---- The page's sections.
+
+// A row of a key–value table; both cells are HTML.
+std::string KvRow(const std::string& key, const std::string& value) {
+  return "<tr><th>" + key + "</th><td>" + value + "</td></tr>";
+}
+
+// Where an input came from, as shown.
+std::string SourceText(const std::string& source) {
+  return Esc(source.empty() ? "(in memory)" : source);
+}
+
+// The page's head, its title and where its inputs came from.
+std::string PageHead(const std::string& title, const ReportInput& input) {
+  std::string h = "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n";
+  h += "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n";
+  h += "<link rel=\"icon\" href=\"data:,\">\n";
+  h += "<title>" + Esc(title) + "</title>\n<style>" + kCss + "</style>\n</head>\n<body>\n";
+  h += "<h1>" + Esc(title) + "</h1>\n<div class=\"muted\">";
+  h += "analysis: " + SourceText(input.analysis_source);
+  if (input.rollouts) h += " · rollouts: " + SourceText(input.rollouts_source);
+  if (input.limits) h += " · limits: " + SourceText(input.limits_source);
+  h += "</div>\n";
+  return h;
+}
+
+// The input's notes and a failed settle of the object, in one box (none: nothing).
+std::string NotesHtml(const ReportInput& input, const Analysis& analysis) {
+  std::vector<std::string> notes = input.notes;
+  if (analysis.settle && !analysis.settle->ok()) {
+    const std::string m = analysis.settle->Message(analysis.object_name);
+    if (std::find(notes.begin(), notes.end(), m) == notes.end()) notes.insert(notes.begin(), m);
+  }
+  if (notes.empty()) return "";
+  std::string h = "<div class=\"note\"><ul>";
+  for (const std::string& n : notes) h += "<li>" + Esc(n) + "</li>";
+  h += "</ul></div>\n";
+  return h;
+}
+
+// How many grasps there are, how many are recommended, and the classes with their colours.
+std::string GlanceHtml(const Analysis& analysis) {
+  std::array<int, kNumGraspClasses> class_count{};
+  int rec_lift = 0, rec_slide = 0;
+  for (const GraspAnalysis& g : analysis.grasps) {
+    ++class_count[static_cast<size_t>(ClassOf(g))];
+    rec_lift += g.recommended_lift;
+    rec_slide += g.recommended_slide;
+  }
+  std::string h = "<h2>Grasps at a glance</h2>\n<p>" + std::to_string(analysis.grasps.size()) +
+                  " grasps in " + std::to_string(analysis.options.slide_directions) +
+                  " slide directions; " + std::to_string(rec_lift) + " recommended for lifting, " +
+                  std::to_string(rec_slide) + " for sliding.</p>\n<p class=\"legend\">";
+  for (int c = 0; c < kNumGraspClasses; ++c) {
+    const auto gc = static_cast<GraspClass>(c);
+    h += "<span class=\"item\">" + Swatch(HexColour(GraspClassColour(gc))) + "stable for " +
+         std::string(GraspClassLabel(gc)) + ": " +
+         std::to_string(class_count[static_cast<size_t>(c)]) + "</span>";
+  }
+  h += "</p>\n<p class=\"muted\">Palette: Okabe–Ito colours, distinguishable with the common "
+       "colour vision deficiencies; glyphs of grasps stable for neither test are also drawn "
+       "thinner.</p>\n";
+  return h;
+}
+
+// Images side by side, each with its caption.
+std::string FiguresHtml(const std::vector<Figure>& figures, const std::string& alt, int width_px) {
+  std::string h = "<div class=\"figures\">";
+  for (const Figure& f : figures)
+    h += "<figure><img src=\"" + f.file + "\" alt=\"" + alt + "\" width=\"" +
+         std::to_string(width_px) + "\"><figcaption>" + f.caption + "</figcaption></figure>";
+  h += "</div>\n";
+  return h;
+}
+
+// The torque images under the legend of their colours.
+std::string TorqueFiguresHtml(const std::vector<Figure>& figures, int width_px) {
+  return "<h2>Torques in the gripper frame</h2>\n<p class=\"legend\">"
+         "<span class=\"item\">" + Swatch("#ff0000") + "|τx| (about the approach axis)</span>"
+         "<span class=\"item\">" + Swatch("#00ff00") + "|τy| (about the closing axis)</span>"
+         "<span class=\"item\">" + Swatch("#0000ff") + "|τz|</span>"
+         "<span class=\"item\">" + Swatch("#000000") + "none</span>"
+         "<span class=\"item\">" + Swatch("#ffffff") + "all axes at their limits</span></p>\n" +
+         FiguresHtml(figures, "grasps coloured by torque", width_px);
+}
+
+// The parts of an object: shape, size, position and mass.
+std::string PartsHtml(const ObjectModel& object) {
+  std::string h = "<table><tr><th>part</th><th>shape</th><th>size [m]</th>"
+                  "<th>position in O [m]</th><th>mass [kg]</th></tr>";
+  for (const Part& p : object.parts) {
+    const bool mesh = p.shape == Shape::kMesh;
+    h += "<tr><td>" + Esc(p.name.empty() ? "(unnamed)" : p.name) + "</td><td>" +
+         ShapeName(p.shape) +
+         (mesh ? " (" + std::to_string(p.mesh.vertices.size()) + " vertices)" : "") +
+         "</td><td>" + (mesh ? "" : Vec3Text(p.size_m)) + "</td><td>" +
+         Vec3Text(p.X_OP.translation()) + "</td><td class=\"num\">" +
+         FormatSig(p.props_O.mass_kg, 3) + "</td></tr>";
+  }
+  h += "</table>\n";
+  return h;
+}
+
+// The object: mass, centre of mass, resting pose, friction, and its parts when it is known.
+std::string ObjectHtml(const Analysis& analysis, const ObjectModel* object) {
+  std::string h = "<h2>Object</h2>\n<table class=\"kv\">";
+  h += KvRow("name", Esc(ObjectName(analysis)));
+  h += KvRow("mass", FormatSig(analysis.mass_kg, 4) + " kg");
+  h += KvRow("centre of mass (object frame)", Vec3Text(analysis.com_O, 4) + " m");
+  h += KvRow("resting pose: origin in the world", Vec3Text(analysis.X_WO.translation(), 4) + " m");
+  if (object && !object->source.empty()) h += KvRow("source", Esc(object->source));
+  if (object) h += KvRow("friction (pads)", FormatSig(object->friction, 3));
+  h += KvRow("table friction μ_t", FormatSig(analysis.options.table_friction, 3));
+  h += "</table>\n";
+  if (!object)
+    return h + "<p class=\"muted\">Parts are not shown: the report was made from the analysis "
+               "alone.</p>\n";
+  return h + PartsHtml(*object);
+}
+
+// The gripper: its limits, where they come from, and the ranking and clustering settings.
+std::string GripperHtml(const GripperSpec& gs, const Limits& limits) {
+  std::string h = "<h2>Gripper</h2>\n<table class=\"kv\">";
+  h += KvRow("name", Esc(gs.name));
+  h += KvRow("max opening", FormatSig(gs.max_opening_m, 3) + " m");
+  h += KvRow("grip force", FormatSig(gs.grip_force_N, 4) + " N");
+  h += KvRow("torque model", TorqueModelName(limits.model));
+  if (limits.model == TorqueModel::kContact)
+    h += KvRow("contact levers c (x, y, z)", Vec3Text(gs.params.contact_lever_m, 4) +
+                                                 " m: limits F·(c_x + μw), F·μ·c_y, F·(c_z + μw)");
+  else
+    h += KvRow("τmax (x approach, y closing, z)", Vec3Text(gs.params.tau_max_Nm, 4) + " N·m");
+  h += KvRow("source of the limits", Esc(gs.tau_max_source));
+  h += KvRow("recommendation", "margin ≤ " + FormatSig(gs.ranking.margin_threshold, 3) +
+                                   ", at most " + std::to_string(gs.ranking.recommended_count) +
+                                   " per test");
+  h += KvRow("clustering", "centres within " + FormatSig(gs.clustering.position_threshold_m, 3) +
+                               " m and orientations within " +
+                               FormatSig(gs.clustering.angle_threshold_rad * kRadToDeg, 3) + "°");
+  h += "</table>\n";
+  return h;
+}
+
+// Rollouts counted by test (tests without rollouts left out) and outcome.
+std::string OutcomeTableHtml(const OutcomeCounts& outcomes) {
+  std::string h = "<table><tr><th>test</th>";
+  for (int o = 0; o < kNumOutcomes; ++o)
+    h += "<th>" + std::string(OutcomeName(static_cast<Outcome>(o))) + "</th>";
+  h += "</tr>";
+  for (int t = 0; t < kNumTestKinds; ++t) {
+    const auto& counts = outcomes[static_cast<size_t>(t)];
+    int n = 0;
+    for (int o = 0; o < kNumOutcomes; ++o) n += counts[static_cast<size_t>(o)];
+    if (n == 0) continue;
+    h += "<tr><th>" + std::string(TestKindName(static_cast<TestKind>(t))) + "</th>";
+    for (int o = 0; o < kNumOutcomes; ++o)
+      h += "<td class=\"num\">" + std::to_string(counts[static_cast<size_t>(o)]) + "</td>";
+    h += "</tr>";
+  }
+  h += "</table>\n";
+  return h;
+}
+
+// Agreement of the limits document's limits, on the analysis' gripper, with the rollouts.
+std::string CalibratedAgreementHtml(const ReportData& data) {
+  try {
+    GripperSpec fitted_spec = data.analysis.gripper;
+    ApplyLimitsJson(*data.input.limits, data.input.limits_source, fitted_spec);
+    Limits fitted = LimitsOf(fitted_spec);
+    return "<p>With the calibrated limits (" + std::string(TorqueModelName(fitted.model)) +
+           " model):</p>" +
+           AgreementHtml(AgreementToJson(Agreement(data.rollouts->pairing.data.examples, fitted)),
+                         "calibrated limits");
+  } catch (const InputError& e) {
+    return "<p class=\"note\">" + Esc(e.what()) + "</p>";
+  }
+}
+
+// A rollout as a point of a margin plot: the margin at its direction against its max rotation.
+ScatterPoint MarginPoint(const RolloutRecord& r, const LabelledExample& example,
+                         const Limits& limits) {
+  ScatterPoint p;
+  p.x = ExampleMargin(example, limits);
+  p.y = r.max_rotation_rad * kRadToDeg;
+  p.colour = OutcomeColour(r.outcome);
+  p.shape = OutcomeShape(r.outcome);
+  p.tooltip = r.grasp_id + " · " + TestKindName(r.test) +
+              (r.test == TestKind::kSlide ? " θ=" + FormatSig(r.direction_deg, 4) + "°" : "") +
+              " · " + OutcomeName(r.outcome) + " · margin " + FormatSig(p.x, 3) + " · ΔR " +
+              FormatFixed(p.y, 1) + "°";
+  return p;
+}
+
+// Margin against measured rotation of the slides, or of the lifts and holds; without points
+// when no labelled rollout has a measured rotation.
+ScatterPlot MarginPlot(const ReportData& data, bool slides, double rotated_deg) {
+  ScatterPlot plot;
+  plot.title = slides ? "Slide: margin at the rollout's direction vs. rotation"
+                      : "Lift and hold: margin vs. measured rotation";
+  plot.x_label = "margin (≤ 1: predicted stable)";
+  plot.y_label = "max ΔR of the object in the hand [°]";
+  plot.x_rules = {1.0};
+  plot.y_rules = {rotated_deg};
+  plot.y_max = 0;
+  const auto& example_of = data.rollouts->example_of;
+  double lo = 1e300, hi = 0, top = 0;
+  for (const RolloutRecord& r : *data.input.rollouts) {
+    if ((r.test == TestKind::kSlide) != slides) continue;
+    const auto ex = example_of.find(RolloutKey(r.grasp_id, r.test, r.direction_deg));
+    if (ex == example_of.end() || !std::isfinite(r.max_rotation_rad)) continue;
+    ScatterPoint p = MarginPoint(r, *ex->second, data.limits);
+    if (p.x > 0) lo = std::min(lo, p.x);
+    hi = std::max(hi, p.x);
+    top = std::max(top, p.y);
+    plot.points.push_back(std::move(p));
+  }
+  if (plot.points.empty()) return plot;
+  plot.log_x = lo < 1e300 && hi / lo > 50;
+  plot.y_max = std::min(std::max(top, 2 * rotated_deg), 90.0);
+  for (Outcome o : {Outcome::kStable, Outcome::kRotated, Outcome::kSlipped, Outcome::kDropped})
+    plot.legend.push_back({OutcomeName(o), OutcomeColour(o), OutcomeShape(o)});
+  return plot;
+}
+
+// The margin plots of lifts and holds and of slides, and how to read them.
+std::string MarginPlotsHtml(const ReportData& data) {
+  const double rotated_deg = data.protocol.rotated_rad * kRadToDeg;
+  std::string h;
+  for (const bool slides : {false, true}) {
+    const ScatterPlot plot = MarginPlot(data, slides, rotated_deg);
+    if (!plot.points.empty()) h += ScatterSvg(plot);
+  }
+  h += "<p class=\"muted\">Dashed lines: margin 1 (the analysis' stability limit) and the "
+       "rotation threshold of the protocol (" + FormatFixed(rotated_deg, 1) +
+       "°). Points right of the vertical line and below the horizontal one are grasps the "
+       "analysis rejects that held; points left of it and above are grasps it accepts that "
+       "turned. Triangles at the top are clipped. Hover a point for its grasp.</p>\n";
+  return h;
+}
+
+// Outcome counts, the agreement of the analysis (and of calibrated limits) with the rollouts,
+// and the margin plots.
+std::string RolloutsHtml(const ReportData& data) {
+  const Pairing& pairing = data.rollouts->pairing;
+  std::string h = "<h2>Rollouts and agreement</h2>\n" + OutcomeTableHtml(pairing.outcomes);
+  h += "<p class=\"muted\">Labels: stable → stable; rotated, dropped and slipped → "
+       "unstable; infeasible and sim_error are left out (" + std::to_string(pairing.excluded) +
+       " rollouts). Each slide rollout is compared with the analytic torque at its own "
+       "direction; hold uses the lift torque.</p>\n";
+  if (pairing.data.examples.empty())
+    return h + "<p class=\"note\">No rollout could be labelled.</p>\n";
+  h += AgreementHtml(AgreementToJson(Agreement(pairing.data.examples, data.limits)),
+                     std::string("the analysis' ") + TorqueModelName(data.limits.model) + " model");
+  if (data.input.limits) h += CalibratedAgreementHtml(data);
+  h += MarginPlotsHtml(data);
+  return h;
+}
+
+// Rows of the limits a limits document sets, and where it came from.
+std::string LimitsRowsHtml(const nlohmann::json& L) {
+  std::string h;
+  if (L.contains("model") && L["model"].is_string())
+    h += KvRow("model", Esc(L["model"].get<std::string>()));
+  if (L.contains("tau_max_Nm") && L["tau_max_Nm"].is_array())
+    h += KvRow("τmax", Esc(JsonText(L["tau_max_Nm"])) + " N·m");
+  if (L.value("model", std::string()) == "contact" && L.contains("contact_lever_m"))
+    h += KvRow("contact levers c", Esc(JsonText(L["contact_lever_m"])) + " m");
+  if (L.contains("wedge_factor") && L.value("model", std::string()) != "thesis")
+    h += KvRow("slide model", "wedge factor " + Esc(JsonText(L["wedge_factor"])) +
+                                  ", jam amplification " +
+                                  Esc(JsonText(L.value("jam_amplification", nlohmann::json()))));
+  if (L.contains("margin_threshold") && L["margin_threshold"].is_number())
+    h += KvRow("fitted margin threshold", FormatSig(L["margin_threshold"].get<double>(), 4));
+  if (L.contains("source") && L["source"].is_string())
+    h += KvRow("source", Esc(L["source"].get<std::string>()));
+  return h;
+}
+
+// Rows of how a limits document was fitted: prior, examples, folds, objectives.
+std::string FitRowsHtml(const nlohmann::json& f) {
+  std::string h;
+  if (f.contains("prior") && f["prior"].is_object() && f["prior"].contains("tau_max_Nm"))
+    h += KvRow("prior τmax",
+               Esc(JsonText(f["prior"]["tau_max_Nm"])) + " N·m, margin " +
+                   Esc(JsonText(f["prior"].value("margin_threshold", nlohmann::json()))));
+  if (f.contains("n_examples")) h += KvRow("examples", Esc(JsonText(f["n_examples"])));
+  if (f.contains("n_objects")) h += KvRow("objects", Esc(JsonText(f["n_objects"])));
+  if (f.contains("folds")) h += KvRow("folds (by object)", Esc(JsonText(f["folds"])));
+  if (f.contains("objective") && f["objective"].is_string())
+    h += KvRow("objective (τmax)", Esc(f["objective"].get<std::string>()));
+  if (f.contains("margin_objective") && f["margin_objective"].is_string())
+    h += KvRow("objective (margin)", Esc(f["margin_objective"].get<std::string>()));
+  return h;
+}
+
+// One fitted parameter: its value, prior, whether the examples identify it, and why.
+std::string FitParameterRowHtml(const nlohmann::json& a) {
+  const bool identified = a.value("identified", false);
+  return "<tr><td>" + Esc(a.value("parameter", std::string("?"))) +
+         (a.contains("axis") ? "[" + Esc(a.value("axis", std::string())) + "]" : std::string()) +
+         "</td><td class=\"num\">" + Esc(JsonText(a.value("value", nlohmann::json()))) +
+         "</td><td class=\"num\">" + Esc(JsonText(a.value("prior", nlohmann::json()))) +
+         "</td><td>" + (identified ? "yes" : "<b>no: prior kept</b>") + "</td><td>" +
+         Esc(JsonText(a.value("interval", nlohmann::json()))) + "</td><td class=\"num\">" +
+         Esc(JsonText(a.value("n_lower", nlohmann::json()))) + " / " +
+         Esc(JsonText(a.value("n_upper", nlohmann::json()))) + "</td><td>" +
+         Esc(a.value("why", std::string())) + "</td></tr>";
+}
+
+// The fitted parameters of a limits document's "fit": the per-axis limits, then the slide
+// model's.
+std::string FitParametersHtml(const nlohmann::json& fit) {
+  std::string h = "<table><tr><th>parameter</th><th>value</th><th>prior</th><th>identified</th>"
+                  "<th>interval</th><th>evidence below / above</th><th>why</th></tr>";
+  std::vector<nlohmann::json> rows(fit["axes"].begin(), fit["axes"].end());
+  for (const char* name : {"wedge_factor", "jam_amplification"})
+    if (fit.contains(name)) {
+      nlohmann::json w = fit[name];
+      w["parameter"] = name;
+      rows.push_back(w);
+    }
+  for (const nlohmann::json& a : rows)
+    if (a.is_object()) h += FitParameterRowHtml(a);
+  h += "</table>\n";
+  return h;
+}
+
+// Agreement of the prior and the fitted limits on the calibration examples and on held-out
+// objects, and the fit's warnings.
+std::string FitAgreementHtml(const nlohmann::json& f) {
+  std::string h;
+  if (f.contains("in_sample") && f["in_sample"].is_object()) {
+    const nlohmann::json& s = f["in_sample"];
+    if (s.contains("prior")) h += AgreementHtml(s["prior"], "calibration examples, prior τmax");
+    if (s.contains("fitted")) h += AgreementHtml(s["fitted"], "calibration examples, fitted τmax");
+  }
+  if (f.contains("held_out") && f["held_out"].is_object()) {
+    const nlohmann::json& s = f["held_out"];
+    if (s.contains("confusion_before"))
+      h += AgreementHtml(s["confusion_before"], "held-out objects, prior τmax");
+    if (s.contains("confusion_after"))
+      h += AgreementHtml(s["confusion_after"], "held-out objects, fitted τmax");
+  } else {
+    h += "<p class=\"muted\">No held-out figures (cross-validation needs two or more "
+         "objects).</p>\n";
+  }
+  if (f.contains("warnings") && f["warnings"].is_array() && !f["warnings"].empty()) {
+    h += "<ul>";
+    for (const nlohmann::json& w : f["warnings"])
+      h += "<li>" + Esc(w.is_string() ? w.get<std::string>() : w.dump()) + "</li>";
+    h += "</ul>\n";
+  }
+  return h;
+}
+
+// A limits document: its limits, how they were fitted and how well they agree.
+std::string CalibrationHtml(const nlohmann::json& L) {
+  const nlohmann::json* F =
+      L.contains("fitted") && L["fitted"].is_object() ? &L["fitted"] : nullptr;
+  std::string h = "<h2>Calibration</h2>\n<table class=\"kv\">" + LimitsRowsHtml(L);
+  if (F) h += FitRowsHtml(*F);
+  h += "</table>\n";
+  if (!F) return h;
+  if (L.contains("fit") && L["fit"].is_object() && L["fit"].contains("axes") &&
+      L["fit"]["axes"].is_array())
+    h += FitParametersHtml(L["fit"]);
+  h += FitAgreementHtml(*F);
+  return h;
+}
+
+// How many rollouts the analysis got wrong, with filmstrips of the most confident of them.
+std::string DisagreementsHtml(const RolloutData& rollouts, const ReportImages& images) {
+  std::string h = "<h2>Disagreements</h2>\n";
+  h += "<p>" + std::to_string(rollouts.false_stable.size()) +
+       " rollouts the analysis calls stable were not; " +
+       std::to_string(rollouts.false_unstable.size()) + " it calls unstable held.</p>\n";
+  if (!images.strips.empty()) {
+    h += "<p class=\"muted\">The most confident wrong predictions (lowest margin among the "
+         "first kind, highest among the second), one filmstrip per grasp, replayed from one "
+         "fixed camera. The middle frame is the same test cut short (lift: at the top of the "
+         "rise; hold: half the time; slide: a hand that stops at half the distance).</p>\n";
+    for (const std::string& s : images.strips) h += s;
+  } else if (!rollouts.false_stable.empty() || !rollouts.false_unstable.empty()) {
+    h += "<p class=\"muted\">No filmstrips: " +
+         std::string(images.drawn ? "none requested." : "they need the object's scene.") + "</p>\n";
+  }
+  return h;
+}
+
+// The i-th grasp (from 0) as a row of the grasp table, with its rollouts when there are any.
+std::string GraspRowHtml(size_t i, const GraspAnalysis& g, double slide_step_deg,
+                         const TestRecords* records) {
+  const GraspClass gc = ClassOf(g);
+  const std::string rank = g.rank_lift > 0 ? std::to_string(g.rank_lift) : std::string();
+  const std::string rank_s = g.rank_slide > 0 ? std::to_string(g.rank_slide) : std::string();
+  std::string rec;
+  if (g.recommended_lift) rec += "lift";
+  if (g.recommended_slide) rec += rec.empty() ? "slide" : ", slide";
+  std::string h =
+      "<tr><td class=\"num\">" + std::to_string(i + 1) + "</td><td>" + Esc(g.grasp.id) +
+      "</td><td data-v=\"" + std::to_string(static_cast<int>(gc)) + "\">" +
+      Swatch(HexColour(GraspClassColour(gc))) + GraspClassLabel(gc) +
+      "</td><td class=\"num\" data-v=\"" + FormatSig(g.lift.margin, 10) + "\">" +
+      FormatSig(g.lift.margin, 3) + "</td><td class=\"num\" data-v=\"" +
+      FormatSig(g.slide.margin, 10) + "\">" + FormatSig(g.slide.margin, 3) +
+      "</td><td class=\"num\">" + FormatSig(g.slide.worst_direction * slide_step_deg, 4) +
+      "</td><td class=\"num\">" + FormatFixed(g.grasp.width_m * 1000, 1) +
+      "</td><td class=\"num\">" + std::to_string(g.cluster) + "</td><td class=\"num\">" + rank +
+      "</td><td class=\"num\">" + rank_s + "</td><td>" + rec + "</td>";
+  if (records) {
+    for (int t = 0; t < kNumTestKinds; ++t) {
+      const TestCell c = OutcomeCell((*records)[static_cast<size_t>(t)]);
+      h += "<td" + (c.cls.empty() ? std::string() : " class=\"" + c.cls + "\"") + " data-v=\"" +
+           c.sort + "\">" + c.html + "</td>";
+    }
+  }
+  h += "</tr>\n";
+  return h;
+}
+
+// The sortable table of every grasp, with the outcomes of its rollouts when there are any.
+std::string GraspTableHtml(const Analysis& analysis, const std::optional<RolloutData>& rollouts) {
+  std::string h = "<h2>All grasps</h2>\n<p class=\"muted\">Click a column to sort. Margins: max_i "
+                  "|τ_G,i| / τmax_i (≤ 1 stable). Ranks among cluster representatives (1 = "
+                  "best).</p>\n";
+  h += "<div class=\"scroll\"><table class=\"sortable\" id=\"grasps\"><thead><tr>"
+       "<th data-num>#</th><th>id</th><th>class</th><th data-num>lift margin</th>"
+       "<th data-num>slide margin</th><th data-num>worst slide θ [°]</th>"
+       "<th data-num>width [mm]</th><th data-num>cluster</th><th data-num>lift rank</th>"
+       "<th data-num>slide rank</th><th>recommended</th>";
+  if (rollouts) h += "<th data-num>lift</th><th data-num>hold</th><th data-num>slide</th>";
+  h += "</tr></thead><tbody>\n";
+  const double slide_step_deg = 360.0 / std::max(1, analysis.options.slide_directions);
+  for (size_t i = 0; i < analysis.grasps.size(); ++i)
+    h += GraspRowHtml(i, analysis.grasps[i], slide_step_deg,
+                      rollouts ? &rollouts->records_of[i] : nullptr);
+  h += "</tbody></table></div>\n";
+  return h;
+}
+
+// The whole page: head, notes, the grasps at a glance and their images, object and gripper,
+// rollouts, calibration, disagreements, every grasp.
+std::string PageHtml(const ReportData& data, const ReportImages& images,
+                     const std::vector<std::string>& left_out) {
+  const Analysis& analysis = data.analysis;
+  const int width_px = data.options.render.width_px;
+  const std::string& custom_title = data.options.title;
+  const std::string title =
+      custom_title.empty() ? "graspscore report: " + ObjectName(analysis) : custom_title;
+  std::string h = PageHead(title, data.input);
+  for (const std::string& n : left_out) h += "<p class=\"note\">" + Esc(n) + "</p>\n";
+  h += NotesHtml(data.input, analysis);
+  h += GlanceHtml(analysis);
+  if (!images.overview.empty())
+    h += FiguresHtml(images.overview, "grasps coloured by class", width_px);
+  if (!images.torque.empty()) h += TorqueFiguresHtml(images.torque, width_px);
+  h += ObjectHtml(analysis, data.object);
+  h += GripperHtml(analysis.gripper, data.limits);
+  if (data.rollouts) h += RolloutsHtml(data);
+  if (data.input.limits) h += CalibrationHtml(*data.input.limits);
+  if (data.rollouts) h += DisagreementsHtml(*data.rollouts, images);
+  h += GraspTableHtml(analysis, data.rollouts);
+  h += "<p class=\"muted\">Written by graspscore. Every image is a PNG file next to this page; the "
+       "page loads nothing from the network.</p>\n";
+  h += "<script>" + std::string(kScript) + "</script>\n</body>\n</html>\n";
+  return h;
+}
+
+// Writes `text` to `path` through a temporary file, so that no reader sees half a page.
+void WriteAtomically(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".tmp";
+  std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+  if (!out) ThrowInput(path, "", "cannot write the report");
+  out << text;
+  out.close();
+  if (!out) ThrowInput(path, "", "cannot write the report");
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) ThrowInput(path, "", "cannot write the report: " + ec.message());
+}
+
 }  // namespace
 
 std::vector<RolloutRecord> RolloutRecords(const std::vector<RolloutResult>& results) {
@@ -269,528 +1028,16 @@ ReportSummary WriteReport(const ReportInput& input, const ReportOptions& options
                           const std::string& out_dir, RenderContext* context) {
   const auto start = Clock::now();
   if (!input.analysis) throw InputError("report: no analysis given");
-  const Analysis& analysis = *input.analysis;
   ReportSummary summary;
-  std::error_code ec;
-  std::filesystem::create_directories(out_dir, ec);
-  if (ec) ThrowInput(out_dir, "", "cannot create the report folder: " + ec.message());
-  const std::filesystem::path dir(out_dir);
+  const std::filesystem::path dir = MakeReportFolder(out_dir);
   summary.index_html = (dir / "index.html").string();
-
-  const ObjectModel* object = input.object ? input.object : input.scene ? &input.scene->object : nullptr;
-  Limits limits = LimitsOf(analysis.gripper);
-  limits.model = analysis.model();
-  const Eigen::Vector3d& tau_max = analysis.gripper.params.tau_max_Nm;
-  const ValidatorParams protocol = input.validator ? *input.validator : ValidatorParams{};
-  std::unordered_map<std::string, int> grasp_index;
-  for (size_t i = 0; i < analysis.grasps.size(); ++i)
-    grasp_index.emplace(analysis.grasps[i].grasp.id, static_cast<int>(i));
-
-  // Rollouts: pairing with the analytic torques, per-grasp records, disagreements.
-  std::optional<Pairing> pairing;
-  std::unordered_map<std::string, const LabelledExample*> example_of;
-  std::vector<std::array<std::vector<const RolloutRecord*>, kNumTestKinds>> records_of(
-      analysis.grasps.size());
-  std::vector<Disagreement> false_stable, false_unstable;
-  if (input.rollouts) {
-    pairing = PairRollouts(analysis, input.analysis_source.empty() ? "analysis" : input.analysis_source,
-                           RolloutFile{*input.rollouts, {}},
-                           input.rollouts_source.empty() ? "rollouts" : input.rollouts_source,
-                           PairingOptions{});
-    for (const LabelledExample& e : pairing->data.examples)
-      example_of.emplace(RolloutKey(e.grasp_id, e.test, e.direction_deg), &e);
-    for (const RolloutRecord& r : *input.rollouts) {
-      const auto gi = grasp_index.find(r.grasp_id);
-      if (gi == grasp_index.end()) continue;
-      records_of[static_cast<size_t>(gi->second)][static_cast<size_t>(r.test)].push_back(&r);
-      const auto ex = example_of.find(RolloutKey(r.grasp_id, r.test, r.direction_deg));
-      if (ex == example_of.end()) continue;
-      Disagreement d;
-      d.example = ex->second;
-      d.record = &r;
-      d.grasp_index = gi->second;
-      d.margin = ExampleMargin(*d.example, limits);
-      d.predicted_stable = d.margin <= 1.0;
-      if (d.predicted_stable && !d.example->stable) false_stable.push_back(d);
-      if (!d.predicted_stable && d.example->stable) false_unstable.push_back(d);
-    }
-    // Most informative first: the most confident wrong predictions (ties by file order).
-    std::stable_sort(false_stable.begin(), false_stable.end(),
-                     [](const Disagreement& a, const Disagreement& b) { return a.margin < b.margin; });
-    std::stable_sort(false_unstable.begin(), false_unstable.end(),
-                     [](const Disagreement& a, const Disagreement& b) { return a.margin > b.margin; });
-  }
-
-  // Images.
-  struct Figure {
-    std::string file;
-    std::string caption;  // HTML
-  };
-  std::vector<Figure> overview, torque_figures;
-  struct StripHtml {
-    std::string html;
-  };
-  std::vector<StripHtml> strips;
-  const bool draw = options.images && input.scene;
-  if (options.images && !input.scene)
+  const ReportData data = PrepareData(input, options);
+  ReportImages images;
+  if (options.images && input.scene)
+    images = RenderImages(data, context, dir, summary);
+  else if (options.images)
     summary.notes.push_back("no compiled scene of the object: images and filmstrips are left out");
-  std::unique_ptr<RenderContext> own_context;
-  int renders_before = 0;
-  double render_ms_before = 0;
-  double filmstrip_ms = 0, filmstrip_render_ms = 0;
-  if (draw) {
-    if (!context) {
-      own_context = std::make_unique<RenderContext>(options.render);
-      context = own_context.get();
-    }
-    renders_before = context->render_count();
-    render_ms_before = context->render_ms();
-    const Scene& scene = *input.scene;
-    const RenderSettings& rs = context->settings();
-    const std::vector<int> shown = SelectGlyphGrasps(analysis, options.max_glyphs);
-    const std::string shown_text =
-        shown.size() == analysis.grasps.size()
-            ? "all " + std::to_string(shown.size()) + " grasps"
-            : std::to_string(shown.size()) + " of " + std::to_string(analysis.grasps.size()) +
-                  " grasps (every recommended one and an even sample of each class)";
-    const auto save = [&](const std::string& name, const Image& im) {
-      const std::string path = (dir / name).string();
-      WritePng(path, im);
-      summary.images.push_back(path);
-      return name;
-    };
-    const FreeCamera top = TopCamera(scene, analysis, shown, rs);
-    const FreeCamera oblique = ObliqueCamera(scene, analysis, shown, rs);
-    overview.push_back(
-        {save("overview_top.png", RenderGraspView(*context, scene, analysis, shown, GlyphColouring::kClass, top)),
-         "Top view: " + shown_text + " drawn as gripper outlines at their poses (fingers, base, "
-         "approach stem), coloured by class."});
-    overview.push_back(
-        {save("overview_oblique.png",
-              RenderGraspView(*context, scene, analysis, shown, GlyphColouring::kClass, oblique)),
-         "Oblique view of the same grasps."});
-    torque_figures.push_back(
-        {save("torque_lift.png",
-              RenderGraspView(*context, scene, analysis, shown, GlyphColouring::kLiftTorque, top)),
-         "Lift torque: colour = (|τx|/τmax,x, |τy|/τmax,y, |τz|/τmax,z) as (R, G, B), clipped at "
-         "1. Black: little torque; a saturated channel: that axis at or over its limit."});
-    torque_figures.push_back(
-        {save("torque_slide.png",
-              RenderGraspView(*context, scene, analysis, shown, GlyphColouring::kSlideTorque, top)),
-         "Slide torque at each grasp's worst direction, coloured the same way."});
-
-    // Filmstrips of the most informative disagreements, alternating the two kinds.
-    const auto film_start = Clock::now();
-    const double film_render_before = context->render_ms();
-    std::vector<const Disagreement*> chosen;
-    std::set<int> grasps_used;
-    size_t a = 0, b = 0;
-    while (static_cast<int>(chosen.size()) < options.filmstrips &&
-           (a < false_stable.size() || b < false_unstable.size())) {
-      const bool take_a = a < false_stable.size() && (chosen.size() % 2 == 0 || b >= false_unstable.size());
-      const Disagreement* d = take_a ? &false_stable[a++] : &false_unstable[b++];
-      if (grasps_used.count(d->grasp_index)) continue;
-      grasps_used.insert(d->grasp_index);
-      chosen.push_back(d);
-    }
-    for (size_t k = 0; k < chosen.size(); ++k) {
-      const Disagreement& d = *chosen[k];
-      const GraspAnalysis& ga = analysis.grasps[static_cast<size_t>(d.grasp_index)];
-      FilmstripOptions fo;
-      fo.seed = input.seed;
-      const Filmstrip film =
-          RenderFilmstrip(*context, scene, protocol, ga.grasp, d.record->test, d.record->direction_deg, fo);
-      std::string test_text = TestKindName(d.record->test);
-      if (d.record->test == TestKind::kSlide)
-        test_text += " at θ = " + FormatSig(d.record->direction_deg, 4) + "°";
-      std::string h = "<h3>" + std::to_string(k + 1) + ". grasp " + Esc(ga.grasp.id) + ", " +
-                      Esc(test_text) + ": analysis says " +
-                      (d.predicted_stable ? "stable" : "unstable") + " (margin " +
-                      FormatSig(d.margin, 3) + "), rollout " + OutcomeName(d.record->outcome) +
-                      "</h3>\n";
-      if (!film.feasible) {
-        h += "<p class=\"note\">The grasp could not be replayed: " + Esc(film.result.reason) + "</p>";
-      } else {
-        if (film.result.outcome != d.record->outcome)
-          h += "<p class=\"note\">The replay ended " + std::string(OutcomeName(film.result.outcome)) +
-               ", not " + OutcomeName(d.record->outcome) +
-               " as recorded: the rollouts were made with other scene or protocol settings.</p>";
-        h += "<div class=\"strip\">";
-        for (size_t f = 0; f < film.frames.size(); ++f) {
-          const FilmstripFrame& fr = film.frames[f];
-          const std::string name = "film_" + std::to_string(k + 1) + "_" + std::to_string(f + 1) + ".png";
-          save(name, fr.image);
-          h += "<figure><img src=\"" + name + "\" alt=\"" + Esc(fr.label) + "\" width=\"420\"><figcaption>" +
-               Esc(fr.label) + ", t = " + FormatFixed(fr.test_time_s, 2) + " s, ΔR = " +
-               FormatFixed(fr.rotation_rad * kRadToDeg, 1) + "°</figcaption></figure>";
-        }
-        h += "</div><p class=\"muted\">Replayed: " + std::string(OutcomeName(film.result.outcome)) +
-             (film.result.decided_at_s >= 0 ? " at t = " + FormatFixed(film.result.decided_at_s, 2) + " s" : "") +
-             "; played out to the end of the test: max ΔR " +
-             FormatFixed(film.played.max_rotation_rad * kRadToDeg, 1) + "°, slip " +
-             FormatFixed(film.played.slip_m * 1000, 1) + " mm, ended " + OutcomeName(film.played.outcome) +
-             ". τ_G = " + Vec3Text(d.example->tau_G) + " N·m against τmax = " + Vec3Text(tau_max) +
-             " N·m.</p>";
-      }
-      strips.push_back({h});
-    }
-    filmstrip_render_ms = context->render_ms() - film_render_before;
-    filmstrip_ms = MsSince(film_start);
-  }
-
-  // ---- The page.
-  const std::string object_name = analysis.object_name.empty() ? "(unnamed object)" : analysis.object_name;
-  const std::string title = options.title.empty() ? "graspscore report: " + object_name : options.title;
-  std::string h;
-  h += "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n";
-  h += "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n";
-  h += "<link rel=\"icon\" href=\"data:,\">\n";
-  h += "<title>" + Esc(title) + "</title>\n<style>" + kCss + "</style>\n</head>\n<body>\n";
-  h += "<h1>" + Esc(title) + "</h1>\n<div class=\"muted\">";
-  h += "analysis: " + Esc(input.analysis_source.empty() ? "(in memory)" : input.analysis_source);
-  if (input.rollouts)
-    h += " · rollouts: " + Esc(input.rollouts_source.empty() ? "(in memory)" : input.rollouts_source);
-  if (input.limits)
-    h += " · limits: " + Esc(input.limits_source.empty() ? "(in memory)" : input.limits_source);
-  h += "</div>\n";
-  for (const std::string& n : summary.notes) h += "<p class=\"note\">" + Esc(n) + "</p>\n";
-
-  // Object and gripper (placed after the pictures).
-  std::string about;
-  about += "<h2>Object</h2>\n<table class=\"kv\">";
-  about += "<tr><th>name</th><td>" + Esc(object_name) + "</td></tr>";
-  about += "<tr><th>mass</th><td>" + FormatSig(analysis.mass_kg, 4) + " kg</td></tr>";
-  about += "<tr><th>centre of mass (object frame)</th><td>" + Vec3Text(analysis.com_O, 4) + " m</td></tr>";
-  about += "<tr><th>resting pose: origin in the world</th><td>" + Vec3Text(analysis.X_WO.translation(), 4) +
-       " m</td></tr>";
-  if (object && !object->source.empty())
-    about += "<tr><th>source</th><td>" + Esc(object->source) + "</td></tr>";
-  if (object) about += "<tr><th>friction (pads)</th><td>" + FormatSig(object->friction, 3) + "</td></tr>";
-  about += "<tr><th>table friction μ_t</th><td>" + FormatSig(analysis.options.table_friction, 3) + "</td></tr>";
-  about += "</table>\n";
-  if (object) {
-    about += "<table><tr><th>part</th><th>shape</th><th>size [m]</th><th>position in O [m]</th>"
-         "<th>mass [kg]</th></tr>";
-    for (const Part& p : object->parts) {
-      about += "<tr><td>" + Esc(p.name.empty() ? "(unnamed)" : p.name) + "</td><td>" + ShapeName(p.shape) +
-           (p.shape == Shape::kMesh ? " (" + std::to_string(p.mesh.vertices.size()) + " vertices)" : "") +
-           "</td><td>" + (p.shape == Shape::kMesh ? "" : Vec3Text(p.size_m)) + "</td><td>" +
-           Vec3Text(p.X_OP.translation()) + "</td><td class=\"num\">" +
-           FormatSig(p.props_O.mass_kg, 3) + "</td></tr>";
-    }
-    about += "</table>\n";
-  } else {
-    about += "<p class=\"muted\">Parts are not shown: the report was made from the analysis alone.</p>\n";
-  }
-
-  // Gripper.
-  const GripperSpec& gs = analysis.gripper;
-  about += "<h2>Gripper</h2>\n<table class=\"kv\">";
-  about += "<tr><th>name</th><td>" + Esc(gs.name) + "</td></tr>";
-  about += "<tr><th>max opening</th><td>" + FormatSig(gs.max_opening_m, 3) + " m</td></tr>";
-  about += "<tr><th>grip force</th><td>" + FormatSig(gs.grip_force_N, 4) + " N</td></tr>";
-  about += "<tr><th>torque model</th><td>" + std::string(TorqueModelName(limits.model)) + "</td></tr>";
-  if (limits.model == TorqueModel::kContact)
-    about += "<tr><th>contact levers c (x, y, z)</th><td>" + Vec3Text(gs.params.contact_lever_m, 4) +
-             " m: limits F·(c_x + μw), F·μ·c_y, F·(c_z + μw)</td></tr>";
-  else
-    about += "<tr><th>τmax (x approach, y closing, z)</th><td>" + Vec3Text(tau_max, 4) + " N·m</td></tr>";
-  about += "<tr><th>source of the limits</th><td>" + Esc(gs.tau_max_source) + "</td></tr>";
-  about += "<tr><th>recommendation</th><td>margin ≤ " + FormatSig(gs.ranking.margin_threshold, 3) +
-       ", at most " + std::to_string(gs.ranking.recommended_count) + " per test</td></tr>";
-  about += "<tr><th>clustering</th><td>centres within " + FormatSig(gs.clustering.position_threshold_m, 3) +
-       " m and orientations within " + FormatSig(gs.clustering.angle_threshold_rad * kRadToDeg, 3) +
-       "°</td></tr>";
-  about += "</table>\n";
-
-  // Classes.
-  std::array<int, kNumGraspClasses> class_count{};
-  int rec_lift = 0, rec_slide = 0;
-  for (const GraspAnalysis& g : analysis.grasps) {
-    ++class_count[static_cast<size_t>(ClassOf(g))];
-    rec_lift += g.recommended_lift;
-    rec_slide += g.recommended_slide;
-  }
-  std::vector<std::string> notes = input.notes;
-  if (analysis.settle && !analysis.settle->ok()) {
-    const std::string m = analysis.settle->Message(analysis.object_name);
-    if (std::find(notes.begin(), notes.end(), m) == notes.end()) notes.insert(notes.begin(), m);
-  }
-  if (!notes.empty()) {
-    h += "<div class=\"note\"><ul>";
-    for (const std::string& n : notes) h += "<li>" + Esc(n) + "</li>";
-    h += "</ul></div>\n";
-  }
-  h += "<h2>Grasps at a glance</h2>\n<p>" + std::to_string(analysis.grasps.size()) + " grasps in " +
-       std::to_string(analysis.options.slide_directions) + " slide directions; " +
-       std::to_string(rec_lift) + " recommended for lifting, " + std::to_string(rec_slide) +
-       " for sliding.</p>\n<p class=\"legend\">";
-  for (int c = 0; c < kNumGraspClasses; ++c) {
-    const auto gc = static_cast<GraspClass>(c);
-    h += "<span class=\"item\">" + Swatch(HexColour(GraspClassColour(gc))) + "stable for " +
-         std::string(GraspClassLabel(gc)) + ": " + std::to_string(class_count[static_cast<size_t>(c)]) +
-         "</span>";
-  }
-  h += "</p>\n<p class=\"muted\">Palette: Okabe–Ito colours, distinguishable with the common colour "
-       "vision deficiencies; glyphs of grasps stable for neither test are also drawn thinner.</p>\n";
-  if (!overview.empty()) {
-    h += "<div class=\"figures\">";
-    for (const Figure& f : overview)
-      h += "<figure><img src=\"" + f.file + "\" alt=\"grasps coloured by class\" width=\"" +
-           std::to_string(options.render.width_px) + "\"><figcaption>" + f.caption +
-           "</figcaption></figure>";
-    h += "</div>\n";
-  }
-  if (!torque_figures.empty()) {
-    h += "<h2>Torques in the gripper frame</h2>\n<p class=\"legend\">"
-         "<span class=\"item\">" + Swatch("#ff0000") + "|τx| (about the approach axis)</span>"
-         "<span class=\"item\">" + Swatch("#00ff00") + "|τy| (about the closing axis)</span>"
-         "<span class=\"item\">" + Swatch("#0000ff") + "|τz|</span>"
-         "<span class=\"item\">" + Swatch("#000000") + "none</span>"
-         "<span class=\"item\">" + Swatch("#ffffff") + "all axes at their limits</span></p>\n"
-         "<div class=\"figures\">";
-    for (const Figure& f : torque_figures)
-      h += "<figure><img src=\"" + f.file + "\" alt=\"grasps coloured by torque\" width=\"" +
-           std::to_string(options.render.width_px) + "\"><figcaption>" + f.caption +
-           "</figcaption></figure>";
-    h += "</div>\n";
-  }
-
-  h += about;
-
-  // Rollouts and agreement.
-  if (pairing) {
-    h += "<h2>Rollouts and agreement</h2>\n";
-    h += "<table><tr><th>test</th>";
-    for (int o = 0; o < kNumOutcomes; ++o) h += "<th>" + std::string(OutcomeName(static_cast<Outcome>(o))) + "</th>";
-    h += "</tr>";
-    for (int t = 0; t < kNumTestKinds; ++t) {
-      int n = 0;
-      for (int o = 0; o < kNumOutcomes; ++o) n += pairing->outcomes[static_cast<size_t>(t)][static_cast<size_t>(o)];
-      if (n == 0) continue;
-      h += "<tr><th>" + std::string(TestKindName(static_cast<TestKind>(t))) + "</th>";
-      for (int o = 0; o < kNumOutcomes; ++o)
-        h += "<td class=\"num\">" + std::to_string(pairing->outcomes[static_cast<size_t>(t)][static_cast<size_t>(o)]) + "</td>";
-      h += "</tr>";
-    }
-    h += "</table>\n<p class=\"muted\">Labels: stable → stable; rotated, dropped and slipped → "
-         "unstable; infeasible and sim_error are left out (" + std::to_string(pairing->excluded) +
-         " rollouts). Each slide rollout is compared with the analytic torque at its own "
-         "direction; hold uses the lift torque.</p>\n";
-    if (pairing->data.examples.empty()) {
-      h += "<p class=\"note\">No rollout could be labelled.</p>\n";
-    } else {
-      h += AgreementHtml(AgreementToJson(Agreement(pairing->data.examples, limits)),
-                         std::string("the analysis' ") + TorqueModelName(limits.model) + " model");
-      if (input.limits) {
-        try {
-          GripperSpec fitted_spec = analysis.gripper;
-          ApplyLimitsJson(*input.limits, input.limits_source, fitted_spec);
-          Limits fitted = LimitsOf(fitted_spec);
-          h += "<p>With the calibrated limits (" + std::string(TorqueModelName(fitted.model)) + " model):</p>" +
-               AgreementHtml(AgreementToJson(Agreement(pairing->data.examples, fitted)), "calibrated limits");
-        } catch (const InputError& e) {
-          h += "<p class=\"note\">" + Esc(e.what()) + "</p>";
-        }
-      }
-      // Scatter plots: margin at the rollout's direction against the measured max rotation.
-      const double rotated_deg = protocol.rotated_rad * kRadToDeg;
-      for (int pass = 0; pass < 2; ++pass) {
-        ScatterPlot plot;
-        plot.title = pass == 0 ? "Lift and hold: margin vs. measured rotation"
-                               : "Slide: margin at the rollout's direction vs. rotation";
-        plot.x_label = "margin (≤ 1: predicted stable)";
-        plot.y_label = "max ΔR of the object in the hand [°]";
-        plot.x_rules = {1.0};
-        plot.y_rules = {rotated_deg};
-        plot.y_max = 0;
-        double lo = 1e300, hi = 0, top = 0;
-        for (const RolloutRecord& r : *input.rollouts) {
-          if ((r.test == TestKind::kSlide) != (pass == 1)) continue;
-          const auto ex = example_of.find(RolloutKey(r.grasp_id, r.test, r.direction_deg));
-          if (ex == example_of.end() || !std::isfinite(r.max_rotation_rad)) continue;
-          ScatterPoint p;
-          p.x = ExampleMargin(*ex->second, limits);
-          p.y = r.max_rotation_rad * kRadToDeg;
-          p.colour = OutcomeColour(r.outcome);
-          p.shape = OutcomeShape(r.outcome);
-          p.tooltip = r.grasp_id + " · " + TestKindName(r.test) +
-                      (r.test == TestKind::kSlide ? " θ=" + FormatSig(r.direction_deg, 4) + "°" : "") +
-                      " · " + OutcomeName(r.outcome) + " · margin " + FormatSig(p.x, 3) + " · ΔR " +
-                      FormatFixed(p.y, 1) + "°";
-          if (p.x > 0) lo = std::min(lo, p.x);
-          hi = std::max(hi, p.x);
-          top = std::max(top, p.y);
-          plot.points.push_back(std::move(p));
-        }
-        if (plot.points.empty()) continue;
-        plot.log_x = lo < 1e300 && hi / lo > 50;
-        plot.y_max = std::min(std::max(top, 2 * rotated_deg), 90.0);
-        for (Outcome o : {Outcome::kStable, Outcome::kRotated, Outcome::kSlipped, Outcome::kDropped})
-          plot.legend.push_back({OutcomeName(o), OutcomeColour(o), OutcomeShape(o)});
-        h += ScatterSvg(plot);
-      }
-      h += "<p class=\"muted\">Dashed lines: margin 1 (the analysis' stability limit) and the "
-           "rotation threshold of the protocol (" + FormatFixed(rotated_deg, 1) +
-           "°). Points right of the vertical line and below the horizontal one are grasps the "
-           "analysis rejects that held; points left of it and above are grasps it accepts that "
-           "turned. Triangles at the top are clipped. Hover a point for its grasp.</p>\n";
-    }
-  }
-
-  // Calibration.
-  if (input.limits) {
-    const nlohmann::json& L = *input.limits;
-    h += "<h2>Calibration</h2>\n<table class=\"kv\">";
-    if (L.contains("model") && L["model"].is_string())
-      h += "<tr><th>model</th><td>" + Esc(L["model"].get<std::string>()) + "</td></tr>";
-    if (L.contains("tau_max_Nm") && L["tau_max_Nm"].is_array())
-      h += "<tr><th>τmax</th><td>" + Esc(JsonText(L["tau_max_Nm"])) + " N·m</td></tr>";
-    if (L.value("model", std::string()) == "contact" && L.contains("contact_lever_m"))
-      h += "<tr><th>contact levers c</th><td>" + Esc(JsonText(L["contact_lever_m"])) + " m</td></tr>";
-    if (L.contains("wedge_factor") && L.value("model", std::string()) != "thesis")
-      h += "<tr><th>slide model</th><td>wedge factor " + Esc(JsonText(L["wedge_factor"])) + ", jam amplification " +
-           Esc(JsonText(L.value("jam_amplification", nlohmann::json()))) + "</td></tr>";
-    if (L.contains("margin_threshold") && L["margin_threshold"].is_number())
-      h += "<tr><th>fitted margin threshold</th><td>" + FormatSig(L["margin_threshold"].get<double>(), 4) + "</td></tr>";
-    if (L.contains("source") && L["source"].is_string())
-      h += "<tr><th>source</th><td>" + Esc(L["source"].get<std::string>()) + "</td></tr>";
-    const nlohmann::json* F = L.contains("fitted") && L["fitted"].is_object() ? &L["fitted"] : nullptr;
-    if (F) {
-      const nlohmann::json& f = *F;
-      if (f.contains("prior") && f["prior"].is_object() && f["prior"].contains("tau_max_Nm"))
-        h += "<tr><th>prior τmax</th><td>" + Esc(JsonText(f["prior"]["tau_max_Nm"])) + " N·m, margin " +
-             Esc(JsonText(f["prior"].value("margin_threshold", nlohmann::json()))) + "</td></tr>";
-      if (f.contains("n_examples")) h += "<tr><th>examples</th><td>" + Esc(JsonText(f["n_examples"])) + "</td></tr>";
-      if (f.contains("n_objects")) h += "<tr><th>objects</th><td>" + Esc(JsonText(f["n_objects"])) + "</td></tr>";
-      if (f.contains("folds")) h += "<tr><th>folds (by object)</th><td>" + Esc(JsonText(f["folds"])) + "</td></tr>";
-      if (f.contains("objective") && f["objective"].is_string())
-        h += "<tr><th>objective (τmax)</th><td>" + Esc(f["objective"].get<std::string>()) + "</td></tr>";
-      if (f.contains("margin_objective") && f["margin_objective"].is_string())
-        h += "<tr><th>objective (margin)</th><td>" + Esc(f["margin_objective"].get<std::string>()) + "</td></tr>";
-    }
-    h += "</table>\n";
-    if (F) {
-      const nlohmann::json& f = *F;
-      if (L.contains("fit") && L["fit"].is_object() && L["fit"].contains("axes") && L["fit"]["axes"].is_array()) {
-        h += "<table><tr><th>parameter</th><th>value</th><th>prior</th><th>identified</th><th>interval</th>"
-             "<th>evidence below / above</th><th>why</th></tr>";
-        std::vector<nlohmann::json> rows(L["fit"]["axes"].begin(), L["fit"]["axes"].end());
-        for (const char* name : {"wedge_factor", "jam_amplification"})
-          if (L["fit"].contains(name)) {
-            nlohmann::json w = L["fit"][name];
-            w["parameter"] = name;
-            rows.push_back(w);
-          }
-        for (const nlohmann::json& a : rows) {
-          if (!a.is_object()) continue;
-          const bool identified = a.value("identified", false);
-          h += "<tr><td>" + Esc(a.value("parameter", std::string("?"))) +
-               (a.contains("axis") ? "[" + Esc(a.value("axis", std::string())) + "]" : std::string()) +
-               "</td><td class=\"num\">" + Esc(JsonText(a.value("value", nlohmann::json()))) +
-               "</td><td class=\"num\">" + Esc(JsonText(a.value("prior", nlohmann::json()))) + "</td><td>" +
-               (identified ? "yes" : "<b>no: prior kept</b>") + "</td><td>" +
-               Esc(JsonText(a.value("interval", nlohmann::json()))) + "</td><td class=\"num\">" +
-               Esc(JsonText(a.value("n_lower", nlohmann::json()))) + " / " +
-               Esc(JsonText(a.value("n_upper", nlohmann::json()))) + "</td><td>" +
-               Esc(a.value("why", std::string())) + "</td></tr>";
-        }
-        h += "</table>\n";
-      }
-      if (f.contains("in_sample") && f["in_sample"].is_object()) {
-        const nlohmann::json& s = f["in_sample"];
-        if (s.contains("prior")) h += AgreementHtml(s["prior"], "calibration examples, prior τmax");
-        if (s.contains("fitted")) h += AgreementHtml(s["fitted"], "calibration examples, fitted τmax");
-      }
-      if (f.contains("held_out") && f["held_out"].is_object()) {
-        const nlohmann::json& s = f["held_out"];
-        if (s.contains("confusion_before")) h += AgreementHtml(s["confusion_before"], "held-out objects, prior τmax");
-        if (s.contains("confusion_after")) h += AgreementHtml(s["confusion_after"], "held-out objects, fitted τmax");
-      } else {
-        h += "<p class=\"muted\">No held-out figures (cross-validation needs two or more objects).</p>\n";
-      }
-      if (f.contains("warnings") && f["warnings"].is_array() && !f["warnings"].empty()) {
-        h += "<ul>";
-        for (const nlohmann::json& w : f["warnings"])
-          h += "<li>" + Esc(w.is_string() ? w.get<std::string>() : w.dump()) + "</li>";
-        h += "</ul>\n";
-      }
-    }
-  }
-
-  if (pairing) {
-    h += "<h2>Disagreements</h2>\n";
-    h += "<p>" + std::to_string(false_stable.size()) + " rollouts the analysis calls stable were not; " +
-         std::to_string(false_unstable.size()) + " it calls unstable held.</p>\n";
-    if (!strips.empty()) {
-      h += "<p class=\"muted\">The most confident wrong predictions (lowest margin among the "
-           "first kind, highest among the second), one filmstrip per grasp, replayed from one "
-           "fixed camera. The middle frame is the same test cut short (lift: at the top of the "
-           "rise; hold: half the time; slide: a hand that stops at half the distance).</p>\n";
-      for (const StripHtml& s : strips) h += s.html;
-    } else if (!false_stable.empty() || !false_unstable.empty()) {
-      h += "<p class=\"muted\">No filmstrips: " +
-           std::string(draw ? "none requested." : "they need the object's scene.") + "</p>\n";
-    }
-  }
-
-  // The grasp table.
-  h += "<h2>All grasps</h2>\n<p class=\"muted\">Click a column to sort. Margins: max_i |τ_G,i| / "
-       "τmax_i (≤ 1 stable). Ranks among cluster representatives (1 = best).</p>\n";
-  h += "<div class=\"scroll\"><table class=\"sortable\" id=\"grasps\"><thead><tr>"
-       "<th data-num>#</th><th>id</th><th>class</th><th data-num>lift margin</th>"
-       "<th data-num>slide margin</th><th data-num>worst slide θ [°]</th><th data-num>width [mm]</th>"
-       "<th data-num>cluster</th><th data-num>lift rank</th><th data-num>slide rank</th>"
-       "<th>recommended</th>";
-  if (input.rollouts) h += "<th data-num>lift</th><th data-num>hold</th><th data-num>slide</th>";
-  h += "</tr></thead><tbody>\n";
-  const double slide_step_deg = 360.0 / std::max(1, analysis.options.slide_directions);
-  for (size_t i = 0; i < analysis.grasps.size(); ++i) {
-    const GraspAnalysis& g = analysis.grasps[i];
-    const GraspClass gc = ClassOf(g);
-    const std::string rank = g.rank_lift > 0 ? std::to_string(g.rank_lift) : std::string();
-    const std::string rank_s = g.rank_slide > 0 ? std::to_string(g.rank_slide) : std::string();
-    std::string rec;
-    if (g.recommended_lift) rec += "lift";
-    if (g.recommended_slide) rec += rec.empty() ? "slide" : ", slide";
-    h += "<tr><td class=\"num\">" + std::to_string(i + 1) + "</td><td>" + Esc(g.grasp.id) +
-         "</td><td data-v=\"" + std::to_string(static_cast<int>(gc)) + "\">" +
-         Swatch(HexColour(GraspClassColour(gc))) + GraspClassLabel(gc) + "</td><td class=\"num\" data-v=\"" +
-         FormatSig(g.lift.margin, 10) + "\">" + FormatSig(g.lift.margin, 3) +
-         "</td><td class=\"num\" data-v=\"" + FormatSig(g.slide.margin, 10) + "\">" +
-         FormatSig(g.slide.margin, 3) + "</td><td class=\"num\">" +
-         FormatSig(g.slide.worst_direction * slide_step_deg, 4) + "</td><td class=\"num\">" +
-         FormatFixed(g.grasp.width_m * 1000, 1) + "</td><td class=\"num\">" + std::to_string(g.cluster) +
-         "</td><td class=\"num\">" + rank + "</td><td class=\"num\">" + rank_s + "</td><td>" + rec + "</td>";
-    if (input.rollouts) {
-      for (int t = 0; t < kNumTestKinds; ++t) {
-        const TestCell c = OutcomeCell(records_of[i][static_cast<size_t>(t)]);
-        h += "<td" + (c.cls.empty() ? std::string() : " class=\"" + c.cls + "\"") + " data-v=\"" +
-             c.sort + "\">" + c.html + "</td>";
-      }
-    }
-    h += "</tr>\n";
-  }
-  h += "</tbody></table></div>\n";
-  h += "<p class=\"muted\">Written by graspscore. Every image is a PNG file next to this page; the "
-       "page loads nothing from the network.</p>\n";
-  h += "<script>" + std::string(kScript) + "</script>\n</body>\n</html>\n";
-
-  {
-    const std::string tmp = summary.index_html + ".tmp";
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) ThrowInput(summary.index_html, "", "cannot write the report");
-    out << h;
-    out.close();
-    if (!out) ThrowInput(summary.index_html, "", "cannot write the report");
-    std::filesystem::rename(tmp, summary.index_html, ec);
-    if (ec) ThrowInput(summary.index_html, "", "cannot write the report: " + ec.message());
-  }
-  if (draw) {
-    summary.renders = context->render_count() - renders_before;
-    summary.render_ms = context->render_ms() - render_ms_before;
-    summary.filmstrip_sim_ms = filmstrip_ms - filmstrip_render_ms;
-  }
+  WriteAtomically(summary.index_html, PageHtml(data, images, summary.notes));
   summary.total_ms = MsSince(start);
   return summary;
 }
