@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <limits>
 #include <numbers>
+#include <optional>
 #include <random>
 #include <sstream>
 
@@ -174,115 +175,167 @@ std::string GraspId(size_t index) {
   return buf;
 }
 
-}  // namespace
+// A proposal's inputs and what follows from them for every sample.
+struct Setting {
+  const ObjectModel& object;
+  const GripperSpec& gripper;
+  const ProposerParams& params;
+  const std::vector<PartBound> bounds;
+  const double cone_rad;         // friction cone half-angle atan μ [rad]
+  const Eigen::Vector3d down_O;  // straight down in W, in O
+  const double step_rad;         // between a pair's approach directions [rad]
+  const double weight_sum;       // w_a + w_s + w_c
+  const double x_tip;            // the pads' tips along x in G [m]
 
-Proposal ProposeGrasps(const ObjectModel& object, const GripperSpec& gripper,
-                       const ProposerParams& params) {
-  CheckParams(params);
-  Proposal out;
-  ProposalStats& st = out.stats;
-  if (params.count == 0 || object.parts.empty()) return out;
+  Setting(const ObjectModel& o, const GripperSpec& g, const ProposerParams& p)
+      : object(o),
+        gripper(g),
+        params(p),
+        bounds(PartBounds(o)),
+        cone_rad(std::atan(p.friction)),
+        down_O(o.X_WO.linear().transpose() * -Eigen::Vector3d::UnitZ()),
+        step_rad(2 * kPi / p.rotations_per_pair),
+        weight_sum(p.weight_alignment + p.weight_support + p.weight_centring),
+        x_tip(g.pad_center_x_m + 0.5 * g.pad_length_m) {}
+};
 
-  std::mt19937_64 rng(params.seed);
-  const double cone_rad = std::atan(params.friction);
-  const std::vector<PartBound> bounds = PartBounds(object);
-  const Eigen::Vector3d down_O = object.X_WO.linear().transpose() * -Eigen::Vector3d::UnitZ();
+// An antipodal contact pair: a surface sample and where the ray along its inward normal leaves
+// the object.
+struct AntipodalPair {
+  SurfacePoint minus;    // under the −y pad
+  RayHit plus;           // under the +y pad
+  Eigen::Vector3d u;     // the closing axis, G's +y, in O
+  double width_m = 0;    // the contacts' distance plus the clearance [m]
+  double worst_rad = 0;  // the larger angle of the two normals to the closing axis [rad]
+};
+
+// The pair from surface sample `sp`, or none where it is inside, too thin, too wide or outside
+// the friction cone (each counted in `st`).
+std::optional<AntipodalPair> PairAt(const Setting& s, const SurfacePoint& sp,
+                                    ProposalStats& st) {
+  const ProposerParams& params = s.params;
+  if (!OnOuterSurface(s.object, sp, params.outer_surface_depth_m, &s.bounds)) {
+    ++st.inner_samples;
+    return std::nullopt;
+  }
+  const Eigen::Vector3d u = -sp.n_O;
+  const std::optional<RayHit> exit = RayExit(s.object, sp.p_O, u, 1e-6, &s.bounds);
+  if (!exit) {
+    ++st.no_exit;
+    return std::nullopt;
+  }
+  const double d = exit->t;
+  if (d < params.min_width_m) {
+    ++st.too_thin;
+    return std::nullopt;
+  }
+  const double width = d + params.clearance_m;
+  if (width > s.gripper.max_opening_m) {
+    if (st.too_wide == 0 || d < st.narrowest_too_wide_m) st.narrowest_too_wide_m = d;
+    ++st.too_wide;
+    return std::nullopt;
+  }
+  const double worst_rad = std::max(Angle(-sp.n_O, u), Angle(exit->n_O, u));
+  if (worst_rad > s.cone_rad) {
+    ++st.outside_cone;
+    return std::nullopt;
+  }
+  ++st.pairs;
+  return AntipodalPair{sp, *exit, u, width, worst_rad};
+}
+
+// The candidate of `pair` at the collision-free pose X_OG, its contacts x_c along x in G,
+// with its qualities and score.
+GraspCandidate Candidate(const Setting& s, const AntipodalPair& pair, const Pose& X_OG,
+                         double x_c) {
+  const ProposerParams& params = s.params;
+  const GripperSpec& gripper = s.gripper;
+  GraspCandidate c;
+  c.grasp.X_OG = X_OG;
+  c.grasp.width_m = pair.width_m;
+  c.contact_minus_O = pair.minus.p_O;
+  c.contact_plus_O = pair.plus.p_O;
+  c.normal_minus_O = pair.minus.n_O;
+  c.normal_plus_O = pair.plus.n_O;
+  c.part_minus = pair.minus.part;
+  c.part_plus = pair.plus.part;
+  c.contact_x_m = x_c;
+  c.alignment_quality = 1.0 - pair.worst_rad / s.cone_rad;
+  c.support_quality = PadSupport(s.object, s.bounds, gripper, X_OG, pair.width_m,
+                                 0.5 * params.clearance_m + params.pad_support_depth_m);
+  c.centring_quality = std::max(
+      0.0, 1.0 - std::abs(x_c - gripper.pad_center_x_m) / (0.5 * gripper.pad_length_m));
+  c.grasp.score = (params.weight_alignment * c.alignment_quality +
+                   params.weight_support * c.support_quality +
+                   params.weight_centring * c.centring_quality) /
+                  s.weight_sum;
+  return c;
+}
+
+// The poses of `pair`: rotations_per_pair approach directions about the closing axis, each at
+// the first collision-free contact offset; adds their candidates to `pool`.
+void AddPoses(const Setting& s, const AntipodalPair& pair, std::mt19937_64& rng,
+              ProposalStats& st, std::vector<GraspCandidate>& pool) {
+  const ProposerParams& params = s.params;
+  const Eigen::Vector3d midpoint = 0.5 * (pair.minus.p_O + pair.plus.p_O);
+  const Eigen::Vector3d a = PerpendicularTowards(pair.u, s.down_O);
+  const Eigen::Vector3d b = a.cross(pair.u);
+  const double offset = params.rotation_jitter * (Uniform01(rng) - 0.5);
+  for (int k = 0; k < params.rotations_per_pair; ++k) {
+    const double theta = (k + offset) * s.step_rad;
+    const Eigen::Vector3d x = std::cos(theta) * a + std::sin(theta) * b;
+    Pose X_OG = Pose::Identity();
+    X_OG.linear().col(0) = x;
+    X_OG.linear().col(1) = pair.u;
+    X_OG.linear().col(2) = x.cross(pair.u);
+    ++st.poses;
+    Feasibility feasible;
+    double x_c = 0.0;
+    for (const double f : params.contact_offsets) {
+      x_c = f * s.x_tip;
+      X_OG.translation() = midpoint - x_c * x;
+      feasible = CheckApproach(s.object, s.bounds, s.gripper, X_OG, pair.width_m, params.approach);
+      if (feasible.feasible) break;
+    }
+    if (!feasible.feasible) {
+      const bool table = feasible.reason.find("table") != std::string::npos;
+      ++(table ? st.table_collisions : st.object_collisions);
+      continue;
+    }
+    ++st.collision_free;
+    pool.push_back(Candidate(s, pair, X_OG, x_c));
+  }
+}
+
+// Draws surface samples in batches until max_surface_samples or a pool of pool_factor × count
+// candidates.
+std::vector<GraspCandidate> SamplePool(const Setting& s, std::mt19937_64& rng, ProposalStats& st) {
+  const ProposerParams& params = s.params;
   const long long pool_target = static_cast<long long>(params.count) * params.pool_factor;
-  const double step_rad = 2 * kPi / params.rotations_per_pair;
-  const double weight_sum =
-      params.weight_alignment + params.weight_support + params.weight_centring;
-  const double x_tip = gripper.pad_center_x_m + 0.5 * gripper.pad_length_m;
-
   std::vector<GraspCandidate> pool;
   while (st.surface_samples < params.max_surface_samples &&
          static_cast<long long>(pool.size()) < pool_target) {
     const int n = std::min(kSampleBatch, params.max_surface_samples - st.surface_samples);
-    const std::vector<SurfacePoint> points = SampleSurface(object, n, rng);
+    const std::vector<SurfacePoint> points = SampleSurface(s.object, n, rng);
     for (const SurfacePoint& sp : points) {
       if (static_cast<long long>(pool.size()) >= pool_target) break;
       ++st.surface_samples;
-      if (!OnOuterSurface(object, sp, params.outer_surface_depth_m, &bounds)) {
-        ++st.inner_samples;
-        continue;
-      }
-      const Eigen::Vector3d u = -sp.n_O;
-      const std::optional<RayHit> exit = RayExit(object, sp.p_O, u, 1e-6, &bounds);
-      if (!exit) {
-        ++st.no_exit;
-        continue;
-      }
-      const double d = exit->t;
-      if (d < params.min_width_m) {
-        ++st.too_thin;
-        continue;
-      }
-      const double width = d + params.clearance_m;
-      if (width > gripper.max_opening_m) {
-        if (st.too_wide == 0 || d < st.narrowest_too_wide_m) st.narrowest_too_wide_m = d;
-        ++st.too_wide;
-        continue;
-      }
-      const double worst_rad = std::max(Angle(-sp.n_O, u), Angle(exit->n_O, u));
-      if (worst_rad > cone_rad) {
-        ++st.outside_cone;
-        continue;
-      }
-      ++st.pairs;
-      const Eigen::Vector3d midpoint = 0.5 * (sp.p_O + exit->p_O);
-      const Eigen::Vector3d a = PerpendicularTowards(u, down_O);
-      const Eigen::Vector3d b = a.cross(u);
-      const double offset = params.rotation_jitter * (Uniform01(rng) - 0.5);
-      const double q_align = 1.0 - worst_rad / cone_rad;
-      for (int k = 0; k < params.rotations_per_pair; ++k) {
-        const double theta = (k + offset) * step_rad;
-        const Eigen::Vector3d x = std::cos(theta) * a + std::sin(theta) * b;
-        Pose X_OG = Pose::Identity();
-        X_OG.linear().col(0) = x;
-        X_OG.linear().col(1) = u;
-        X_OG.linear().col(2) = x.cross(u);
-        ++st.poses;
-        Feasibility feasible;
-        double x_c = 0.0;
-        for (const double f : params.contact_offsets) {
-          x_c = f * x_tip;
-          X_OG.translation() = midpoint - x_c * x;
-          feasible = CheckApproach(object, bounds, gripper, X_OG, width, params.approach);
-          if (feasible.feasible) break;
-        }
-        if (!feasible.feasible) {
-          ++(feasible.reason.find("table") != std::string::npos ? st.table_collisions : st.object_collisions);
-          continue;
-        }
-        ++st.collision_free;
-        GraspCandidate c;
-        c.grasp.X_OG = X_OG;
-        c.grasp.width_m = width;
-        c.contact_minus_O = sp.p_O;
-        c.contact_plus_O = exit->p_O;
-        c.normal_minus_O = sp.n_O;
-        c.normal_plus_O = exit->n_O;
-        c.part_minus = sp.part;
-        c.part_plus = exit->part;
-        c.contact_x_m = x_c;
-        c.alignment_quality = q_align;
-        c.support_quality = PadSupport(object, bounds, gripper, X_OG, width,
-                                       0.5 * params.clearance_m + params.pad_support_depth_m);
-        c.centring_quality = std::max(
-            0.0, 1.0 - std::abs(x_c - gripper.pad_center_x_m) / (0.5 * gripper.pad_length_m));
-        c.grasp.score = (params.weight_alignment * c.alignment_quality +
-                         params.weight_support * c.support_quality +
-                         params.weight_centring * c.centring_quality) /
-                        weight_sum;
-        pool.push_back(std::move(c));
-      }
+      if (const std::optional<AntipodalPair> pair = PairAt(s, sp, st))
+        AddPoses(s, *pair, rng, st, pool);
     }
   }
+  return pool;
+}
 
+// Orders the pool by score, drops duplicates and picks `count` spread over the object, best
+// score first, into out.candidates with their ids.
+void PickCandidates(std::vector<GraspCandidate> pool, const ProposerParams& params,
+                    Proposal& out) {
   std::stable_sort(pool.begin(), pool.end(), [](const GraspCandidate& l, const GraspCandidate& r) {
     return l.grasp.score > r.grasp.score;
   });
   std::vector<int> distinct = Deduplicate(pool, params.dedup_position_m, params.dedup_angle_rad);
-  st.distinct = static_cast<int>(distinct.size());
+  out.stats.distinct = static_cast<int>(distinct.size());
   std::vector<int> chosen = FarthestPoints(pool, std::move(distinct), params.count, params);
   // Best score first; the pool is sorted by score, so index order is score order.
   std::sort(chosen.begin(), chosen.end());
@@ -291,6 +344,18 @@ Proposal ProposeGrasps(const ObjectModel& object, const GripperSpec& gripper,
     out.candidates.push_back(pool[i]);
     out.candidates.back().grasp.id = GraspId(out.candidates.size() - 1);
   }
+}
+
+}  // namespace
+
+Proposal ProposeGrasps(const ObjectModel& object, const GripperSpec& gripper,
+                       const ProposerParams& params) {
+  CheckParams(params);
+  Proposal out;
+  if (params.count == 0 || object.parts.empty()) return out;
+  std::mt19937_64 rng(params.seed);
+  const Setting setting(object, gripper, params);
+  PickCandidates(SamplePool(setting, rng, out.stats), params, out);
   return out;
 }
 

@@ -67,6 +67,72 @@ double Millis(std::chrono::steady_clock::time_point since) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - since).count();
 }
 
+// The object's weight [N].
+double WeightOf(const mjModel* m, const SceneIds& ids) {
+  return -m->body_mass[ids.object_body] * m->opt.gravity[2];
+}
+
+// The cancelling upward force at step i of a hold's load ramp of n_load steps: the weight
+// fading with a half cosine [N].
+double FadingWeight(double weight_N, int i, int n_load) {
+  return i >= n_load ? 0.0 : weight_N * 0.5 * (1 + std::cos(kPi * i / n_load));
+}
+
+// The commanded grasp pose: X_WG moved by the optional pose noise, drawn from the seed and the
+// grasp's id.
+Pose WithPoseNoise(Pose X_WG, const std::string& grasp_id, std::uint64_t seed,
+                   const ValidatorParams& p) {
+  if (p.pose_noise_m > 0 || p.pose_noise_rad > 0) {
+    std::mt19937_64 rng(Mix(seed ^ Mix(Hash(grasp_id))));
+    std::normal_distribution<double> n01(0.0, 1.0);
+    const Eigen::Vector3d dp(n01(rng), n01(rng), n01(rng));
+    Eigen::Vector3d axis(n01(rng), n01(rng), n01(rng));
+    const double angle = p.pose_noise_rad * n01(rng);
+    axis = axis.norm() > 0 ? axis.normalized() : Eigen::Vector3d::UnitX();
+    X_WG.translation() += p.pose_noise_m * dp;
+    X_WG.linear() = Eigen::AngleAxisd(angle, axis).toRotationMatrix() * X_WG.linear();
+  }
+  return X_WG;
+}
+
+// Marks a prepared grasp failed with `outcome` for `reason`; returns false.
+bool Fail(PreparedGrasp& out, Outcome outcome, const std::string& reason) {
+  out.feasible = false;
+  out.outcome = outcome;
+  out.reason = reason;
+  return false;
+}
+
+// The hand motion of a lift, hold or slide test.
+struct TestMotion {
+  Eigen::Vector3d dir = Eigen::Vector3d::Zero();  // direction of the hand's motion in W
+  Motion motion{0, 0, 0};
+  double hold_s = 0;  // time after the motion [s]
+  int n_load = 0;     // hold: steps over which the weight comes onto the grasp
+};
+
+// The hand motion of `test` at time step dt.
+TestMotion TestMotionOf(const TestSpec& test, const ValidatorParams& p, double dt) {
+  TestMotion t;
+  switch (test.kind) {
+    case TestKind::kLift:
+      t.dir = Eigen::Vector3d::UnitZ();
+      t.motion = Motion(p.lift_height_m, p.lift_speed_mps, p.test_ramp_time_s);
+      t.hold_s = p.lift_hold_s;
+      break;
+    case TestKind::kHold:
+      t.n_load = Steps(p.hold_load_ramp_s, dt);
+      t.hold_s = p.hold_time_s + p.hold_load_ramp_s;
+      break;
+    case TestKind::kSlide:
+      t.dir = Eigen::Vector3d(std::cos(test.direction_rad), std::sin(test.direction_rad), 0);
+      t.motion = Motion(p.slide_distance_m, p.slide_speed_mps, p.test_ramp_time_s);
+      t.hold_s = p.slide_hold_s;
+      break;
+  }
+  return t;
+}
+
 }  // namespace
 
 std::vector<TestSpec> MakeTests(const TestSelection& sel) {
@@ -209,115 +275,131 @@ Eigen::Vector3d RolloutRunner::PivotOf() const {
   return X_WG.inverse() * (0.5 * (sum[0] / n[0] + sum[1] / n[1]));
 }
 
+// The object's pose in G now; false (with `error` set) after a MuJoCo warning or when the
+// state is not finite.
+bool RolloutRunner::ObjectInG(Pose* X_GO, std::string* error) const {
+  const mjData* d = d_.get();
+  if (DataWarningCount(d) > 0) {
+    *error = "MuJoCo warning: " + DataWarningText(d);
+    return false;
+  }
+  const SceneIds& ids = scene_.ids;
+  *X_GO = BodyPose(d, ids.gripper_body).inverse() * BodyPose(d, ids.object_body);
+  if (!X_GO->matrix().allFinite()) {
+    *error = "state is not finite";
+    return false;
+  }
+  return true;
+}
+
 PreparedGrasp RolloutRunner::Prepare(const Grasp& grasp, std::uint64_t seed) {
   const auto start = std::chrono::steady_clock::now();
-  const mjModel* m = scene_.model.get();
-  mjData* d = d_.get();
-  const SceneIds& ids = scene_.ids;
-  const double dt = m->opt.timestep;
-
   PreparedGrasp out;
   out.grasp_id = grasp.id;
   snapshot_grasp_.clear();
-  out.X_WG = scene_.X_WO_settled * grasp.X_OG;
-  if (p_.pose_noise_m > 0 || p_.pose_noise_rad > 0) {
-    std::mt19937_64 rng(Mix(seed ^ Mix(Hash(grasp.id))));
-    std::normal_distribution<double> n01(0.0, 1.0);
-    const Eigen::Vector3d dp(n01(rng), n01(rng), n01(rng));
-    Eigen::Vector3d axis(n01(rng), n01(rng), n01(rng));
-    const double angle = p_.pose_noise_rad * n01(rng);
-    axis = axis.norm() > 0 ? axis.normalized() : Eigen::Vector3d::UnitX();
-    out.X_WG.translation() += p_.pose_noise_m * dp;
-    out.X_WG.linear() = Eigen::AngleAxisd(angle, axis).toRotationMatrix() * out.X_WG.linear();
-  }
-  const auto fail = [&](Outcome o, const std::string& reason) {
-    out.feasible = false;
-    out.outcome = o;
-    out.reason = reason;
-    out.wall_ms = Millis(start);
-    return out;
-  };
-
+  out.X_WG = WithPoseNoise(scene_.X_WO_settled * grasp.X_OG, grasp.id, seed, p_);
   try {
-    // Feasibility: the check the proposer makes, on the object where it settled.
-    const Pose X_OG = scene_.X_WO_settled.inverse() * out.X_WG;  // pose noise included
-    const Feasibility f = CheckApproach(object_at_rest_, bounds_, scene_.gripper, X_OG, grasp.width_m, p_.Approach());
-    if (!f.feasible) return fail(Outcome::kInfeasible, f.reason + " (" + f.detail + ")");
-    const double opening = f.opening_m;
-    const Eigen::Vector3d x_W = out.X_WG.linear().col(0);
-
-    // Approach from the backed-off pose.
-    ResetToSettled(scene_, d);
-    Pose X_start = out.X_WG;
-    X_start.translation() -= x_W * p_.approach_distance_m;
-    SetHandPose(scene_, d, X_start);
-    SetFingerOpening(scene_, d, opening);
-    mj_forward(m, d);
-    const Motion approach(p_.approach_distance_m, p_.approach_speed_mps, p_.ramp_time_s);
-    const int n_approach = Steps(approach.duration(), dt);
-    double* mocap = d->mocap_pos + 3 * ids.hand_mocap;
-    int steps = 0;
-    for (int i = 1; i <= n_approach; ++i) {
-      const Eigen::Vector3d p = X_start.translation() + x_W * approach.At(i * dt);
-      mju_copy3(mocap, p.data());
-      Step();
-      ++steps;
-    }
-    mju_copy3(mocap, out.X_WG.translation().data());
-
-    // Close: ramp the target opening down until both pads touch, then squeeze at full force
-    // until the fingers stop.
-    const int n_min = Steps(p_.close_min_time_s, dt), n_max = Steps(p_.close_max_time_s, dt);
-    const int n_still = std::max(1, Steps(p_.close_still_time_s, dt));
-    int still = 0;
-    bool squeezing = false;
-    for (int i = 0; i < n_max; ++i) {
-      if (!squeezing)
-        d->ctrl[ids.grip_actuator] =
-            std::max(kSqueezeCtrl, opening - p_.close_speed_mps * (i + 1) * dt);
-      Step();
-      ++steps;
-      if (!squeezing) {
-        bool plus, minus, palm, table;
-        PadContacts(&plus, &minus, &palm, &table);
-        squeezing = (plus && minus) || d->ctrl[ids.grip_actuator] <= kSqueezeCtrl;
-        if (squeezing) d->ctrl[ids.grip_actuator] = kSqueezeCtrl;
-        continue;
-      }
-      const bool slow = std::abs(d->qvel[ids.finger_plus_dof]) < p_.close_still_speed_mps &&
-                        std::abs(d->qvel[ids.finger_minus_dof]) < p_.close_still_speed_mps;
-      still = slow ? still + 1 : 0;
-      if (i + 1 >= n_min && still >= n_still) break;
-    }
-    for (int i = 0, n = Steps(p_.settle_time_s, dt); i < n; ++i) {
-      Step();
-      ++steps;
-    }
-    out.pre_steps = steps;
-    if (DataWarningCount(d) > 0)
-      return fail(Outcome::kSimError, "MuJoCo warning while grasping: " + DataWarningText(d));
-    bool plus, minus, palm, table;
-    PadContacts(&plus, &minus, &palm, &table);
-    if (!plus || !minus)
-      return fail(Outcome::kInfeasible, std::string("not_grasped: ") +
-                                            (plus || minus ? "only one pad touches the object"
-                                                           : "no pad touches the object"));
-    const Pose X_WG_now = BodyPose(d, ids.gripper_body);
-    const Pose X_WO_now = BodyPose(d, ids.object_body);
-    out.X_GO_ref = X_WG_now.inverse() * X_WO_now;
-    if (!out.X_GO_ref.matrix().allFinite())
-      return fail(Outcome::kSimError, "state is not finite after grasping");
-    out.opening_m = d->qpos[ids.finger_plus_qpos] + d->qpos[ids.finger_minus_qpos];
-    out.pivot_G = PivotOf();
+    out.feasible = TakeGrasp(grasp, out);
   } catch (const MujocoError& e) {
-    d->pstack = 0;
-    return fail(Outcome::kSimError, e.what());
+    d_->pstack = 0;
+    Fail(out, Outcome::kSimError, e.what());
   }
-  Save(snapshot_);
-  snapshot_grasp_ = grasp.id;
-  out.feasible = true;
+  if (out.feasible) {
+    Save(snapshot_);
+    snapshot_grasp_ = grasp.id;
+  }
   out.wall_ms = Millis(start);
   return out;
+}
+
+// Checks feasibility at out.X_WG, then approaches, closes and settles; fills `out` (its outcome
+// and reason on failure). Returns whether both fingers hold the object.
+bool RolloutRunner::TakeGrasp(const Grasp& grasp, PreparedGrasp& out) {
+  const mjData* d = d_.get();
+  const SceneIds& ids = scene_.ids;
+  // Feasibility: the check the proposer makes, on the object where it settled.
+  const Pose X_OG = scene_.X_WO_settled.inverse() * out.X_WG;  // pose noise included
+  const Feasibility f =
+      CheckApproach(object_at_rest_, bounds_, scene_.gripper, X_OG, grasp.width_m, p_.Approach());
+  if (!f.feasible) return Fail(out, Outcome::kInfeasible, f.reason + " (" + f.detail + ")");
+
+  int steps = Approach(out.X_WG, f.opening_m);
+  steps += Close(f.opening_m);
+  const int n_settle = Steps(p_.settle_time_s, scene_.model->opt.timestep);
+  for (int i = 0; i < n_settle; ++i) Step();
+  out.pre_steps = steps + n_settle;
+  if (DataWarningCount(d) > 0)
+    return Fail(out, Outcome::kSimError, "MuJoCo warning while grasping: " + DataWarningText(d));
+  bool plus, minus, palm, table;
+  PadContacts(&plus, &minus, &palm, &table);
+  if (!plus || !minus)
+    return Fail(out, Outcome::kInfeasible,
+                std::string("not_grasped: ") + (plus || minus ? "only one pad touches the object"
+                                                              : "no pad touches the object"));
+  const Pose X_WG_now = BodyPose(d, ids.gripper_body);
+  const Pose X_WO_now = BodyPose(d, ids.object_body);
+  out.X_GO_ref = X_WG_now.inverse() * X_WO_now;
+  if (!out.X_GO_ref.matrix().allFinite())
+    return Fail(out, Outcome::kSimError, "state is not finite after grasping");
+  out.opening_m = d->qpos[ids.finger_plus_qpos] + d->qpos[ids.finger_minus_qpos];
+  out.pivot_G = PivotOf();
+  return true;
+}
+
+// Approach: the hand moves along its x from approach_distance_m behind X_WG to X_WG, the
+// fingers at `opening`. Returns the steps taken.
+int RolloutRunner::Approach(const Pose& X_WG, double opening) {
+  const mjModel* m = scene_.model.get();
+  mjData* d = d_.get();
+  const Eigen::Vector3d x_W = X_WG.linear().col(0);
+  ResetToSettled(scene_, d);
+  Pose X_start = X_WG;
+  X_start.translation() -= x_W * p_.approach_distance_m;
+  SetHandPose(scene_, d, X_start);
+  SetFingerOpening(scene_, d, opening);
+  mj_forward(m, d);
+  const Motion approach(p_.approach_distance_m, p_.approach_speed_mps, p_.ramp_time_s);
+  const double dt = m->opt.timestep;
+  const int n_approach = Steps(approach.duration(), dt);
+  double* mocap = d->mocap_pos + 3 * scene_.ids.hand_mocap;
+  for (int i = 1; i <= n_approach; ++i) {
+    const Eigen::Vector3d p = X_start.translation() + x_W * approach.At(i * dt);
+    mju_copy3(mocap, p.data());
+    Step();
+  }
+  mju_copy3(mocap, X_WG.translation().data());
+  return n_approach;
+}
+
+// Close: ramps the target opening down from `opening` until both pads touch, then squeezes at
+// full force until the fingers stop. Returns the steps taken.
+int RolloutRunner::Close(double opening) {
+  mjData* d = d_.get();
+  const SceneIds& ids = scene_.ids;
+  const double dt = scene_.model->opt.timestep;
+  const int n_min = Steps(p_.close_min_time_s, dt), n_max = Steps(p_.close_max_time_s, dt);
+  const int n_still = std::max(1, Steps(p_.close_still_time_s, dt));
+  int still = 0, steps = 0;
+  bool squeezing = false;
+  for (int i = 0; i < n_max; ++i) {
+    if (!squeezing)
+      d->ctrl[ids.grip_actuator] =
+          std::max(kSqueezeCtrl, opening - p_.close_speed_mps * (i + 1) * dt);
+    Step();
+    ++steps;
+    if (!squeezing) {
+      bool plus, minus, palm, table;
+      PadContacts(&plus, &minus, &palm, &table);
+      squeezing = (plus && minus) || d->ctrl[ids.grip_actuator] <= kSqueezeCtrl;
+      if (squeezing) d->ctrl[ids.grip_actuator] = kSqueezeCtrl;
+      continue;
+    }
+    const bool slow = std::abs(d->qvel[ids.finger_plus_dof]) < p_.close_still_speed_mps &&
+                      std::abs(d->qvel[ids.finger_minus_dof]) < p_.close_still_speed_mps;
+    still = slow ? still + 1 : 0;
+    if (i + 1 >= n_min && still >= n_still) break;
+  }
+  return steps;
 }
 
 void RolloutRunner::TableAway() {
@@ -359,146 +441,162 @@ RolloutResult RolloutRunner::Run(const PreparedGrasp& prepared, const TestSpec& 
   return r;
 }
 
-RolloutResult RolloutRunner::RunTest(const PreparedGrasp& prepared, const TestSpec& test) {
-  RolloutResult r;
-  const mjModel* m = scene_.model.get();
-  mjData* d = d_.get();
-  const SceneIds& ids = scene_.ids;
-  const double dt = m->opt.timestep;
-  const double weight_N = -m->body_mass[ids.object_body] * m->opt.gravity[2];
+// What the steps of a lift, hold or slide test showed so far, and the checks that decide its
+// outcome (DESIGN.md "Rollout protocols").
+struct RolloutRunner::TestWatch {
+  TestWatch(RolloutRunner& owner, const PreparedGrasp& prepared, const TestMotion& tm);
+  // Checks the state after step i into `r`; false once the test is over (a simulation error,
+  // or decided with stop_when_decided).
+  bool Check(int i, RolloutResult& r);
+  // The rotation, slip and contacts of the object at X_GO into `r`.
+  void Measure(const Pose& X_GO, RolloutResult& r);
+  // At the end of each window after the hand stopped: whether the object is at rest, turning
+  // and slipping too slowly to pass a threshold before the test ends. True when that ends it.
+  bool EndsAtRest(int i, const Pose& X_GO, const RolloutResult& r);
+  // The outcome, when it was decided and the stability, from what the steps showed.
+  void Decide(RolloutResult& r);
 
-  // The hand motion of the test.
-  Eigen::Vector3d dir = Eigen::Vector3d::Zero();
-  Motion motion(0, 0, 0);
-  double hold_s = 0;
-  int n_load = 0;  // hold: steps over which the weight comes onto the grasp
-  switch (test.kind) {
-    case TestKind::kLift:
-      dir = Eigen::Vector3d::UnitZ();
-      motion = Motion(p_.lift_height_m, p_.lift_speed_mps, p_.test_ramp_time_s);
-      hold_s = p_.lift_hold_s;
-      break;
-    case TestKind::kHold:
-      TableAway();
-      n_load = Steps(p_.hold_load_ramp_s, dt);
-      hold_s = p_.hold_time_s + p_.hold_load_ramp_s;
-      break;
-    case TestKind::kSlide:
-      dir = Eigen::Vector3d(std::cos(test.direction_rad), std::sin(test.direction_rad), 0);
-      motion = Motion(p_.slide_distance_m, p_.slide_speed_mps, p_.test_ramp_time_s);
-      hold_s = p_.slide_hold_s;
-      break;
-  }
-  double* mocap = d->mocap_pos + 3 * ids.hand_mocap;
-  const Eigen::Vector3d p0(mocap[0], mocap[1], mocap[2]);
-  const int n = Steps(motion.duration() + hold_s, dt);
-  const int n_drop = std::max(1, Steps(p_.dropped_no_contact_s, dt));
-  const Pose X_OG_ref = prepared.X_GO_ref.inverse();
-  const Eigen::Vector3d p_O_grasp = X_OG_ref.translation();  // object point at G's origin
-  const Eigen::Matrix3d R_GO_ref = prepared.X_GO_ref.linear();
-
+  RolloutRunner& runner;
+  const ValidatorParams& p;
+  const double dt;
+  const int n;          // steps of the test
+  const int n_motion;   // steps of the hand's motion
+  const int n_drop;     // steps without a finger on the object that make a drop
+  const int n_confirm;  // after a rotation or slip, keep going this long to see whether it drops
+  const int n_window;   // at rest once the hand stopped: checked at the end of each window
+  const Eigen::Matrix3d R_GO_ref;
+  const Eigen::Vector3d p_O_grasp;   // object point at G's origin
+  Pose X_GO_window;                  // the object in G at the start of the current window
   Outcome event = Outcome::kStable;  // first rotation/slip event
   int event_step = -1, decided_step = -1, no_contact = 0;
-  bool dropped = false, sim_error = false;
-  // After a rotation or slip, keep going this long to see whether the object drops.
-  const int n_confirm = Steps(p_.drop_confirm_s, dt);
-  // At rest once the hand stopped: checked at the end of each window.
-  const int n_motion = Steps(motion.duration(), dt);
-  const int n_window = std::max(1, Steps(p_.rest_window_s, dt));
-  Pose X_GO_window = prepared.X_GO_ref;
-  bool at_rest = false;
-  int i = 0;
-  try {
-    for (i = 1; i <= n; ++i) {
-      const Eigen::Vector3d p = p0 + dir * motion.At(i * dt);
-      mju_copy3(mocap, p.data());
-      if (i <= n_load + 1)  // the cancelling force fades with a half cosine
-        SetObjectForce(i > n_load ? 0.0 : weight_N * 0.5 * (1 + std::cos(kPi * i / n_load)));
-      Step();
-      if (DataWarningCount(d) > 0) {
-        sim_error = true;
-        r.reason = "MuJoCo warning: " + DataWarningText(d);
-        break;
-      }
-      const Pose X_GO = BodyPose(d, ids.gripper_body).inverse() * BodyPose(d, ids.object_body);
-      if (!X_GO.matrix().allFinite()) {
-        sim_error = true;
-        r.reason = "state is not finite";
-        break;
-      }
-      r.rotation_rad = RotationAngle(R_GO_ref, X_GO.linear());
-      r.slip_m = (X_GO * p_O_grasp).norm();
-      r.max_rotation_rad = std::max(r.max_rotation_rad, r.rotation_rad);
-      r.max_slip_m = std::max(r.max_slip_m, r.slip_m);
-      bool plus, minus, palm, table;
-      const bool touching = PadContacts(&plus, &minus, &palm, &table);
-      r.contacts.pad_plus_end = plus;
-      r.contacts.pad_minus_end = minus;
-      r.contacts.lost_pad |= !(plus && minus);
-      r.contacts.palm |= palm;
-      r.contacts.gripper_table |= table;
-      no_contact = touching ? 0 : no_contact + 1;
+  bool dropped = false, sim_error = false, at_rest = false;
+};
 
-      if (!dropped && (no_contact >= n_drop || r.slip_m > p_.dropped_slip_m)) {
-        dropped = true;
-        decided_step = i;
-        r.reason = no_contact >= n_drop ? "no pad touches the object" : "grasp point slipped out";
-        if (p_.stop_when_decided) break;
-      }
-      if (event_step < 0 && !dropped) {
-        if (r.max_rotation_rad > p_.rotated_rad) {
-          event = Outcome::kRotated;
-          event_step = i;
-        } else if (r.max_slip_m > p_.slipped_m) {
-          event = Outcome::kSlipped;
-          event_step = i;
-        }
-      }
-      if (p_.stop_when_decided && event_step >= 0 && !dropped && i - event_step >= n_confirm) {
-        decided_step = event_step;
-        break;
-      }
-      if (i >= n_motion && (i - n_motion) % n_window == 0) {
-        if (i > n_motion && i < n && event_step < 0 && !dropped) {
-          const double window_s = n_window * dt, left_s = (n - i) * dt;
-          const double turn_rate = RotationAngle(X_GO_window.linear(), X_GO.linear()) / window_s;
-          const double slip_rate = (X_GO * p_O_grasp - X_GO_window * p_O_grasp).norm() / window_s;
-          at_rest = turn_rate < p_.rest_rotation_rate_radps && slip_rate < p_.rest_slip_rate_mps &&
-                    r.max_rotation_rad + turn_rate * left_s < p_.rotated_rad &&
-                    r.max_slip_m + slip_rate * left_s < p_.slipped_m;
-          if (at_rest && p_.stop_when_decided) {
-            decided_step = i;
-            break;
-          }
-        }
-        X_GO_window = X_GO;
-      }
-    }
-  } catch (const MujocoError& e) {
-    d->pstack = 0;
+RolloutRunner::TestWatch::TestWatch(RolloutRunner& owner, const PreparedGrasp& prepared,
+                                    const TestMotion& tm)
+    : runner(owner),
+      p(owner.p_),
+      dt(owner.scene_.model->opt.timestep),
+      n(Steps(tm.motion.duration() + tm.hold_s, dt)),
+      n_motion(Steps(tm.motion.duration(), dt)),
+      n_drop(std::max(1, Steps(p.dropped_no_contact_s, dt))),
+      n_confirm(Steps(p.drop_confirm_s, dt)),
+      n_window(std::max(1, Steps(p.rest_window_s, dt))),
+      R_GO_ref(prepared.X_GO_ref.linear()),
+      p_O_grasp(prepared.X_GO_ref.inverse().translation()),
+      X_GO_window(prepared.X_GO_ref) {}
+
+bool RolloutRunner::TestWatch::Check(int i, RolloutResult& r) {
+  Pose X_GO;
+  if (!runner.ObjectInG(&X_GO, &r.reason)) {
     sim_error = true;
-    r.reason = e.what();
+    return false;
   }
-  r.steps = std::min(i, n);
+  Measure(X_GO, r);
+  if (!dropped && (no_contact >= n_drop || r.slip_m > p.dropped_slip_m)) {
+    dropped = true;
+    decided_step = i;
+    r.reason = no_contact >= n_drop ? "no pad touches the object" : "grasp point slipped out";
+    if (p.stop_when_decided) return false;
+  }
+  if (event_step < 0 && !dropped) {
+    if (r.max_rotation_rad > p.rotated_rad) {
+      event = Outcome::kRotated;
+      event_step = i;
+    } else if (r.max_slip_m > p.slipped_m) {
+      event = Outcome::kSlipped;
+      event_step = i;
+    }
+  }
+  if (p.stop_when_decided && event_step >= 0 && !dropped && i - event_step >= n_confirm) {
+    decided_step = event_step;
+    return false;
+  }
+  return !EndsAtRest(i, X_GO, r);
+}
+
+void RolloutRunner::TestWatch::Measure(const Pose& X_GO, RolloutResult& r) {
+  r.rotation_rad = RotationAngle(R_GO_ref, X_GO.linear());
+  r.slip_m = (X_GO * p_O_grasp).norm();
+  r.max_rotation_rad = std::max(r.max_rotation_rad, r.rotation_rad);
+  r.max_slip_m = std::max(r.max_slip_m, r.slip_m);
+  bool plus, minus, palm, table;
+  const bool touching = runner.PadContacts(&plus, &minus, &palm, &table);
+  r.contacts.pad_plus_end = plus;
+  r.contacts.pad_minus_end = minus;
+  r.contacts.lost_pad |= !(plus && minus);
+  r.contacts.palm |= palm;
+  r.contacts.gripper_table |= table;
+  no_contact = touching ? 0 : no_contact + 1;
+}
+
+bool RolloutRunner::TestWatch::EndsAtRest(int i, const Pose& X_GO, const RolloutResult& r) {
+  if (i < n_motion || (i - n_motion) % n_window != 0) return false;
+  if (i > n_motion && i < n && event_step < 0 && !dropped) {
+    const double window_s = n_window * dt, left_s = (n - i) * dt;
+    const double turn_rate = RotationAngle(X_GO_window.linear(), X_GO.linear()) / window_s;
+    const double slip_rate = (X_GO * p_O_grasp - X_GO_window * p_O_grasp).norm() / window_s;
+    at_rest = turn_rate < p.rest_rotation_rate_radps && slip_rate < p.rest_slip_rate_mps &&
+              r.max_rotation_rad + turn_rate * left_s < p.rotated_rad &&
+              r.max_slip_m + slip_rate * left_s < p.slipped_m;
+    if (at_rest && p.stop_when_decided) {
+      decided_step = i;
+      return true;
+    }
+  }
+  X_GO_window = X_GO;
+  return false;
+}
+
+void RolloutRunner::TestWatch::Decide(RolloutResult& r) {
   if (sim_error) {
     r.outcome = Outcome::kSimError;
-  } else {
-    if (dropped) {
-      r.outcome = Outcome::kDropped;
-    } else if (event_step >= 0) {
-      r.outcome = event;
-      decided_step = event_step;
-      r.reason = event == Outcome::kRotated ? "rotation exceeded the threshold"
-                                            : "slip exceeded the threshold";
-    } else {
-      r.outcome = Outcome::kStable;
-      if (at_rest && decided_step >= 0) r.reason = "at rest";
-    }
-    if (decided_step >= 0) r.decided_at_s = decided_step * dt;
-    r.stability = r.outcome == Outcome::kDropped
-                      ? 0.0
-                      : 1.0 / std::max(r.rotation_rad, p_.min_score_rotation_rad);
+    return;
   }
+  if (dropped) {
+    r.outcome = Outcome::kDropped;
+  } else if (event_step >= 0) {
+    r.outcome = event;
+    decided_step = event_step;
+    r.reason = event == Outcome::kRotated ? "rotation exceeded the threshold"
+                                          : "slip exceeded the threshold";
+  } else {
+    r.outcome = Outcome::kStable;
+    if (at_rest && decided_step >= 0) r.reason = "at rest";
+  }
+  if (decided_step >= 0) r.decided_at_s = decided_step * dt;
+  r.stability = r.outcome == Outcome::kDropped
+                    ? 0.0
+                    : 1.0 / std::max(r.rotation_rad, p.min_score_rotation_rad);
+}
+
+RolloutResult RolloutRunner::RunTest(const PreparedGrasp& prepared, const TestSpec& test) {
+  const mjModel* m = scene_.model.get();
+  const SceneIds& ids = scene_.ids;
+  const double dt = m->opt.timestep;
+  const double weight_N = WeightOf(m, ids);
+  const TestMotion tm = TestMotionOf(test, p_, dt);
+  if (test.kind == TestKind::kHold) TableAway();
+  double* mocap = d_->mocap_pos + 3 * ids.hand_mocap;
+  const Eigen::Vector3d p0(mocap[0], mocap[1], mocap[2]);
+  TestWatch watch(*this, prepared, tm);
+  RolloutResult r;
+  int i = 0;
+  try {
+    for (i = 1; i <= watch.n; ++i) {
+      const Eigen::Vector3d p = p0 + tm.dir * tm.motion.At(i * dt);
+      mju_copy3(mocap, p.data());
+      if (i <= tm.n_load + 1) SetObjectForce(FadingWeight(weight_N, i, tm.n_load));
+      Step();
+      if (!watch.Check(i, r)) break;
+    }
+  } catch (const MujocoError& e) {
+    d_->pstack = 0;
+    watch.sim_error = true;
+    r.reason = e.what();
+  }
+  r.steps = std::min(i, watch.n);
+  watch.Decide(r);
   return r;
 }
 
@@ -512,182 +610,239 @@ struct RolloutRunner::Monitor {
   std::string error;
 
   Outcome Check(double onset_rad) {
-    mjData* d = runner.d_.get();
-    if (DataWarningCount(d) > 0) {
-      error = "MuJoCo warning: " + DataWarningText(d);
-      return Outcome::kSimError;
-    }
-    const SceneIds& ids = runner.scene_.ids;
-    const Pose X_GO = BodyPose(d, ids.gripper_body).inverse() * BodyPose(d, ids.object_body);
-    if (!X_GO.matrix().allFinite()) {
-      error = "state is not finite";
-      return Outcome::kSimError;
-    }
+    Pose X_GO;
+    if (!runner.ObjectInG(&X_GO, &error)) return Outcome::kSimError;
     const ValidatorParams& p = runner.p_;
     const double slip = (X_GO * prepared.X_GO_ref.inverse().translation()).norm();
     bool plus, minus, palm, table;
     no_contact = runner.PadContacts(&plus, &minus, &palm, &table) ? 0 : no_contact + 1;
     if (no_contact >= n_drop || slip > p.dropped_slip_m) return Outcome::kDropped;
-    if (RotationAngle(prepared.X_GO_ref.linear(), X_GO.linear()) > onset_rad) return Outcome::kRotated;
+    if (RotationAngle(prepared.X_GO_ref.linear(), X_GO.linear()) > onset_rad)
+      return Outcome::kRotated;
     if (slip > p.slipped_m) return Outcome::kSlipped;
     return Outcome::kStable;
   }
 };
 
-RolloutResult RolloutRunner::RunCritical(const PreparedGrasp& prepared, const TestSpec& test) {
-  const CriticalSpec& spec = *test.critical;
-  const mjModel* m = scene_.model.get();
-  mjData* d = d_.get();
-  const SceneIds& ids = scene_.ids;
-  const double dt = m->opt.timestep;
-  const double weight_N = -m->body_mass[ids.object_body] * m->opt.gravity[2];
-  mj_kinematics(m, d);
-  const Eigen::Matrix3d R_WG = BodyPose(d, ids.gripper_body).linear();
-  // The load about the pivot in G, from the grasp as it was after closing.
-  const Eigen::Vector3d lever_G = prepared.X_GO_ref * scene_.object.props_O.com_m - prepared.pivot_G;
-  const Eigen::Vector3d weight_tau_G = lever_G.cross(R_WG.transpose() * Eigen::Vector3d(0, 0, -weight_N));
-  Monitor monitor{*this, prepared, std::max(1, Steps(p_.dropped_no_contact_s, dt)), 0, ""};
-  const mjModel* model = m;  // the friction ramps step a copy whose table friction they change
-  double* table_mu = nullptr;
-  if (spec.load == CriticalLoadKind::kFriction) {
-    if (!own_model_) own_model_.reset(mj_copyModel(nullptr, m));
-    model = own_model_.get();
-    table_mu = own_model_->geom_friction + 3 * ids.table_geom;
-  }
-
-  // The ramped load: what setting it to v does each step, and the torque about the pivot it
-  // gives (none for friction).
-  double v_start = 0, v_max = 0;
-  std::function<void(double)> apply;
-  std::function<Eigen::Vector3d(double)> load = [](double) -> Eigen::Vector3d { return Eigen::Vector3d::Zero(); };
-  Eigen::Vector3d couple_G = Eigen::Vector3d::Zero();
-  const Eigen::Vector3d u(std::cos(test.direction_rad), std::sin(test.direction_rad), 0);
-  Eigen::Vector3d hand0 = Eigen::Vector3d::Zero();
-  int hand_step = 0;
-  const Motion slide(p_.slide_speed_mps * 1e3, p_.slide_speed_mps, p_.test_ramp_time_s);  // long: the ramp ends first
-  const auto move_hand = [&] {
-    const Eigen::Vector3d p = hand0 + u * slide.At(++hand_step * dt);
-    mju_copy3(d->mocap_pos + 3 * ids.hand_mocap, p.data());
-  };
-  switch (spec.load) {
-    case CriticalLoadKind::kWeight:
-      v_start = p_.critical_weight_start, v_max = p_.critical_weight_max;
-      apply = [&](double k) { SetObjectForce((1 - k) * weight_N); };
-      load = [&](double k) -> Eigen::Vector3d { return k * weight_tau_G; };
-      break;
-    case CriticalLoadKind::kCouple:
-      v_start = p_.critical_couple_start_Nm, v_max = p_.critical_couple_max_Nm;
-      couple_G = CoupleAxis(spec.couple).value();
-      apply = [&](double c) { SetObjectTorque(c * (BodyPose(d, ids.gripper_body).linear() * couple_G)); };
-      load = [&](double c) -> Eigen::Vector3d { return weight_tau_G + c * couple_G; };
-      break;
-    case CriticalLoadKind::kFriction:
-      v_start = p_.critical_friction_start, v_max = p_.critical_friction_max;
-      apply = [&](double mu) {
-        move_hand();
-        *table_mu = mu;
-      };
-      break;
-  }
-
-  int steps = 0;
-  // Steps n times (pre(i) before each) and returns the first onset beyond onset_rad.
-  const auto run = [&](int n, double onset_rad, const auto& pre) {
-    for (int i = 1; i <= n; ++i) {
-      pre(i);
-      mj_step(model, d);
-      ++total_steps_;
-      ++steps;
-      if (const Outcome o = monitor.Check(onset_rad); o != Outcome::kStable) return o;
-    }
-    return Outcome::kStable;
-  };
-  // From the grasped state: brings the load onto the grasp at the ramp's first value v0 and
-  // waits critical_relax_s (for friction: the hand gets up to speed at μ = v0).
-  const auto setup = [&](double v0) {
-    Restore(snapshot_);
-    monitor.no_contact = 0;
-    mj_kinematics(m, d);
-    hand0 = Eigen::Vector3d(d->mocap_pos + 3 * ids.hand_mocap);
-    hand_step = 0;
-    const int n_relax = Steps(p_.critical_relax_s, dt);
-    switch (spec.load) {
-      case CriticalLoadKind::kWeight:
-        TableAway();
-        return run(n_relax, p_.rotated_rad, [&](int) { apply(v0); });
-      case CriticalLoadKind::kCouple: {
-        TableAway();
-        const int n_load = Steps(p_.hold_load_ramp_s, dt);
-        return run(n_load + n_relax, p_.rotated_rad, [&](int i) {
-          SetObjectForce(i >= n_load ? 0.0 : weight_N * 0.5 * (1 + std::cos(kPi * i / n_load)));
-          apply(v0);
-        });
-      }
-      case CriticalLoadKind::kFriction:
-        return run(Steps(p_.test_ramp_time_s, dt), p_.rotated_rad, [&](int) { apply(v0); });
-    }
-    return Outcome::kSimError;
-  };
-  // The exponential ramp from v0 (T, stopped at onset_rad): the outcome and the last two values.
+// One ramp of the critical test on a grasp: the load it raises (weight, a couple or the table's
+// friction), the steps that bring the load on and raise it, and what they show.
+struct RolloutRunner::CriticalRamp {
+  // The end of an exponential ramp: the outcome and the last two values.
   struct Onset {
     Outcome outcome = Outcome::kStable;
     double value = 0, prev = 0;
     bool first_step = false;
   };
-  const auto ramp = [&](double v0, double T, double onset_rad) {
-    Onset on;
-    const int n = static_cast<int>(std::ceil(T * std::log(v_max / v0) / dt));
-    double v = v0, prev = v0;
-    int i = 0;
-    on.outcome = run(n, onset_rad, [&](int k) {
-      prev = v;
-      v = std::min(v_max, v0 * std::exp(k * dt / T));
-      apply(v);
-      i = k;
-    });
-    on.value = on.outcome == Outcome::kStable ? v_max : v;
-    on.prev = on.outcome == Outcome::kStable ? v_max : prev;
-    on.first_step = i <= 1;
-    return on;
-  };
 
+  CriticalRamp(RolloutRunner& owner, const PreparedGrasp& prepared, const TestSpec& test);
+  // Sets the ramped load to v for the next step.
+  void Apply(double v);
+  // The torque about the pivot in G of the load at v (none for friction) [N·m].
+  Eigen::Vector3d Load(double v) const;
+  // Steps n times (pre(i) before each) and returns the first onset beyond onset_rad.
+  template <typename Pre>
+  Outcome Run(int n, double onset_rad, const Pre& pre);
+  // From the grasped state: brings the load onto the grasp at the ramp's first value v0 and
+  // waits critical_relax_s (for friction: the hand gets up to speed at μ = v0).
+  Outcome Setup(double v0);
+  // The exponential ramp from v0 with time constant T, stopped at onset_rad.
+  Onset Raise(double v0, double T, double onset_rad);
+  // The result of the ramp: outcome o, censored as given, at `value` (`prev` one step before).
+  RolloutResult Finish(Outcome o, Censoring censoring, double value, double prev) const;
+
+  RolloutRunner& runner;
+  const CriticalSpec& spec;
+  const ValidatorParams& p;
+  const SceneIds& ids;
+  mjData* d;
+  const mjModel* model;  // the friction ramps step a copy whose table friction they change
+  const double dt, weight_N;
+  const Eigen::Vector3d u;  // friction: the hand's direction in W
+  const Motion slide;       // friction: the hand's motion (long: the ramp ends first)
+  Monitor monitor;
+  double v_start = 0, v_max = 0;
+  Eigen::Vector3d weight_tau_G = Eigen::Vector3d::Zero();  // the weight about the pivot in G
+  Eigen::Vector3d couple_G = Eigen::Vector3d::Zero();      // couple: its unit axis in G
+  double* table_mu = nullptr;                              // friction: the table's μ
+  Eigen::Vector3d hand0 = Eigen::Vector3d::Zero();         // friction: where the hand starts
+  int hand_step = 0;
+  int steps = 0;
+};
+
+RolloutRunner::CriticalRamp::CriticalRamp(RolloutRunner& owner, const PreparedGrasp& prepared,
+                                          const TestSpec& test)
+    : runner(owner),
+      spec(*test.critical),
+      p(owner.p_),
+      ids(owner.scene_.ids),
+      d(owner.d_.get()),
+      model(owner.scene_.model.get()),
+      dt(model->opt.timestep),
+      weight_N(WeightOf(model, ids)),
+      u(std::cos(test.direction_rad), std::sin(test.direction_rad), 0),
+      slide(p.slide_speed_mps * 1e3, p.slide_speed_mps, p.test_ramp_time_s),
+      monitor{owner, prepared, std::max(1, Steps(p.dropped_no_contact_s, dt)), 0, ""} {
+  const mjModel* m = model;
+  mj_kinematics(m, d);
+  const Eigen::Matrix3d R_WG = BodyPose(d, ids.gripper_body).linear();
+  // The load about the pivot in G, from the grasp as it was after closing.
+  const Eigen::Vector3d lever_G =
+      prepared.X_GO_ref * owner.scene_.object.props_O.com_m - prepared.pivot_G;
+  weight_tau_G = lever_G.cross(R_WG.transpose() * Eigen::Vector3d(0, 0, -weight_N));
+  switch (spec.load) {
+    case CriticalLoadKind::kWeight:
+      v_start = p.critical_weight_start, v_max = p.critical_weight_max;
+      break;
+    case CriticalLoadKind::kCouple:
+      v_start = p.critical_couple_start_Nm, v_max = p.critical_couple_max_Nm;
+      couple_G = CoupleAxis(spec.couple).value();
+      break;
+    case CriticalLoadKind::kFriction:
+      v_start = p.critical_friction_start, v_max = p.critical_friction_max;
+      if (!owner.own_model_) owner.own_model_.reset(mj_copyModel(nullptr, m));
+      model = owner.own_model_.get();
+      table_mu = owner.own_model_->geom_friction + 3 * ids.table_geom;
+      break;
+  }
+}
+
+void RolloutRunner::CriticalRamp::Apply(double v) {
+  switch (spec.load) {
+    case CriticalLoadKind::kWeight:
+      runner.SetObjectForce((1 - v) * weight_N);
+      break;
+    case CriticalLoadKind::kCouple:
+      runner.SetObjectTorque(v * (BodyPose(d, ids.gripper_body).linear() * couple_G));
+      break;
+    case CriticalLoadKind::kFriction: {
+      const Eigen::Vector3d hand = hand0 + u * slide.At(++hand_step * dt);
+      mju_copy3(d->mocap_pos + 3 * ids.hand_mocap, hand.data());
+      *table_mu = v;
+      break;
+    }
+  }
+}
+
+Eigen::Vector3d RolloutRunner::CriticalRamp::Load(double v) const {
+  switch (spec.load) {
+    case CriticalLoadKind::kWeight:
+      return v * weight_tau_G;
+    case CriticalLoadKind::kCouple:
+      return weight_tau_G + v * couple_G;
+    case CriticalLoadKind::kFriction:
+      break;
+  }
+  return Eigen::Vector3d::Zero();
+}
+
+template <typename Pre>
+Outcome RolloutRunner::CriticalRamp::Run(int n, double onset_rad, const Pre& pre) {
+  for (int i = 1; i <= n; ++i) {
+    pre(i);
+    mj_step(model, d);
+    ++runner.total_steps_;
+    ++steps;
+    if (const Outcome o = monitor.Check(onset_rad); o != Outcome::kStable) return o;
+  }
+  return Outcome::kStable;
+}
+
+Outcome RolloutRunner::CriticalRamp::Setup(double v0) {
+  runner.Restore(runner.snapshot_);
+  monitor.no_contact = 0;
+  mj_kinematics(runner.scene_.model.get(), d);
+  hand0 = Eigen::Vector3d(d->mocap_pos + 3 * ids.hand_mocap);
+  hand_step = 0;
+  const int n_relax = Steps(p.critical_relax_s, dt);
+  switch (spec.load) {
+    case CriticalLoadKind::kWeight:
+      runner.TableAway();
+      return Run(n_relax, p.rotated_rad, [&](int) { Apply(v0); });
+    case CriticalLoadKind::kCouple: {
+      runner.TableAway();
+      const int n_load = Steps(p.hold_load_ramp_s, dt);
+      return Run(n_load + n_relax, p.rotated_rad, [&](int i) {
+        runner.SetObjectForce(FadingWeight(weight_N, i, n_load));
+        Apply(v0);
+      });
+    }
+    case CriticalLoadKind::kFriction:
+      return Run(Steps(p.test_ramp_time_s, dt), p.rotated_rad, [&](int) { Apply(v0); });
+  }
+  return Outcome::kSimError;
+}
+
+RolloutRunner::CriticalRamp::Onset RolloutRunner::CriticalRamp::Raise(double v0, double T,
+                                                                      double onset_rad) {
+  Onset on;
+  const int n = static_cast<int>(std::ceil(T * std::log(v_max / v0) / dt));
+  double v = v0, prev = v0;
+  int i = 0;
+  on.outcome = Run(n, onset_rad, [&](int k) {
+    prev = v;
+    v = std::min(v_max, v0 * std::exp(k * dt / T));
+    Apply(v);
+    i = k;
+  });
+  on.value = on.outcome == Outcome::kStable ? v_max : v;
+  on.prev = on.outcome == Outcome::kStable ? v_max : prev;
+  on.first_step = i <= 1;
+  return on;
+}
+
+RolloutResult RolloutRunner::CriticalRamp::Finish(Outcome o, Censoring censoring, double value,
+                                                  double prev) const {
   RolloutResult r;
+  r.outcome = o;
+  r.steps = steps;
   r.critical = CriticalResult{};
   CriticalResult& c = *r.critical;
-  const auto finish = [&](Outcome o, Censoring censoring, double value, double prev) {
-    r.outcome = o;
-    r.steps = steps;
-    c.censoring = censoring;
-    c.value = value;
-    c.value_prev = prev;
-    c.tau_G = load(value);
-    c.tau_prev_G = load(prev);
-    r.reason = o == Outcome::kSimError ? monitor.error
-               : censoring == Censoring::kHeld ? "held to the ramp's maximum"
-               : censoring == Censoring::kBelow ? std::string("failed before the ramp: ") + OutcomeName(o)
-                                                : std::string("onset: ") + OutcomeName(o);
-    return r;
-  };
+  c.censoring = censoring;
+  c.value = value;
+  c.value_prev = prev;
+  c.tau_G = Load(value);
+  c.tau_prev_G = Load(prev);
+  r.reason = o == Outcome::kSimError ? monitor.error
+             : censoring == Censoring::kHeld
+                 ? "held to the ramp's maximum"
+             : censoring == Censoring::kBelow
+                 ? std::string("failed before the ramp: ") + OutcomeName(o)
+                 : std::string("onset: ") + OutcomeName(o);
+  return r;
+}
+
+// The critical test: a fast search ramp to where the grasp gives, then a slow measuring ramp
+// from below that value.
+RolloutResult RolloutRunner::RunCritical(const PreparedGrasp& prepared, const TestSpec& test) {
+  CriticalRamp ramp(*this, prepared, test);
+  const double v_start = ramp.v_start, v_max = ramp.v_max;
   try {
     // Search.
-    if (const Outcome o = setup(v_start); o != Outcome::kStable)
-      return finish(o, o == Outcome::kSimError ? Censoring::kNone : Censoring::kBelow, v_start, 0.0);
-    const Onset search = ramp(v_start, p_.critical_search_time_constant_s, p_.critical_search_rad);
-    if (search.outcome == Outcome::kSimError) return finish(Outcome::kSimError, Censoring::kNone, search.value, search.prev);
-    if (search.outcome == Outcome::kStable) return finish(Outcome::kStable, Censoring::kHeld, v_max, v_max);
+    if (const Outcome o = ramp.Setup(v_start); o != Outcome::kStable)
+      return ramp.Finish(o, o == Outcome::kSimError ? Censoring::kNone : Censoring::kBelow,
+                         v_start, 0.0);
+    const CriticalRamp::Onset search =
+        ramp.Raise(v_start, p_.critical_search_time_constant_s, p_.critical_search_rad);
+    if (search.outcome == Outcome::kSimError)
+      return ramp.Finish(Outcome::kSimError, Censoring::kNone, search.value, search.prev);
+    if (search.outcome == Outcome::kStable)
+      return ramp.Finish(Outcome::kStable, Censoring::kHeld, v_max, v_max);
     // Measure, slowly, from below where the search saw the grasp give.
     const double v0 = std::max(v_start, p_.critical_restart_share * search.prev);
-    if (const Outcome o = setup(v0); o != Outcome::kStable) {
-      if (o == Outcome::kSimError) return finish(o, Censoring::kNone, v0, 0.0);
-      return v0 > v_start ? finish(o, Censoring::kNone, v0, 0.0) : finish(o, Censoring::kBelow, v_start, 0.0);
+    if (const Outcome o = ramp.Setup(v0); o != Outcome::kStable) {
+      if (o == Outcome::kSimError) return ramp.Finish(o, Censoring::kNone, v0, 0.0);
+      return v0 > v_start ? ramp.Finish(o, Censoring::kNone, v0, 0.0)
+                          : ramp.Finish(o, Censoring::kBelow, v_start, 0.0);
     }
-    const Onset slow = ramp(v0, p_.critical_time_constant_s, p_.rotated_rad);
-    if (slow.outcome == Outcome::kStable) return finish(Outcome::kStable, Censoring::kHeld, v_max, v_max);
-    return finish(slow.outcome, Censoring::kNone, slow.value, slow.first_step ? 0.0 : slow.prev);
+    const CriticalRamp::Onset slow = ramp.Raise(v0, p_.critical_time_constant_s, p_.rotated_rad);
+    if (slow.outcome == Outcome::kStable)
+      return ramp.Finish(Outcome::kStable, Censoring::kHeld, v_max, v_max);
+    return ramp.Finish(slow.outcome, Censoring::kNone, slow.value,
+                       slow.first_step ? 0.0 : slow.prev);
   } catch (const MujocoError& e) {
-    d->pstack = 0;
-    monitor.error = e.what();
-    return finish(Outcome::kSimError, Censoring::kNone, v_start, 0.0);
+    d_->pstack = 0;
+    ramp.monitor.error = e.what();
+    return ramp.Finish(Outcome::kSimError, Censoring::kNone, v_start, 0.0);
   }
 }
 

@@ -127,9 +127,15 @@ class RolloutRunner {
 
  private:
   struct Monitor;
+  struct TestWatch;
+  struct CriticalRamp;
   void Step();
   bool PadContacts(bool* plus, bool* minus, bool* palm, bool* table) const;
   Eigen::Vector3d PivotOf() const;
+  bool ObjectInG(Pose* X_GO, std::string* error) const;
+  bool TakeGrasp(const Grasp& grasp, PreparedGrasp& out);
+  int Approach(const Pose& X_WG, double opening);
+  int Close(double opening);
   RolloutResult RunTest(const PreparedGrasp& prepared, const TestSpec& test);
   RolloutResult RunCritical(const PreparedGrasp& prepared, const TestSpec& test);
   void TableAway();
