@@ -8,7 +8,6 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <iostream>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <numbers>
@@ -456,20 +455,70 @@ TEST(BuiltinObjectsTest, PanCenterOfMassIsNearThePan) {
   EXPECT_GT(com.x(), pan.x());  // the handle pulls it a little towards itself
 }
 
-TEST(BuiltinObjectsTest, PrintSummaryTable) {
-  std::ostringstream s;
-  s.setf(std::ios::fixed);
+// Physical expectations of every built-in, independent of the numbers in its file: a solid a
+// table-top object could be made of, one the Fetch gripper can span somewhere, resting on the
+// table, with mass properties a real body can have.
+TEST(BuiltinObjectsTest, EveryBuiltinIsAPlausibleGraspableTableTopSolid) {
+  constexpr double kFetchOpening_m = 0.10;  // the Fetch gripper's full opening
   for (const std::string& name : BuiltinObjectNames()) {
+    SCOPED_TRACE(name);
     const ObjectModel o = LoadObject(name, std::nullopt);
+    const MassProperties& mp = o.props_O;
+    // A table-top object: between a pen and a full bottle.
+    EXPECT_GT(mp.mass_kg, 0.02);
+    EXPECT_LT(mp.mass_kg, 2.0);
+    // The mean density lies between that of a near-empty cardboard box and brass (parts may
+    // overlap, which only lowers the estimate).
+    double volume_m3 = 0;
+    for (const Part& p : o.parts) volume_m3 += PartVolume(p, name);
+    ASSERT_GT(volume_m3, 0);
+    EXPECT_GT(mp.mass_kg / volume_m3, 10.0);
+    EXPECT_LT(mp.mass_kg / volume_m3, 9000.0);
+
+    // Sizes: no longer than a spirit level, and narrower than the opening across some direction.
     const auto [lo, hi] = Bounds(o);
-    const Eigen::Vector3d d = hi - lo, c = o.props_O.com_m;
-    s.precision(2);
-    s << "| " << name << " | " << o.props_O.mass_kg << " | " << o.parts.size() << " | ";
-    s.precision(4);
-    s << d.x() << " × " << d.y() << " × " << d.z() << " | ";
-    s << "(" << c.x() << ", " << c.y() << ", " << c.z() << ") |\n";
+    const Eigen::Vector3d extent = hi - lo;
+    EXPECT_GT(extent.minCoeff(), 0.003);
+    EXPECT_LT(extent.minCoeff(), kFetchOpening_m);
+    EXPECT_LT(extent.maxCoeff(), 0.7);
+
+    // The centre of mass lies inside the bounds, and at rest above the table.
+    EXPECT_TRUE((mp.com_m.array() > lo.array()).all() && (mp.com_m.array() < hi.array()).all())
+        << "CoM " << mp.com_m.transpose() << " outside [" << lo.transpose() << "] – ["
+        << hi.transpose() << "]";
+    EXPECT_NEAR(LowestPointZ(o, o.X_WO), 0.0, 1e-12);
+    const double com_height = (o.X_WO * mp.com_m).z();
+    EXPECT_GT(com_height, 0);
+    EXPECT_LT(com_height, extent.z());
+
+    // The total is the parts' sum: mass, mass-weighted CoM, parallel-axis inertia.
+    double m = 0;
+    Eigen::Vector3d first = Eigen::Vector3d::Zero();
+    for (const Part& p : o.parts) {
+      m += p.props_O.mass_kg;
+      first += p.props_O.mass_kg * p.props_O.com_m;
+    }
+    EXPECT_NEAR(m, mp.mass_kg, 1e-12);
+    EXPECT_LT((first / m - mp.com_m).norm(), 1e-12);
+    Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();
+    for (const Part& p : o.parts) {
+      const Eigen::Vector3d d = p.props_O.com_m - mp.com_m;
+      const Eigen::Matrix3d steiner =
+          d.squaredNorm() * Eigen::Matrix3d::Identity() - d * d.transpose();
+      inertia += p.props_O.inertia_kgm2 + p.props_O.mass_kg * steiner;
+    }
+    const Eigen::Matrix3d& I = mp.inertia_kgm2;
+    EXPECT_LT((inertia - I).norm(), 1e-9 * I.norm());
+
+    // Principal moments of a real body: positive, obeying the triangle inequality, and no
+    // larger than m r² with r the farthest a point of the bounds lies from the CoM.
+    const Eigen::Vector3d moments = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(I).eigenvalues();
+    EXPECT_GT(moments.minCoeff(), 0);
+    for (int k = 0; k < 3; ++k)
+      EXPECT_LE(moments[k], moments[(k + 1) % 3] + moments[(k + 2) % 3] + 1e-15) << "axis " << k;
+    const Eigen::Vector3d far = (hi - mp.com_m).cwiseMax(mp.com_m - lo);
+    EXPECT_LE(moments.maxCoeff(), mp.mass_kg * far.squaredNorm());
   }
-  std::cout << s.str();
 }
 
 }  // namespace

@@ -2,7 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
+#include <latch>
+#include <string>
 #include <thread>
+#include <vector>
 
 #include "tests/mjcf/sim_test_util.h"
 
@@ -29,12 +33,67 @@ TEST_F(MjUtilTest, WarningsAreCountedNotPrinted) {
   EXPECT_EQ(LastMujocoWarning(), "a test warning");
 }
 
-TEST_F(MjUtilTest, InstallingTwiceFromThreadsIsHarmless) {
+// A plain TEST, not the fixture (whose SetUp installs the handlers): ctest runs every test in
+// a process of its own, so there these threads race for the first installation. Run with the
+// rest of the executable, the handlers are in place already, and the test still checks that
+// calling again from many threads keeps them working on every thread, loses no warning count,
+// and replaces nothing.
+TEST(MjUtilInstallTest, ConcurrentInstallsGiveEveryThreadTheHandlersAndLaterOnesChangeNothing) {
+  constexpr int kThreads = 8;
+  const std::uint64_t count_before = MujocoWarningCount();
+  const std::string main_last_before = LastMujocoWarning();
+  std::latch start(kThreads);
+  std::vector<std::string> last(kThreads), error(kThreads);
+  std::vector<std::thread> threads;
+  for (int i = 0; i < kThreads; ++i)
+    threads.emplace_back([&, i] {
+      start.arrive_and_wait();  // all call it at once
+      InstallMujocoHandlers();
+      // Without the handlers MuJoCo would print, or exit the process: checked below.
+      if (mju_user_error == nullptr || mju_user_warning == nullptr) return;
+      const std::string n = std::to_string(i);
+      mju_warning(("warning from thread " + n).c_str());
+      last[static_cast<size_t>(i)] = LastMujocoWarning();
+      try {
+        mju_error(("error from thread " + n).c_str());
+      } catch (const MujocoError& e) {
+        error[static_cast<size_t>(i)] = e.what();
+      }
+    });
+  for (std::thread& t : threads) t.join();
+  ASSERT_NE(mju_user_error, nullptr);
+  ASSERT_NE(mju_user_warning, nullptr);
+  for (int i = 0; i < kThreads; ++i) {
+    const std::string n = std::to_string(i);
+    // Each thread reads its own last warning, and gets its error as an exception.
+    EXPECT_EQ(last[static_cast<size_t>(i)], "warning from thread " + n);
+    EXPECT_EQ(error[static_cast<size_t>(i)], "MuJoCo: error from thread " + n);
+  }
+  // Every warning counted once; this thread's last warning is not theirs.
+  EXPECT_EQ(MujocoWarningCount(), count_before + kThreads);
+  EXPECT_EQ(LastMujocoWarning(), main_last_before);
+
+  // Later installations do nothing: a handler set after the first one stays in place, and
+  // the count carries on.
+  static std::atomic<int> custom_calls;
+  custom_calls = 0;
+  void (*const ours)(const char*) = mju_user_warning;
+  void (*const custom)(const char*) = [](const char*) { custom_calls.fetch_add(1); };
+  mju_user_warning = custom;
   std::thread a([] { InstallMujocoHandlers(); });
   std::thread b([] { InstallMujocoHandlers(); });
   a.join();
   b.join();
-  EXPECT_THROW(mju_error("x"), MujocoError);
+  InstallMujocoHandlers();
+  const bool kept = mju_user_warning == custom;
+  mju_warning("to whichever handler is set");
+  mju_user_warning = ours;
+  EXPECT_TRUE(kept) << "a later InstallMujocoHandlers() replaced the warning handler";
+  EXPECT_EQ(custom_calls.load(), 1);
+  EXPECT_EQ(MujocoWarningCount(), count_before + kThreads);
+  mju_warning("counted again");
+  EXPECT_EQ(MujocoWarningCount(), count_before + kThreads + 1);
+  EXPECT_EQ(LastMujocoWarning(), "counted again");
 }
 
 TEST_F(MjUtilTest, CompilesFromMemoryWithIncludes) {

@@ -7,6 +7,8 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <utility>
+#include <vector>
 
 #include "analyzer/error.h"
 #include "analyzer/object_io.h"
@@ -169,20 +171,100 @@ TEST_F(SceneTest, MeshPartsCompileAsConvexHulls) {
   EXPECT_TRUE(s.settled);
 }
 
+// Signed volume of a triangle mesh: positive when its faces wind counter-clockwise seen from
+// outside.
+double SignedVolume(const std::vector<Eigen::Vector3d>& v, const std::vector<Eigen::Vector3i>& f) {
+  double vol = 0;
+  for (const Eigen::Vector3i& t : f) vol += v[t[0]].dot(v[t[1]].cross(v[t[2]])) / 6.0;
+  return vol;
+}
+
+// The compiled vertices and faces of an object's first geom, a mesh.
+std::pair<std::vector<Eigen::Vector3d>, std::vector<Eigen::Vector3i>> CompiledMesh(const Scene& s) {
+  const mjModel* m = s.model.get();
+  const int mesh = m->geom_dataid[s.ids.object_geom_begin];
+  std::vector<Eigen::Vector3d> v;
+  std::vector<Eigen::Vector3i> f;
+  for (int i = 0; i < m->mesh_vertnum[mesh]; ++i) {
+    const float* p = m->mesh_vert + 3 * (m->mesh_vertadr[mesh] + i);
+    v.emplace_back(p[0], p[1], p[2]);
+  }
+  for (int i = 0; i < m->mesh_facenum[mesh]; ++i) {
+    const int* t = m->mesh_face + 3 * (m->mesh_faceadr[mesh] + i);
+    f.emplace_back(t[0], t[1], t[2]);
+  }
+  return {v, f};
+}
+
 TEST_F(SceneTest, InsideOutMeshIsFlippedNotRejected) {
-  ObjectModel o;
-  o.name = "wedge";
-  Part p;
-  p.shape = Shape::kMesh;
-  p.mesh.vertices = {{0, 0, 0}, {0.04, 0, 0}, {0, 0.04, 0}, {0, 0, 0.04}};
-  p.mesh.faces = {{0, 1, 2}, {0, 3, 1}, {0, 2, 3}, {1, 3, 2}};  // all faces inward
-  p.mass_kg = 0.05;
-  p.props_O.mass_kg = 0.05;
-  p.props_O.com_m = Eigen::Vector3d(0.01, 0.01, 0.01);
-  p.props_O.inertia_kgm2 = Eigen::Vector3d(2e-6, 2e-6, 2e-6).asDiagonal();
-  o.parts.push_back(p);
-  o.props_O = p.props_O;
-  EXPECT_NO_THROW(BuildScene(o, DefaultGripperSpec(), SceneOptions{}));
+  // A corner tetrahedron, legs a along the axes: volume a³/6, CoM (a/4, a/4, a/4), inertia
+  // about the CoM 3ma²/40 on the diagonal and ma²/80 off it.
+  constexpr double a = 0.04, mass = 0.05;
+  const std::vector<Eigen::Vector3i> outward = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
+  std::vector<Eigen::Vector3i> inward = outward;
+  for (Eigen::Vector3i& t : inward) std::swap(t[1], t[2]);
+  const auto wedge = [&](const std::vector<Eigen::Vector3i>& faces) {
+    ObjectModel o;
+    o.name = "wedge";
+    o.source = "test:wedge";
+    Part p;
+    p.name = "wedge";
+    p.shape = Shape::kMesh;
+    p.mesh.vertices = {{0, 0, 0}, {a, 0, 0}, {0, a, 0}, {0, 0, a}};
+    p.mesh.faces = faces;
+    p.mass_kg = mass;
+    o.parts.push_back(p);
+    return o;
+  };
+  ASSERT_NEAR(SignedVolume(wedge(outward).parts[0].mesh.vertices, outward), a * a * a / 6, 1e-18);
+  ASSERT_NEAR(SignedVolume(wedge(inward).parts[0].mesh.vertices, inward), -a * a * a / 6, 1e-18);
+
+  Eigen::Matrix3d inertia = Eigen::Matrix3d::Constant(mass * a * a / 80);
+  inertia.diagonal().setConstant(3 * mass * a * a / 40);
+  // The mesh's own mass properties do not depend on its orientation.
+  const double density = mass / (a * a * a / 6);
+  for (const std::vector<Eigen::Vector3i>& faces : {outward, inward}) {
+    const MassProperties mp = MeshMassProperties(wedge(faces).parts[0].mesh, density, "wedge");
+    EXPECT_NEAR(mp.mass_kg, mass, 1e-15);
+    EXPECT_LT((mp.com_m - Eigen::Vector3d::Constant(a / 4)).norm(), 1e-15);
+    EXPECT_LT((mp.inertia_kgm2 - inertia).norm(), 1e-9 * inertia.norm()) << mp.inertia_kgm2;
+  }
+  ObjectModel good = wedge(outward), flipped = wedge(inward);
+  ComputeMassProperties(good, std::nullopt);
+  ComputeMassProperties(flipped, std::nullopt);
+  for (const ObjectModel* o : {&good, &flipped}) {
+    const TriangleMesh& mesh = o->parts[0].mesh;
+    EXPECT_NEAR(SignedVolume(mesh.vertices, mesh.faces), a * a * a / 6, 1e-18);  // outward now
+    EXPECT_NEAR(PartVolume(o->parts[0], "wedge"), a * a * a / 6, 1e-18);
+    EXPECT_NEAR(o->props_O.mass_kg, mass, 1e-15);
+    EXPECT_LT((o->props_O.com_m - Eigen::Vector3d::Constant(a / 4)).norm(), 1e-15);
+    EXPECT_LT((o->props_O.inertia_kgm2 - inertia).norm(), 1e-9 * inertia.norm())
+        << o->props_O.inertia_kgm2;
+  }
+  EXPECT_EQ(flipped.parts[0].mesh.faces, good.parts[0].mesh.faces);
+
+  // Built into a scene as it is (an object made in code, its mass properties given): MuJoCo
+  // gets the same solid, faces outward, and it comes to rest as the good one does.
+  good.X_WO = DefaultRestingPose(good);
+  ObjectModel inside_out = good;
+  inside_out.parts[0].mesh.faces = inward;
+  const Scene s_good = BuildScene(good, DefaultGripperSpec(), SceneOptions{});
+  const Scene s_flipped = BuildScene(inside_out, DefaultGripperSpec(), SceneOptions{});
+  const auto [v_good, f_good] = CompiledMesh(s_good);
+  const auto [v_flipped, f_flipped] = CompiledMesh(s_flipped);
+  EXPECT_GT(SignedVolume(v_flipped, f_flipped), 0);
+  EXPECT_NEAR(SignedVolume(v_flipped, f_flipped), SignedVolume(v_good, f_good), 1e-12);
+  ASSERT_EQ(v_flipped.size(), v_good.size());
+  for (size_t i = 0; i < v_good.size(); ++i) EXPECT_EQ(v_flipped[i], v_good[i]) << i;
+  const mjModel* mg = s_good.model.get();
+  const mjModel* mf = s_flipped.model.get();
+  const int gg = s_good.ids.object_geom_begin, gf = s_flipped.ids.object_geom_begin;
+  for (int k = 0; k < 3; ++k) EXPECT_EQ(mf->geom_pos[3 * gf + k], mg->geom_pos[3 * gg + k]);
+  for (int k = 0; k < 4; ++k) EXPECT_EQ(mf->geom_quat[4 * gf + k], mg->geom_quat[4 * gg + k]);
+  EXPECT_TRUE(s_good.settled);
+  EXPECT_TRUE(s_flipped.settled);
+  EXPECT_LT((s_flipped.X_WO_settled.matrix() - s_good.X_WO_settled.matrix()).norm(), 1e-9);
+  EXPECT_NEAR(LowestPointZ(good, s_flipped.X_WO_settled), 0.0, 1e-3);
 }
 
 // (g) A degenerate mesh gives a clear error, not an exit or a hang.

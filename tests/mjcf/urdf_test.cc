@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 
@@ -86,6 +88,103 @@ TEST_F(UrdfTest, ErrorsNameTheFile) {
   EXPECT_THROW(LoadUrdfObject(two_links, std::nullopt), InputError);
   const std::string garbage = testing::WriteText(dir / "garbage.urdf", "<robot><link");
   EXPECT_THROW(LoadUrdfObject(garbage, std::nullopt), InputError);
+}
+
+// The project's own URDF test data, laid out as the shared YCB objects are (one folder per
+// object: model.urdf, collision_vhacd.obj with one `o` group per convex hull).
+fs::path UrdfData(const std::string& object) {
+  return fs::path(GRASPSCORE_SOURCE_DIR) / "tests" / "data" / "urdf" / object;
+}
+
+// Axis-aligned bounds [m] of every vertex of an object's mesh parts, in O.
+std::pair<Eigen::Vector3d, Eigen::Vector3d> MeshBounds(const ObjectModel& o) {
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e9), hi = -lo;
+  for (const Part& p : o.parts)
+    for (const Eigen::Vector3d& v : p.mesh.vertices) {
+      lo = lo.cwiseMin(p.X_OP * v);
+      hi = hi.cwiseMax(p.X_OP * v);
+    }
+  return {lo, hi};
+}
+
+// A box collision turned 90° about z: a uniform box of the <inertial> mass, its CoM at the
+// box centre (not at the <inertial> origin), resting on its bottom face.
+TEST_F(UrdfTest, BoxUrdfIsAUniformBoxRestingOnItsFace) {
+  const std::string path = (UrdfData("box_block") / "model.urdf").string();
+  const ObjectModel o = LoadUrdfObject(path, std::nullopt);
+  EXPECT_EQ(o.name, "box_block");
+  EXPECT_DOUBLE_EQ(o.friction, 0.7);
+  ASSERT_EQ(o.parts.size(), 1u);
+  EXPECT_EQ(o.parts[0].shape, Shape::kBox);
+  constexpr double m = 0.2;
+  EXPECT_NEAR(o.props_O.mass_kg, m, 1e-12);
+  EXPECT_LT((o.props_O.com_m - Eigen::Vector3d(0.01, 0, 0.02)).norm(), 1e-12);
+  // 0.05 × 0.03 × 0.08 m turned about z: 0.03 along x, 0.05 along y in O.
+  const Eigen::Vector3d e(0.03, 0.05, 0.08);
+  const Eigen::Vector3d inertia(m / 12 * (e.y() * e.y() + e.z() * e.z()),
+                                m / 12 * (e.x() * e.x() + e.z() * e.z()),
+                                m / 12 * (e.x() * e.x() + e.y() * e.y()));
+  EXPECT_LT((o.props_O.inertia_kgm2 - Eigen::Matrix3d(inertia.asDiagonal())).norm(),
+            1e-12 * inertia.norm())
+      << o.props_O.inertia_kgm2;
+  EXPECT_NEAR(PartVolume(o.parts[0], path), e.prod(), 1e-15);
+  // At rest: bottom face on the table, the box centre half its height above it.
+  EXPECT_NEAR(LowestPointZ(o, o.X_WO), 0.0, 1e-12);
+  EXPECT_NEAR((o.X_WO * o.props_O.com_m).z(), e.z() / 2, 1e-12);
+  const Scene s = BuildScene(o, DefaultGripperSpec(), SceneOptions{});
+  EXPECT_TRUE(s.settled);
+  EXPECT_NEAR(LowestPointZ(o, s.X_WO_settled), 0.0, 0.003);
+  EXPECT_NEAR((s.X_WO_settled * o.props_O.com_m).z(), e.z() / 2, 0.003);
+}
+
+// Two convex hulls in one OBJ (a box handle and a wedge head): one part per hull, the
+// <inertial> mass shared by volume, the CoM that of the uniform solid, inside the hulls'
+// bounds, and the mallet comes to rest on its flat bottom.
+TEST_F(UrdfTest, TwoHullUrdfHasOnePartPerHullAndTheUniformSolidsCom) {
+  const std::string path = (UrdfData("two_hull_mallet") / "model.urdf").string();
+  const ObjectModel o = LoadUrdfObject(path, std::nullopt);
+  EXPECT_EQ(o.name, "two_hull_mallet");
+  EXPECT_DOUBLE_EQ(o.friction, 0.5);
+  ASSERT_EQ(o.parts.size(), 2u);  // the OBJ's two `o` groups
+  for (const Part& p : o.parts) EXPECT_EQ(p.shape, Shape::kMesh) << p.name;
+  constexpr double m = 0.3;
+  EXPECT_NEAR(o.props_O.mass_kg, m, 1e-12);
+  // By hand: handle 0.10 × 0.02 × 0.02 m, centroid (−0.01, 0, −0.005); head a prism with a
+  // 0.04 × 0.04 m right-triangle section, 0.04 m long, centroid (0.16/3, 0, −0.005/3).
+  const double v_handle = 0.10 * 0.02 * 0.02, v_head = 0.5 * 0.04 * 0.04 * 0.04;
+  const Eigen::Vector3d c_handle(-0.01, 0, -0.005), c_head(0.16 / 3, 0, -0.005 / 3);
+  double volume = 0;
+  for (const Part& p : o.parts) volume += PartVolume(p, path);
+  EXPECT_NEAR(volume, v_handle + v_head, 1e-6 * volume);  // assimp reads floats
+  std::vector<double> masses;
+  for (const Part& p : o.parts) masses.push_back(p.props_O.mass_kg);
+  std::sort(masses.begin(), masses.end());
+  EXPECT_NEAR(masses[0], m * v_head / (v_handle + v_head), 1e-6);
+  EXPECT_NEAR(masses[1], m * v_handle / (v_handle + v_head), 1e-6);
+  const Eigen::Vector3d com = (v_handle * c_handle + v_head * c_head) / (v_handle + v_head);
+  EXPECT_LT((o.props_O.com_m - com).norm(), 1e-6) << o.props_O.com_m.transpose();
+  const auto [lo, hi] = MeshBounds(o);
+  EXPECT_LT((lo - Eigen::Vector3d(-0.06, -0.02, -0.015)).norm(), 1e-6);
+  EXPECT_LT((hi - Eigen::Vector3d(0.08, 0.02, 0.025)).norm(), 1e-6);
+  EXPECT_TRUE((o.props_O.com_m.array() > lo.array()).all() &&
+              (o.props_O.com_m.array() < hi.array()).all());
+  const Eigen::Matrix3d& I = o.props_O.inertia_kgm2;
+  EXPECT_GT(Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(I).eigenvalues().minCoeff(), 0);
+  // At rest: the flat bottom (z = −0.015 in the OBJ) on the table.
+  EXPECT_NEAR(LowestPointZ(o, o.X_WO), 0.0, 1e-12);
+  EXPECT_NEAR(o.X_WO.translation().z(), 0.015, 1e-6);
+  const Scene s = BuildScene(o, DefaultGripperSpec(), SceneOptions{});
+  EXPECT_TRUE(s.settled);
+  EXPECT_NEAR(LowestPointZ(o, s.X_WO_settled), 0.0, 0.003);
+  EXPECT_LT(RotationAngle(Eigen::Matrix3d::Identity(), s.X_WO_settled.linear()), 0.01);
+
+  // The same mesh as package://<folder>/collision_vhacd.obj loads the same object.
+  const ObjectModel q =
+      LoadUrdfObject((UrdfData("two_hull_mallet") / "model_package.urdf").string(), std::nullopt);
+  ASSERT_EQ(q.parts.size(), o.parts.size());
+  EXPECT_EQ(q.props_O.mass_kg, o.props_O.mass_kg);
+  EXPECT_EQ(q.props_O.com_m, o.props_O.com_m);
+  EXPECT_EQ(q.props_O.inertia_kgm2, o.props_O.inertia_kgm2);
 }
 
 // The YCB objects are real data outside the project: skipped when the folder is absent.
