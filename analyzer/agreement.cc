@@ -8,60 +8,34 @@
 #include <set>
 #include <unordered_map>
 
+#include "analyzer/calibration.h"
 #include "analyzer/error.h"
 #include "analyzer/json_util.h"
 #include "analyzer/torque.h"
 
 namespace graspscore {
 
-const char* OutcomeName(Outcome outcome) {
-  switch (outcome) {
-    case Outcome::kStable: return "stable";
-    case Outcome::kRotated: return "rotated";
-    case Outcome::kSlipped: return "slipped";
-    case Outcome::kDropped: return "dropped";
-    case Outcome::kInfeasible: return "infeasible";
-    case Outcome::kSimError: return "sim_error";
-  }
-  return "?";
-}
-
-std::optional<Outcome> ParseOutcome(std::string_view name) {
-  for (int i = 0; i < kNumOutcomes; ++i)
-    if (name == OutcomeName(static_cast<Outcome>(i))) return static_cast<Outcome>(i);
-  return std::nullopt;
-}
-
 namespace {
-
-// j[key] as a number; NaN when absent or null.
-double OptionalNumber(const nlohmann::json& j, const std::string& key, const std::string& where) {
-  auto it = j.find(key);
-  if (it == j.end() || it->is_null()) return std::numeric_limits<double>::quiet_NaN();
-  if (!it->is_number()) ThrowInput(where, key, "expected a number, got " + it->dump());
-  return it->get<double>();
-}
-
-// j[key] as a string, else InputError naming the accepted values.
-std::string RequireString(const nlohmann::json& j, const std::string& key,
-                          const std::string& where, const std::string& accepted) {
-  const auto& v = Require(j, key, where, "");
-  if (!v.is_string()) ThrowInput(where, key, "expected " + accepted + ", got " + v.dump());
-  return v.get<std::string>();
-}
 
 Eigen::Vector3d OptionalVec3(const nlohmann::json& j, const char* key, const std::string& where) {
   if (!j.contains(key) || j[key].is_null()) return Eigen::Vector3d::Zero();
   return Vec3FromJson(j[key], where, key);
 }
 
+// j[key] parsed by `parse` (a name to std::optional<enum>); InputError naming the accepted
+// names otherwise.
+template <class Parse>
+auto EnumField(const nlohmann::json& j, const char* key, const std::string& where, Parse parse,
+               const char* accepted) {
+  const std::string name = RequiredString(j, key, where);
+  const auto value = parse(name);
+  if (!value) ThrowInput(where, key, std::string("expected ") + accepted + ", got \"" + name + "\"");
+  return *value;
+}
+
 Outcome OutcomeField(const nlohmann::json& j, const std::string& where) {
-  const char* outcomes =
-      "\"stable\", \"rotated\", \"slipped\", \"dropped\", \"infeasible\" or \"sim_error\"";
-  const std::string outcome = RequireString(j, "outcome", where, outcomes);
-  const auto o = ParseOutcome(outcome);
-  if (!o) ThrowInput(where, "outcome", std::string("expected ") + outcomes + ", got \"" + outcome + "\"");
-  return *o;
+  return EnumField(j, "outcome", where, ParseOutcome,
+                   "\"stable\", \"rotated\", \"slipped\", \"dropped\", \"infeasible\" or \"sim_error\"");
 }
 
 std::string GraspIdField(const nlohmann::json& j, const std::string& where) {
@@ -71,24 +45,13 @@ std::string GraspIdField(const nlohmann::json& j, const std::string& where) {
   return id.is_string() ? id.get<std::string>() : id.dump();  // as ReadAnalysis does
 }
 
-double FiniteNumber(const nlohmann::json& j, const char* key, const std::string& where) {
-  const auto& v = Require(j, key, where, "");
-  if (!v.is_number() || !std::isfinite(v.get<double>()))
-    ThrowInput(where, key, "expected a finite number, got " + v.dump());
-  return v.get<double>();
-}
-
 CriticalRecord CriticalFromJson(const nlohmann::json& j, const std::string& where) {
   CriticalRecord r;
   r.grasp_id = GraspIdField(j, where);
   r.object = j.value("object", "");
-  const char* loads = "\"weight\", \"couple\" or \"friction\"";
-  const std::string load = RequireString(j, "load", where, loads);
-  const auto kind = ParseCriticalLoad(load);
-  if (!kind) ThrowInput(where, "load", std::string("expected ") + loads + ", got \"" + load + "\"");
-  r.load = *kind;
+  r.load = EnumField(j, "load", where, ParseCriticalLoad, "\"weight\", \"couple\" or \"friction\"");
   if (r.load == CriticalLoadKind::kCouple) {
-    r.couple = RequireString(j, "axis", where, "a couple axis (\"+x\", \"-y\", \"+x-z\", ...)");
+    r.couple = RequiredString(j, "axis", where);
     if (!CoupleAxis(r.couple))
       ThrowInput(where, "axis", "expected \"+x\", \"-x\", ..., \"-z\" or a diagonal such as \"+x-y\", got \"" +
                                     r.couple + "\"");
@@ -97,15 +60,12 @@ CriticalRecord CriticalFromJson(const nlohmann::json& j, const std::string& wher
       r.axis = r.couple[1] - 'x';
     }
   }
-  if (r.load == CriticalLoadKind::kFriction) r.direction_deg = FiniteNumber(j, "direction_deg", where);
+  if (r.load == CriticalLoadKind::kFriction) r.direction_deg = RequiredNumber(j, "direction_deg", where);
   r.outcome = OutcomeField(j, where);
-  const std::string censoring = RequireString(j, "censoring", where, "\"none\", \"held\" or \"below\"");
-  const auto c = ParseCensoring(censoring);
-  if (!c) ThrowInput(where, "censoring", "expected \"none\", \"held\" or \"below\", got \"" + censoring + "\"");
-  r.censoring = *c;
+  r.censoring = EnumField(j, "censoring", where, ParseCensoring, "\"none\", \"held\" or \"below\"");
   if (r.outcome == Outcome::kInfeasible || r.outcome == Outcome::kSimError) return r;
-  r.value = FiniteNumber(j, "value", where);
-  r.value_prev = FiniteNumber(j, "value_prev", where);
+  r.value = RequiredNumber(j, "value", where);
+  r.value_prev = RequiredNumber(j, "value_prev", where);
   r.tau_G = OptionalVec3(j, "tau_G", where);
   r.tau_prev_G = OptionalVec3(j, "tau_prev_G", where);
   r.pivot_G = OptionalVec3(j, "pivot_G", where);
@@ -116,13 +76,9 @@ RolloutRecord RecordFromJson(const nlohmann::json& j, const std::string& where) 
   RolloutRecord r;
   r.grasp_id = GraspIdField(j, where);
   r.object = j.value("object", "");
-  const char* tests = "\"lift\", \"hold\", \"slide\" or \"critical\"";
-  const std::string test = RequireString(j, "test", where, tests);
-  const auto kind = ParseTestKind(test);
-  if (!kind) ThrowInput(where, "test", std::string("expected ") + tests + ", got \"" + test + "\"");
-  r.test = *kind;
+  r.test = EnumField(j, "test", where, ParseTestKind, "\"lift\", \"hold\", \"slide\" or \"critical\"");
   r.outcome = OutcomeField(j, where);
-  if (r.test == TestKind::kSlide) r.direction_deg = FiniteNumber(j, "direction_deg", where);
+  if (r.test == TestKind::kSlide) r.direction_deg = RequiredNumber(j, "direction_deg", where);
   r.rotation_rad = OptionalNumber(j, "rotation_rad", where);
   r.max_rotation_rad = OptionalNumber(j, "max_rotation_rad", where);
   r.slip_m = OptionalNumber(j, "slip_m", where);
@@ -142,58 +98,92 @@ std::string KeyOf(const CriticalRecord& r) {
 
 }  // namespace
 
-std::optional<Eigen::Vector3d> CoupleAxis(std::string_view name) {
-  if (name.size() != 2 && name.size() != 4) return std::nullopt;
-  Eigen::Vector3d v = Eigen::Vector3d::Zero();
-  for (size_t i = 0; i < name.size(); i += 2) {
-    const char s = name[i], a = name[i + 1];
-    if ((s != '+' && s != '-') || a < 'x' || a > 'z' || v[a - 'x'] != 0) return std::nullopt;
-    v[a - 'x'] = s == '+' ? 1 : -1;
+void ConfusionMatrix::Add(bool predicted_stable, const LabelledExample& e) {
+  if (predicted_stable) {
+    if (e.stable) {
+      ++tp;
+    } else {
+      ++fp;
+      fp_slipped += e.slipped;
+    }
+  } else {
+    e.stable ? ++fn : ++tn;
   }
-  return v.normalized();
 }
 
-std::string CoupleName(int axis_a, int sign_a, int axis_b, int sign_b) {
-  std::string n{sign_a < 0 ? '-' : '+', static_cast<char>('x' + axis_a)};
-  if (axis_b >= 0) n += std::string{sign_b < 0 ? '-' : '+', static_cast<char>('x' + axis_b)};
-  return n;
+ConfusionMatrix& ConfusionMatrix::operator+=(const ConfusionMatrix& o) {
+  tp += o.tp;
+  fp += o.fp;
+  tn += o.tn;
+  fn += o.fn;
+  fp_slipped += o.fp_slipped;
+  return *this;
 }
 
-const char* CriticalLoadName(CriticalLoadKind k) {
-  switch (k) {
-    case CriticalLoadKind::kWeight: return "weight";
-    case CriticalLoadKind::kCouple: return "couple";
-    case CriticalLoadKind::kFriction: return "friction";
-  }
-  return "?";
+double BalancedAccuracy(const ConfusionMatrix& c) {
+  if (c.tp + c.fn == 0 || c.tn + c.fp == 0) return std::numeric_limits<double>::quiet_NaN();
+  return 0.5 * (static_cast<double>(c.tp) / (c.tp + c.fn) +
+                static_cast<double>(c.tn) / (c.tn + c.fp));
 }
 
-std::optional<CriticalLoadKind> ParseCriticalLoad(std::string_view name) {
-  for (auto k : {CriticalLoadKind::kWeight, CriticalLoadKind::kCouple, CriticalLoadKind::kFriction})
-    if (name == CriticalLoadName(k)) return k;
-  return std::nullopt;
+double PrecisionStable(const ConfusionMatrix& c) {
+  if (c.tp + c.fp == 0) return std::numeric_limits<double>::quiet_NaN();
+  return static_cast<double>(c.tp) / (c.tp + c.fp);
+}
+
+double RecallStable(const ConfusionMatrix& c) {
+  if (c.tp + c.fn == 0) return std::numeric_limits<double>::quiet_NaN();
+  return static_cast<double>(c.tp) / (c.tp + c.fn);
+}
+
+void AgreementReport::Add(bool predicted_stable, const LabelledExample& e) {
+  all.Add(predicted_stable, e);
+  by_test[static_cast<size_t>(e.test)].Add(predicted_stable, e);
+  by_object[e.object].Add(predicted_stable, e);
+}
+
+AgreementReport Agreement(const std::vector<LabelledExample>& examples, const Limits& limits) {
+  AgreementReport r;
+  for (const auto& e : examples) r.Add(PredictStable(e, limits), e);
+  return r;
+}
+
+AgreementReport AgreementRecommended(const std::vector<LabelledExample>& examples,
+                                     const Limits& limits) {
+  AgreementReport r;
+  for (const auto& e : examples) r.Add(PredictRecommended(e, limits), e);
+  return r;
+}
+
+nlohmann::json ConfusionToJson(const ConfusionMatrix& c) {
+  return {{"tp", c.tp},
+          {"fp", c.fp},
+          {"tn", c.tn},
+          {"fn", c.fn},
+          {"fp_slipped", c.fp_slipped},
+          {"n", c.Total()},
+          {"balanced_accuracy", FiniteOrNull(BalancedAccuracy(c))},
+          {"precision_stable", FiniteOrNull(PrecisionStable(c))},
+          {"recall_stable", FiniteOrNull(RecallStable(c))}};
+}
+
+nlohmann::json AgreementToJson(const AgreementReport& r) {
+  nlohmann::json j = {{"all", ConfusionToJson(r.all)}};
+  for (int t = 0; t < kNumTestKinds; ++t)
+    j[TestKindName(static_cast<TestKind>(t))] = ConfusionToJson(r.by_test[static_cast<size_t>(t)]);
+  nlohmann::json objects = nlohmann::json::object();
+  for (const auto& [name, cm] : r.by_object) objects[name] = ConfusionToJson(cm);
+  j["by_object"] = std::move(objects);
+  return j;
 }
 
 RolloutFile ReadRolloutFile(const std::string& path) {
-  CheckRegularFile(path);
-  std::ifstream in(path);
-  if (!in) ThrowInput(path, "", "cannot open file");
   RolloutFile file;
   std::set<std::string> seen;
-  std::string text;
-  for (int line = 1; std::getline(in, text); ++line) {
-    if (text.find_first_not_of(" \t\r") == std::string::npos) continue;
-    const std::string where = path + ": line " + std::to_string(line);
-    nlohmann::json j;
-    try {
-      j = nlohmann::json::parse(text);
-    } catch (const nlohmann::json::parse_error& e) {
-      ThrowInput(where, "", std::string("malformed JSON: ") + e.what());
-    }
-    if (!j.is_object()) ThrowInput(where, "", "expected a JSON object, got " + j.dump());
+  ForEachJsonLine(path, PartialLine::kError, [&](const nlohmann::json& j, int line, const std::string& where) {
     if (j.contains("schema")) {
       CheckSchema(j, "graspscore.rollout/1", where);
-      if (!j.contains("grasp_id")) continue;  // header line
+      if (!j.contains("grasp_id")) return;  // header line
     }
     std::string key;
     if (j.value("test", "") == "critical") {
@@ -209,7 +199,7 @@ RolloutFile ReadRolloutFile(const std::string& path) {
     }
     if (!seen.insert(key).second)
       ThrowInput(where, "", "repeats an earlier record of the same grasp and test (" + key + ")");
-  }
+  });
   return file;
 }
 

@@ -10,72 +10,19 @@
 #pragma once
 
 #include <array>
+#include <map>
+#include <nlohmann/json_fwd.hpp>
 #include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include "analyzer/analysis.h"
-#include "analyzer/calibration.h"
+#include "analyzer/records.h"
 
 namespace graspscore {
 
-// Outcome of one rollout.
-enum class Outcome { kStable = 0, kRotated, kSlipped, kDropped, kInfeasible, kSimError };
-inline constexpr int kNumOutcomes = 6;
-
-// "stable" | "rotated" | "slipped" | "dropped" | "infeasible" | "sim_error".
-const char* OutcomeName(Outcome outcome);
-
-// The Outcome named by `name`, or nullopt.
-std::optional<Outcome> ParseOutcome(std::string_view name);
-
-// One line of a graspscore.rollout/1 file of a lift, hold or slide test.
-struct RolloutRecord {
-  std::string grasp_id;
-  TestKind test = TestKind::kLift;
-  double direction_deg = 0.0;     // slide direction θ from world +x [deg]; 0 for lift/hold
-  Outcome outcome = Outcome::kStable;
-  double rotation_rad = 0.0;      // ΔR at the end of the test [rad]; NaN if absent or null
-  double max_rotation_rad = 0.0;  // max ΔR over the test [rad]; NaN if absent or null
-  double slip_m = 0.0;            // translational slip in G [m]; NaN if absent or null
-  std::string object;             // the record's "object" ("" when absent)
-  int line = 0;                   // 1-based line number in its file
-};
-
-// What a critical-load ramp of the validator's `critical` test ramped.
-enum class CriticalLoadKind { kWeight = 0, kCouple = 1, kFriction = 2 };
-
-// "weight" | "couple" | "friction".
-const char* CriticalLoadName(CriticalLoadKind k);
-std::optional<CriticalLoadKind> ParseCriticalLoad(std::string_view name);
-
-// The unit axis in G of a couple named "+x", "-y", ... (about one axis of G) or "+x+y",
-// "-y+z", ... (a diagonal between two axes); nullopt for any other name.
-std::optional<Eigen::Vector3d> CoupleAxis(std::string_view name);
-
-// The name of the couple about sign_a·axis_a (and + sign_b·axis_b when axis_b ≥ 0).
-std::string CoupleName(int axis_a, int sign_a, int axis_b = -1, int sign_b = 1);
-
-// One line of a graspscore.rollout/1 file of the `critical` test.
-struct CriticalRecord {
-  std::string grasp_id;
-  CriticalLoadKind load = CriticalLoadKind::kWeight;
-  std::string couple;             // couple: its name ("+x", "-y+z", ...)
-  int axis = -1;                  // couple: about ±axis of G (0, 1, 2); −1 for a diagonal and other loads
-  int sign = 1;                   // couple about one axis: +1 or −1
-  double direction_deg = 0.0;     // friction: slide direction θ [deg]
-  Censoring censoring = Censoring::kNone;
-  Outcome outcome = Outcome::kStable;  // what the onset was (rotated, slipped, dropped), or
-                                       // stable when held, infeasible / sim_error
-  double value = 0.0;             // weight: multiple of m·g; couple: |couple| [N·m]; friction: μ_t
-  double value_prev = 0.0;        // the ramp's value one step before
-  Eigen::Vector3d tau_G = Eigen::Vector3d::Zero();       // about the pivot at onset [N·m]
-  Eigen::Vector3d tau_prev_G = Eigen::Vector3d::Zero();  // one step before [N·m]
-  Eigen::Vector3d pivot_G = Eigen::Vector3d::Zero();     // the pads' contact midpoint in the simulation [m]
-  std::string object;
-  int line = 0;
-};
+struct Limits;  // calibration.h
 
 // A rollouts file: the test records and the critical-load records.
 struct RolloutFile {
@@ -91,6 +38,54 @@ RolloutFile ReadRolloutFile(const std::string& path);
 
 // The test records of ReadRolloutFile.
 std::vector<RolloutRecord> ReadRollouts(const std::string& path);
+
+// Counts with "stable" as the positive class.
+struct ConfusionMatrix {
+  int tp = 0;          // predicted stable, observed stable
+  int fp = 0;          // predicted stable, observed unstable
+  int tn = 0;          // predicted unstable, observed unstable
+  int fn = 0;          // predicted unstable, observed stable
+  int fp_slipped = 0;  // of fp: the object slipped (no torque limit can predict it)
+
+  // Counts one example.
+  void Add(bool predicted_stable, const LabelledExample& e);
+  ConfusionMatrix& operator+=(const ConfusionMatrix& o);
+  int Total() const { return tp + fp + tn + fn; }
+};
+
+// ½ (TP/(TP+FN) + TN/(TN+FP)); NaN when either class is absent.
+double BalancedAccuracy(const ConfusionMatrix& c);
+
+// TP/(TP+FP); NaN when nothing is predicted stable.
+double PrecisionStable(const ConfusionMatrix& c);
+
+// TP/(TP+FN); NaN when no example is stable.
+double RecallStable(const ConfusionMatrix& c);
+
+// Agreement of predictions with labels: pooled, per test kind and per object.
+struct AgreementReport {
+  ConfusionMatrix all;
+  std::array<ConfusionMatrix, kNumTestKinds> by_test;  // indexed by TestKind
+  std::map<std::string, ConfusionMatrix> by_object;
+
+  // Counts one example.
+  void Add(bool predicted_stable, const LabelledExample& e);
+};
+
+// Agreement of "stable iff margin ≤ 1" with the labels.
+AgreementReport Agreement(const std::vector<LabelledExample>& examples, const Limits& limits);
+
+// Agreement of "recommended iff margin ≤ threshold" with the labels (its precision is the
+// precision of recommended grasps).
+AgreementReport AgreementRecommended(const std::vector<LabelledExample>& examples,
+                                     const Limits& limits);
+
+// {tp, fp, tn, fn, fp_slipped, n, balanced_accuracy, precision_stable, recall_stable};
+// undefined ratios are null.
+nlohmann::json ConfusionToJson(const ConfusionMatrix& c);
+
+// {all, lift, hold, slide, by_object: {name: ...}} of ConfusionToJson.
+nlohmann::json AgreementToJson(const AgreementReport& r);
 
 struct PairingOptions {
   bool slipped_is_unstable = true;  // false: slipped rollouts are excluded, not labelled

@@ -10,6 +10,7 @@
 #include "analyzer/error.h"
 #include "analyzer/geometry.h"
 #include "analyzer/json_util.h"
+#include "analyzer/ranges.h"
 
 namespace graspscore {
 
@@ -129,11 +130,11 @@ std::string SettleReport::Message(const std::string& object) const {
   if (ok()) return "";
   constexpr double kDeg = 180 / std::numbers::pi;
   std::string m = object + (at_rest ? " came to rest" : " did not come to rest within " +
-                                                            FormatShort(time_s) + " s of settling");
+                                                            FormatSig(time_s) + " s of settling");
   if (moved_m > tolerance_m || turned_rad > tolerance_rad)
-    m += std::string(at_rest ? "" : ",") + " after moving " + FormatShort(1e3 * moved_m) +
-         " mm and turning " + FormatShort(turned_rad * kDeg) + "° from its modelled pose (tolerance " +
-         FormatShort(1e3 * tolerance_m) + " mm, " + FormatShort(tolerance_rad * kDeg) + "°)";
+    m += std::string(at_rest ? "" : ",") + " after moving " + FormatSig(1e3 * moved_m) +
+         " mm and turning " + FormatSig(turned_rad * kDeg) + "° from its modelled pose (tolerance " +
+         FormatSig(1e3 * tolerance_m) + " mm, " + FormatSig(tolerance_rad * kDeg) + "°)";
   return m + ": grasps are analysed at the pose it settled in, and rollouts start from it";
 }
 
@@ -166,6 +167,7 @@ GraspFeatures FeaturesOf(const GraspContacts& c, const GripperSpec& gripper, dou
 
 Analysis AnalyzeGrasps(const ObjectModel& object, const GripperSpec& gripper,
                        const std::vector<Grasp>& grasps, const AnalysisOptions& options) {
+  CheckRange(options.table_friction, ranges::kFriction, "analysis options", "table_friction");
   Analysis a;
   a.object_name = object.name;
   a.mass_kg = object.props_O.mass_kg;
@@ -395,8 +397,11 @@ Analysis ReadAnalysis(const std::string& path) {
   Analysis a;
   const auto& obj = Require(j, "object", path, "");
   a.object_name = obj.value("name", "");
-  a.mass_kg = PositiveNumber(obj, "mass", path + ": object", 0.0);
+  a.mass_kg = CheckRange(RequiredNumber(obj, "mass", path + ": object"), ranges::kMassKg, path,
+                         "object.mass");
   a.com_O = Vec3FromJson(Require(obj, "com_O", path, "object"), path, "object.com_O");
+  for (int i = 0; i < 3; ++i)
+    CheckRange(a.com_O[i], ranges::kPositionM, path, "object.com_O[" + std::to_string(i) + "]");
   a.X_WO = PoseFromJson(Require(obj, "X_WO", path, "object"), path, "object.X_WO");
   a.pad_friction = PositiveNumber(obj, "pad_friction", path + ": object", a.pad_friction);
   if (obj.contains("support")) a.support = SupportFromJson(obj["support"], path);
@@ -412,7 +417,8 @@ Analysis ReadAnalysis(const std::string& path) {
   if (KnowsTheTable(*a.options.model) && a.support.hull_W.empty())
     ThrowInput(path, "object.support", "missing: the " + std::string(TorqueModelName(*a.options.model)) +
                                            " model needs the object's support region");
-  a.options.table_friction = PositiveNumber(j, "table_friction", path, 0.5);
+  a.options.table_friction =
+      CheckRange(Number(j, "table_friction", path, 0.5), ranges::kFriction, path, "table_friction");
   a.options.slide_directions = static_cast<int>(PositiveNumber(j, "slide_directions", path, 16));
   const auto& arr = Require(j, "grasps", path, "");
   if (!arr.is_array()) ThrowInput(path, "grasps", "expected an array");

@@ -16,37 +16,6 @@
 
 namespace graspscore {
 
-const char* TestKindName(TestKind test) {
-  switch (test) {
-    case TestKind::kLift: return "lift";
-    case TestKind::kHold: return "hold";
-    case TestKind::kSlide: return "slide";
-  }
-  return "?";
-}
-
-std::optional<TestKind> ParseTestKind(std::string_view name) {
-  if (name == "lift") return TestKind::kLift;
-  if (name == "hold") return TestKind::kHold;
-  if (name == "slide") return TestKind::kSlide;
-  return std::nullopt;
-}
-
-const char* CensoringName(Censoring c) {
-  switch (c) {
-    case Censoring::kNone: return "none";
-    case Censoring::kHeld: return "held";
-    case Censoring::kBelow: return "below";
-  }
-  return "?";
-}
-
-std::optional<Censoring> ParseCensoring(std::string_view name) {
-  for (Censoring c : {Censoring::kNone, Censoring::kHeld, Censoring::kBelow})
-    if (name == CensoringName(c)) return c;
-  return std::nullopt;
-}
-
 double ExampleMargin(const LabelledExample& e, const Limits& limits) {
   const Eigen::Vector3d L = GraspLimits(limits.model, limits.params, e.features);
   double m = TorqueMargin(e.tau_G, L);
@@ -60,63 +29,6 @@ bool PredictStable(const LabelledExample& e, const Limits& limits) { return Exam
 
 bool PredictRecommended(const LabelledExample& e, const Limits& limits) {
   return ExampleMargin(e, limits) <= limits.ThresholdFor(e.test);
-}
-
-void ConfusionMatrix::Add(bool predicted_stable, const LabelledExample& e) {
-  if (predicted_stable) {
-    if (e.stable) {
-      ++tp;
-    } else {
-      ++fp;
-      fp_slipped += e.slipped;
-    }
-  } else {
-    e.stable ? ++fn : ++tn;
-  }
-}
-
-ConfusionMatrix& ConfusionMatrix::operator+=(const ConfusionMatrix& o) {
-  tp += o.tp;
-  fp += o.fp;
-  tn += o.tn;
-  fn += o.fn;
-  fp_slipped += o.fp_slipped;
-  return *this;
-}
-
-double BalancedAccuracy(const ConfusionMatrix& c) {
-  if (c.tp + c.fn == 0 || c.tn + c.fp == 0) return std::numeric_limits<double>::quiet_NaN();
-  return 0.5 * (static_cast<double>(c.tp) / (c.tp + c.fn) +
-                static_cast<double>(c.tn) / (c.tn + c.fp));
-}
-
-double PrecisionStable(const ConfusionMatrix& c) {
-  if (c.tp + c.fp == 0) return std::numeric_limits<double>::quiet_NaN();
-  return static_cast<double>(c.tp) / (c.tp + c.fp);
-}
-
-double RecallStable(const ConfusionMatrix& c) {
-  if (c.tp + c.fn == 0) return std::numeric_limits<double>::quiet_NaN();
-  return static_cast<double>(c.tp) / (c.tp + c.fn);
-}
-
-void AgreementReport::Add(bool predicted_stable, const LabelledExample& e) {
-  all.Add(predicted_stable, e);
-  by_test[static_cast<size_t>(e.test)].Add(predicted_stable, e);
-  by_object[e.object].Add(predicted_stable, e);
-}
-
-AgreementReport Agreement(const std::vector<LabelledExample>& examples, const Limits& limits) {
-  AgreementReport r;
-  for (const auto& e : examples) r.Add(PredictStable(e, limits), e);
-  return r;
-}
-
-AgreementReport AgreementRecommended(const std::vector<LabelledExample>& examples,
-                                     const Limits& limits) {
-  AgreementReport r;
-  for (const auto& e : examples) r.Add(PredictRecommended(e, limits), e);
-  return r;
 }
 
 namespace {
@@ -442,7 +354,7 @@ ParamFit FitAxis(const CalibrationData& data, Limits& limits, double prior, int 
   if (f.n_lower < params.min_bracketing || f.n_upper < params.min_bracketing) {
     CountBrackets(ev, prior, f);
     f.why = "kept the prior: " + std::to_string(f.n_lower) + " examples bound " + name + " from below and " +
-            std::to_string(f.n_upper) + " from above within a factor " + FormatShort(kInformative) + " (" +
+            std::to_string(f.n_upper) + " from above within a factor " + FormatSig(kInformative) + " (" +
             std::to_string(params.min_bracketing) + " of each needed)";
     return f;
   }
@@ -524,8 +436,8 @@ std::pair<ParamFit, ParamFit> FitSlideModel(const std::vector<LabelledExample>& 
   kappa.identified = amp.identified = true;
   kappa.value = best.params.wedge_factor;
   amp.value = best.params.jam_amplification;
-  kappa.why = amp.why = "identified: slide balanced accuracy " + FormatShort(prior_ba) + " at the prior, " +
-                        FormatShort(best_ba) + " fitted (" + std::to_string(kappa.n_upper) + " slides jam, " +
+  kappa.why = amp.why = "identified: slide balanced accuracy " + FormatSig(prior_ba) + " at the prior, " +
+                        FormatSig(best_ba) + " fitted (" + std::to_string(kappa.n_upper) + " slides jam, " +
                         std::to_string(kappa.n_lower) + " held within a factor 2)";
   limits.params.wedge_factor = kappa.value;
   limits.params.jam_amplification = amp.value;
@@ -732,16 +644,16 @@ std::vector<std::string> IdentificationNotes(const FitResult& fit) {
     const ParamFit& f = fit.axes[static_cast<size_t>(a)];
     const std::string unit = contact ? " m" : " N·m";
     notes.push_back(std::string(kAxisNames[a]) + ": " +
-                    (f.identified ? "identified, " + FormatShort(f.value) + unit +
+                    (f.identified ? "identified, " + FormatSig(f.value) + unit +
                                         (std::isfinite(f.interval_lo)
-                                             ? " (" + FormatShort(f.interval_lo) + "–" + FormatShort(f.interval_hi) + ")"
+                                             ? " (" + FormatSig(f.interval_lo) + "–" + FormatSig(f.interval_hi) + ")"
                                              : std::string())
-                                  : "kept the prior " + FormatShort(f.prior) + unit) +
+                                  : "kept the prior " + FormatSig(f.prior) + unit) +
                     ": " + f.why);
   }
   if (KnowsTheTable(fit.limits.model))
-    notes.push_back("slide model: wedge factor " + FormatShort(fit.wedge.value) + ", jam amplification " +
-                    FormatShort(fit.jam.value) + (fit.wedge.identified ? " (fitted)" : " (prior)") + ": " + fit.wedge.why);
+    notes.push_back("slide model: wedge factor " + FormatSig(fit.wedge.value) + ", jam amplification " +
+                    FormatSig(fit.jam.value) + (fit.wedge.identified ? " (fitted)" : " (prior)") + ": " + fit.wedge.why);
   return notes;
 }
 
@@ -774,28 +686,6 @@ nlohmann::json ParamFitToJson(const ParamFit& f) {
 }
 
 }  // namespace
-
-nlohmann::json ConfusionToJson(const ConfusionMatrix& c) {
-  return {{"tp", c.tp},
-          {"fp", c.fp},
-          {"tn", c.tn},
-          {"fn", c.fn},
-          {"fp_slipped", c.fp_slipped},
-          {"n", c.Total()},
-          {"balanced_accuracy", Ratio(BalancedAccuracy(c))},
-          {"precision_stable", Ratio(PrecisionStable(c))},
-          {"recall_stable", Ratio(RecallStable(c))}};
-}
-
-nlohmann::json AgreementToJson(const AgreementReport& r) {
-  nlohmann::json j = {{"all", ConfusionToJson(r.all)}};
-  for (int t = 0; t < kNumTestKinds; ++t)
-    j[TestKindName(static_cast<TestKind>(t))] = ConfusionToJson(r.by_test[static_cast<size_t>(t)]);
-  nlohmann::json objects = nlohmann::json::object();
-  for (const auto& [name, cm] : r.by_object) objects[name] = ConfusionToJson(cm);
-  j["by_object"] = std::move(objects);
-  return j;
-}
 
 nlohmann::json LimitsParamsToJson(const Limits& l) {
   return {{"model", TorqueModelName(l.model)},
@@ -915,6 +805,24 @@ nlohmann::json LimitsToJson(const Calibration& c, const std::string& source) {
   doc["fit"] = ParamFitsToJson(c.fit, c.reference);
   doc["fitted"] = CalibrationToJson(c);
   return doc;
+}
+
+// The prior limits from a graspscore.limits/1 or graspscore.gripper/1 file.
+Limits ReadPriorLimits(const std::string& path) {
+  const nlohmann::json j = ReadJsonFile(path);
+  const auto it = j.is_object() ? j.find("schema") : j.end();
+  const std::string schema = it != j.end() && it->is_string() ? it->get<std::string>() : "";
+  GripperSpec spec;
+  if (schema == "graspscore.gripper/1") {
+    spec = GripperSpecFromJson(j, path);
+  } else if (schema == "graspscore.limits/1") {
+    ApplyLimitsJson(j, path, spec);
+  } else {
+    ThrowInput(path, "schema",
+               "expected \"graspscore.limits/1\" or \"graspscore.gripper/1\", got " +
+                   (it != j.end() ? it->dump() : std::string("none")));
+  }
+  return LimitsOf(spec);
 }
 
 }  // namespace graspscore

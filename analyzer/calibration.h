@@ -39,78 +39,11 @@
 #include <string_view>
 #include <vector>
 
+#include "analyzer/agreement.h"
 #include "analyzer/model.h"
+#include "analyzer/records.h"
 
 namespace graspscore {
-
-// The test an example comes from. Hold (table removed) uses the lift torque: same load.
-enum class TestKind { kLift = 0, kHold = 1, kSlide = 2 };
-inline constexpr int kNumTestKinds = 3;
-
-// "lift" | "hold" | "slide".
-const char* TestKindName(TestKind test);
-
-// The TestKind named by `name`, or nullopt.
-std::optional<TestKind> ParseTestKind(std::string_view name);
-
-// One labelled example: the model's load in one (grasp, test, slide direction) and whether
-// the grasp held in that test.
-struct LabelledExample {
-  std::string object;                               // fold key: an object is never split
-  TestKind test = TestKind::kLift;
-  Eigen::Vector3d tau_G = Eigen::Vector3d::Zero();  // the model's load on the grasp, in G [N·m]
-  GraspFeatures features;                           // what the contact model's limits use
-  double table_friction = 0.0;                      // slides: μ_t [-]
-  // Slides (table models): what the jam condition μ_t ≥ μ* is made of (torque.h, TableSlide).
-  double wedge_friction = std::numeric_limits<double>::infinity();  // r/h [-]
-  Eigen::Vector3d pitch_axis_G = Eigen::Vector3d::Zero();           // v = ẑ × u in G
-  double jam_weight_Nm = 0.0;                                       // m·g·h [N·m]
-  bool stable = false;                              // observed label
-  bool slipped = false;  // unstable because the object slipped (outside the torque model)
-  std::string grasp_id;                             // for reports
-  double direction_deg = 0.0;                       // slide direction θ (slide only) [deg]
-};
-
-// Whether a critical load's onset was seen, or the ramp held (or failed) throughout.
-enum class Censoring {
-  kNone = 0,   // the onset lies between the ramp's last two steps
-  kHeld = 1,   // held to the ramp's maximum: the limit is above the last load
-  kBelow = 2,  // failed at the ramp's first step: the limit is below the first load
-};
-
-// "none" | "held" | "below".
-const char* CensoringName(Censoring c);
-std::optional<Censoring> ParseCensoring(std::string_view name);
-
-// The load at which one grasp failed under a ramped weight or couple (validator `critical`).
-struct CriticalLoad {
-  std::string object;
-  std::string grasp_id;
-  int axis = -1;                                         // couple about ±axis of G; −1: the weight ramp
-  Eigen::Vector3d tau_G = Eigen::Vector3d::Zero();       // about the pivot at onset (or last) [N·m]
-  Eigen::Vector3d tau_prev_G = Eigen::Vector3d::Zero();  // one ramp step before [N·m]
-  Censoring censoring = Censoring::kNone;
-  bool slipped = false;  // the onset was a slip of the grasp, not a rotation
-  GraspFeatures features;
-};
-
-// The table friction at which one slide direction failed (validator `critical`).
-struct CriticalSlide {
-  std::string object;
-  std::string grasp_id;
-  double direction_deg = 0.0;
-  double friction = 0.0;       // μ_t at onset (or the last) [-]
-  double friction_prev = 0.0;  // one ramp step before [-]
-  Censoring censoring = Censoring::kNone;
-  double critical_friction = std::numeric_limits<double>::infinity();  // the model's μ*
-};
-
-// Everything a calibration learns from.
-struct CalibrationData {
-  std::vector<LabelledExample> examples;
-  std::vector<CriticalLoad> loads;
-  std::vector<CriticalSlide> slides;
-};
 
 // A model with its parameters and the ranking thresholds.
 struct Limits {
@@ -131,47 +64,6 @@ bool PredictStable(const LabelledExample& e, const Limits& limits);
 
 // ExampleMargin ≤ the test's margin threshold.
 bool PredictRecommended(const LabelledExample& e, const Limits& limits);
-
-// Counts with "stable" as the positive class.
-struct ConfusionMatrix {
-  int tp = 0;          // predicted stable, observed stable
-  int fp = 0;          // predicted stable, observed unstable
-  int tn = 0;          // predicted unstable, observed unstable
-  int fn = 0;          // predicted unstable, observed stable
-  int fp_slipped = 0;  // of fp: the object slipped (no torque limit can predict it)
-
-  // Counts one example.
-  void Add(bool predicted_stable, const LabelledExample& e);
-  ConfusionMatrix& operator+=(const ConfusionMatrix& o);
-  int Total() const { return tp + fp + tn + fn; }
-};
-
-// ½ (TP/(TP+FN) + TN/(TN+FP)); NaN when either class is absent.
-double BalancedAccuracy(const ConfusionMatrix& c);
-
-// TP/(TP+FP); NaN when nothing is predicted stable.
-double PrecisionStable(const ConfusionMatrix& c);
-
-// TP/(TP+FN); NaN when no example is stable.
-double RecallStable(const ConfusionMatrix& c);
-
-// Agreement of predictions with labels: pooled, per test kind and per object.
-struct AgreementReport {
-  ConfusionMatrix all;
-  std::array<ConfusionMatrix, kNumTestKinds> by_test;  // indexed by TestKind
-  std::map<std::string, ConfusionMatrix> by_object;
-
-  // Counts one example.
-  void Add(bool predicted_stable, const LabelledExample& e);
-};
-
-// Agreement of "stable iff margin ≤ 1" with the labels.
-AgreementReport Agreement(const std::vector<LabelledExample>& examples, const Limits& limits);
-
-// Agreement of "recommended iff margin ≤ threshold" with the labels (its precision is the
-// precision of recommended grasps).
-AgreementReport AgreementRecommended(const std::vector<LabelledExample>& examples,
-                                     const Limits& limits);
 
 struct CalibrationParams {
   int folds = 5;              // k of k-fold by object (capped at the number of objects)
@@ -263,12 +155,6 @@ struct Calibration {
 // Fits on all data and cross-validates. Throws InputError when there is no data at all.
 Calibration Calibrate(const CalibrationData& data, const Limits& prior, const CalibrationParams& params);
 
-// {tp, fp, tn, fn, fp_slipped, n, balanced_accuracy, precision_stable, recall_stable};
-// undefined ratios are null.
-nlohmann::json ConfusionToJson(const ConfusionMatrix& c);
-
-// {all, lift, hold, slide, by_object: {name: ...}} of ConfusionToJson.
-nlohmann::json AgreementToJson(const AgreementReport& r);
 
 // {model, tau_max_Nm, contact_lever_m, wedge_factor, margin_threshold, slide_margin_threshold}.
 nlohmann::json LimitsParamsToJson(const Limits& l);
@@ -295,5 +181,8 @@ nlohmann::json LimitsToJson(const Calibration& c, const std::string& source);
 // The limits a gripper spec ships: its model, parameters and thresholds.
 struct GripperSpec;
 Limits LimitsOf(const GripperSpec& spec);
+
+// The prior limits of a calibration from a graspscore.limits/1 or graspscore.gripper/1 file.
+Limits ReadPriorLimits(const std::string& path);
 
 }  // namespace graspscore

@@ -7,6 +7,22 @@
 
 namespace graspscore {
 
+const char* CollisionName(Collision c) {
+  switch (c) {
+    case Collision::kNone: return "";
+    case Collision::kGripperTable: return "gripper_penetrates_table";
+    case Collision::kPalmObject: return "palm_penetrates_object";
+    case Collision::kFingersAtWidth: return "fingers_penetrate_object_at_grasp_width";
+    case Collision::kObjectWiderThanOpening: return "object_does_not_fit_opening";
+  }
+  return "?";
+}
+
+std::string Feasibility::Reason() const {
+  if (feasible) return "";
+  return (on_approach_path ? "approach_path_collides: " : "") + std::string(CollisionName(collision));
+}
+
 double ApproachOpening(const GripperSpec& gripper, double width_m, const ApproachParams& p) {
   return width_m > 0 ? std::min(gripper.max_opening_m, width_m + 2 * p.clearance_m) : gripper.max_opening_m;
 }
@@ -21,7 +37,7 @@ Feasibility CheckGripperPose(const ObjectModel& object, const std::vector<PartBo
   for (const GripperBox& b : boxes)
     if (BoxBelowTable({object.X_WO * X_OG * b.X_GB, b.half_extents_m}, penetration_m)) {
       f.feasible = false;
-      f.reason = "gripper_penetrates_table";
+      f.collision = Collision::kGripperTable;
       f.detail = b.name + " and the table";
       return f;
     }
@@ -30,7 +46,7 @@ Feasibility CheckGripperPose(const ObjectModel& object, const std::vector<PartBo
     const int part = BoxPenetratesObject({X_OG * b.X_GB, b.half_extents_m}, object, bounds, penetration_m);
     if (part < 0) continue;
     f.feasible = false;
-    f.reason = i < n_palm ? "palm_penetrates_object" : "object_does_not_fit_opening";
+    f.collision = i < n_palm ? Collision::kPalmObject : Collision::kObjectWiderThanOpening;
     const std::string& name = object.parts[static_cast<size_t>(part)].name;
     f.detail = b.name + " and part " + std::to_string(part) + (name.empty() ? "" : " (" + name + ")");
     return f;
@@ -44,13 +60,13 @@ Feasibility CheckApproach(const ObjectModel& object, const std::vector<PartBound
   if (width_m > 0) {  // the fingers must reach the grasp width without meeting anything else
     Feasibility closed = CheckGripperPose(object, bounds, gripper, X_OG, width_m, p.penetration_m);
     if (!closed.feasible) {
-      if (closed.reason == "object_does_not_fit_opening") closed.reason = "fingers_penetrate_object_at_grasp_width";
+      if (closed.collision == Collision::kObjectWiderThanOpening) closed.collision = Collision::kFingersAtWidth;
       return closed;
     }
   }
   double opening = ApproachOpening(gripper, width_m, p);
   Feasibility f = CheckGripperPose(object, bounds, gripper, X_OG, opening, p.penetration_m);
-  if (!f.feasible && f.reason == "object_does_not_fit_opening" && opening < gripper.max_opening_m) {
+  if (!f.feasible && f.collision == Collision::kObjectWiderThanOpening && opening < gripper.max_opening_m) {
     opening = gripper.max_opening_m;
     f = CheckGripperPose(object, bounds, gripper, X_OG, opening, p.penetration_m);
   }
@@ -62,8 +78,8 @@ Feasibility CheckApproach(const ObjectModel& object, const std::vector<PartBound
     X.translation() -= back * x_O;
     Feasibility g = CheckGripperPose(object, bounds, gripper, X, opening, p.penetration_m);
     if (g.feasible) continue;
-    g.reason = "approach_path_collides: " + g.reason;
-    g.detail += ", " + FormatShort(1e3 * back) + " mm before the grasp";
+    g.on_approach_path = true;
+    g.detail += ", " + FormatSig(1e3 * back) + " mm before the grasp";
     return g;
   }
   return f;

@@ -26,14 +26,26 @@ struct ApproachParams {
 // maximum for a grasp without a width.
 double ApproachOpening(const GripperSpec& gripper, double width_m, const ApproachParams& p);
 
+// Why a gripper pose collides.
+enum class Collision {
+  kNone = 0,
+  kGripperTable,         // a gripper box below the table top
+  kPalmObject,           // a palm box in the object
+  kFingersAtWidth,       // a finger in the object with the fingers at the grasp width
+  kObjectWiderThanOpening,  // a finger in the object at the approach opening and at the widest
+};
+
+// "gripper_penetrates_table", "palm_penetrates_object",
+// "fingers_penetrate_object_at_grasp_width", "object_does_not_fit_opening" ("" for kNone).
+const char* CollisionName(Collision c);
+
 // The outcome of a feasibility check.
 struct Feasibility {
   bool feasible = true;
-  // When not feasible: "gripper_penetrates_table", "palm_penetrates_object",
-  // "fingers_penetrate_object_at_grasp_width", "object_does_not_fit_opening" (a finger in
-  // the object at the approach opening and at the widest), or
-  // "approach_path_collides: <one of those>".
-  std::string reason;
+  Collision collision = Collision::kNone;  // when not feasible: what collided
+  bool on_approach_path = false;           // ... at a pose back along the approach, not at the grasp
+  // "<CollisionName>" or "approach_path_collides: <CollisionName>" ("" when feasible).
+  std::string Reason() const;
   std::string detail;         // what collided: "finger_+y and the table, 30 mm before the grasp"
   double opening_m = 0;       // the opening the check passed (or failed) with [m]
 };

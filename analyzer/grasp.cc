@@ -7,6 +7,7 @@
 #include "analyzer/error.h"
 #include "analyzer/gripper.h"
 #include "analyzer/json_util.h"
+#include "analyzer/ranges.h"
 
 namespace graspscore {
 
@@ -15,6 +16,9 @@ void CheckGrasp(const Grasp& g, const GripperSpec* gripper, const std::string& w
   const std::string field = field_prefix + ".width";
   if (!std::isfinite(g.width_m)) ThrowInput(where, field, "must be finite, got " + FormatNumber(g.width_m));
   if (g.width_m < 0) ThrowInput(where, field, "must be ≥ 0, got " + FormatNumber(g.width_m));
+  for (int i = 0; i < 3; ++i)
+    CheckRange(g.X_OG.translation()[i], ranges::kPositionM, where,
+               field_prefix + ".X_OG[" + std::to_string(i) + "][3]");
   if (gripper != nullptr && g.width_m > gripper->max_opening_m + 1e-9)
     ThrowInput(where, field,
                "beyond the gripper's opening (" + FormatNumber(gripper->max_opening_m) +

@@ -8,6 +8,7 @@
 
 #include "analyzer/error.h"
 #include "analyzer/json_util.h"
+#include "analyzer/ranges.h"
 
 namespace graspscore {
 namespace {
@@ -48,8 +49,10 @@ GripperSpec GripperSpecFromJson(const nlohmann::json& j, const std::string& wher
   GripperSpec s;
   s.name = j.value("name", s.name);
   s.mjcf = j.value("mjcf", s.mjcf);
-  s.max_opening_m = PositiveNumber(j, "max_opening_m", where, s.max_opening_m);
-  s.grip_force_N = PositiveNumber(j, "grip_force_N", where, s.grip_force_N);
+  s.max_opening_m = CheckRange(Number(j, "max_opening_m", where, s.max_opening_m), ranges::kSizeM,
+                               where, "max_opening_m");
+  s.grip_force_N = CheckRange(Number(j, "grip_force_N", where, s.grip_force_N), ranges::kForceN,
+                              where, "grip_force_N");
   if (!j.contains("tau_max_Nm")) ThrowInput(where, "tau_max_Nm", "missing");
   ReadModelParams(j, where, s);
   s.tau_max_source = j.value("tau_max_source", s.tau_max_source);
@@ -114,7 +117,11 @@ Eigen::Vector3d PositiveVec3(const nlohmann::json& j, const char* key, const std
 }  // namespace
 
 void ReadModelParams(const nlohmann::json& j, const std::string& where, GripperSpec& spec) {
-  if (j.contains("tau_max_Nm")) spec.params.tau_max_Nm = PositiveVec3(j, "tau_max_Nm", where);
+  if (j.contains("tau_max_Nm")) {
+    spec.params.tau_max_Nm = PositiveVec3(j, "tau_max_Nm", where);
+    for (int i = 0; i < 3; ++i)
+      CheckRange(spec.params.tau_max_Nm[i], ranges::kTorqueNm, where, "tau_max_Nm[" + std::to_string(i) + "]");
+  }
   if (j.contains("contact_lever_m"))
     spec.params.contact_lever_m = PositiveVec3(j, "contact_lever_m", where);
   spec.params.wedge_factor = PositiveNumber(j, "wedge_factor", where, spec.params.wedge_factor);

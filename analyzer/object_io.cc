@@ -14,6 +14,7 @@
 #include <numbers>
 
 #include "analyzer/error.h"
+#include "analyzer/ranges.h"
 #include "analyzer/gripper.h"
 #include "analyzer/json_util.h"
 #include "analyzer/mass_properties.h"
@@ -31,13 +32,6 @@ struct NamedMesh {
   std::string name;
   TriangleMesh mesh;
 };
-
-// A JSON value for messages, shortened when long.
-std::string Shown(const json& v) {
-  std::string s = v.dump();
-  if (s.size() > 60) s = s.substr(0, 57) + "...";
-  return s;
-}
 
 std::string Indexed(const std::string& field, size_t i) {
   return field + "[" + std::to_string(i) + "]";
@@ -58,22 +52,10 @@ void CheckKeys(const json& j, const std::vector<std::string>& allowed, const std
                  "unknown field (expected one of " + Joined(allowed) + ")");
 }
 
-double NumberAt(const json& v, const std::string& where, const std::string& field) {
-  if (!v.is_number()) ThrowInput(where, field, "expected a number, got " + Shown(v));
-  const double x = v.get<double>();
-  if (!std::isfinite(x)) ThrowInput(where, field, "must be finite, got " + FormatNumber(x));
-  return x;
-}
-
 double PositiveAt(const json& v, const std::string& where, const std::string& field) {
-  const double x = NumberAt(v, where, field);
+  const double x = NumberValue(v, where, field);
   if (!(x > 0)) ThrowInput(where, field, "must be > 0, got " + FormatNumber(x));
   return x;
-}
-
-std::string StringAt(const json& v, const std::string& where, const std::string& field) {
-  if (!v.is_string()) ThrowInput(where, field, "expected a string, got " + Shown(v));
-  return v.get<std::string>();
 }
 
 Shape ShapeFromName(const std::string& name, const std::string& where, const std::string& field) {
@@ -213,7 +195,7 @@ TriangleMesh InlineMesh(const json& p, const std::string& where, const std::stri
 
 TriangleMesh FileMesh(const json& p, const std::string& where, const std::string& prefix,
                       const std::string& base_dir) {
-  const std::string file = StringAt(p["file"], where, prefix + ".file");
+  const std::string file = StringValue(p["file"], where, prefix + ".file");
   fs::path path(file);
   if (path.is_relative() && !base_dir.empty()) path = fs::path(base_dir) / path;
   std::error_code ec;
@@ -236,9 +218,9 @@ Part PartFromJson(const json& p, const std::string& where, size_t index,
              "density", "mass", "rgba"},
             where, prefix);
   Part part;
-  part.name = p.contains("name") ? StringAt(p["name"], where, prefix + ".name")
+  part.name = p.contains("name") ? StringValue(p["name"], where, prefix + ".name")
                                  : "part" + std::to_string(index);
-  part.shape = ShapeFromName(StringAt(Require(p, "type", where, prefix), where, prefix + ".type"),
+  part.shape = ShapeFromName(StringValue(Require(p, "type", where, prefix), where, prefix + ".type"),
                              where, prefix + ".type");
 
   if (part.shape == Shape::kMesh) {
@@ -293,7 +275,7 @@ Part PartFromJson(const json& p, const std::string& where, size_t index,
     if (!c.is_array() || c.size() != 4)
       ThrowInput(where, field, "expected 4 numbers in [0, 1], got " + Shown(c));
     for (size_t i = 0; i < 4; ++i) {
-      const double x = NumberAt(c[i], where, Indexed(field, i));
+      const double x = NumberValue(c[i], where, Indexed(field, i));
       if (x < 0 || x > 1)
         ThrowInput(where, Indexed(field, i), "must be in [0, 1], got " + FormatNumber(x));
       part.rgba[i] = static_cast<float>(x);
@@ -335,8 +317,8 @@ ObjectModel ObjectFromJson(const json& j, const std::string& where, const std::s
   CheckKeys(j, {"schema", "name", "description", "friction", "mass_kg", "parts"}, where, "");
   ObjectModel object;
   object.name =
-      j.contains("name") ? StringAt(j["name"], where, "name") : fs::path(where).stem().string();
-  if (j.contains("description")) StringAt(j["description"], where, "description");
+      j.contains("name") ? StringValue(j["name"], where, "name") : fs::path(where).stem().string();
+  if (j.contains("description")) StringValue(j["description"], where, "description");
   object.source = where;
   object.friction = j.contains("friction") ? PositiveAt(j["friction"], where, "friction") : 0.8;
   std::optional<double> total_mass_kg;
@@ -346,8 +328,7 @@ ObjectModel ObjectFromJson(const json& j, const std::string& where, const std::s
     ThrowInput(where, "parts", "expected a non-empty array of parts, got " + Shown(parts));
   for (size_t i = 0; i < parts.size(); ++i)
     object.parts.push_back(PartFromJson(parts[i], where, i, base_dir));
-  ComputeMassProperties(object, total_mass_kg);
-  object.X_WO = DefaultRestingPose(object);
+  FinishObject(object, total_mass_kg, where);
   return object;
 }
 
@@ -357,9 +338,15 @@ std::vector<TriangleMesh> ReadMeshFile(const std::string& path) {
   return meshes;
 }
 
+void FinishObject(ObjectModel& object, std::optional<double> mass_kg, const std::string& where) {
+  CheckObjectRanges(object, where);
+  ComputeMassProperties(object, mass_kg);
+  CheckMassRanges(object.props_O, where);
+  object.X_WO = DefaultRestingPose(object);
+}
+
 ObjectModel LoadObject(const std::string& spec, std::optional<double> mass_kg) {
-  if (mass_kg && (!std::isfinite(*mass_kg) || !(*mass_kg > 0)))
-    ThrowInput("--mass", "", "must be > 0 kg, got " + FormatNumber(*mass_kg));
+  if (mass_kg) CheckRange(*mass_kg, ranges::kMassKg, "--mass", "");
   const std::vector<std::string> builtins = BuiltinObjectNames();
   ObjectModel object;
   if (std::find(builtins.begin(), builtins.end(), spec) != builtins.end()) {
@@ -393,8 +380,7 @@ ObjectModel LoadObject(const std::string& spec, std::optional<double> mass_kg) {
       }
     }
   }
-  if (mass_kg) ComputeMassProperties(object, mass_kg);
-  object.X_WO = DefaultRestingPose(object);
+  if (mass_kg) FinishObject(object, mass_kg, object.source);
   return object;
 }
 

@@ -13,6 +13,10 @@ namespace graspscore {
 // Names of the built-in objects in mjcf/objects/ (hammer, pan, ...).
 std::vector<std::string> BuiltinObjectNames();
 
+// The last step of every loader: checks the model's numbers (ranges.h), computes its mass
+// properties (scaled to mass_kg when given) and checks them, and rests it on the table.
+void FinishObject(ObjectModel& object, std::optional<double> mass_kg, const std::string& where);
+
 // Loads an object from a built-in name, a graspscore.object/1 file, or a mesh file
 // (OBJ, STL, PLY, glTF, ... through assimp; each mesh in the file becomes a part) with
 // mass_kg required for a mesh. Computes mass properties and the resting pose.

@@ -6,32 +6,16 @@
 #include <sstream>
 
 #include "analyzer/error.h"
+#include "analyzer/json_util.h"
 
 namespace graspscore {
-namespace {
-
-std::string Num(double v) {
-  std::ostringstream s;
-  s.precision(10);
-  s << v;
-  return s.str();
-}
-
-double NumberAt(const nlohmann::json& j, const std::string& where, const std::string& field) {
-  if (!j.is_number()) ThrowInput(where, field, "expected a number, got " + j.dump());
-  const double v = j.get<double>();
-  if (!std::isfinite(v)) ThrowInput(where, field, "must be finite, got " + Num(v));
-  return v;
-}
-
-}  // namespace
 
 Pose CheckedPose(const Eigen::Matrix4d& m, const std::string& where, const std::string& field) {
   for (int r = 0; r < 4; ++r)
     for (int c = 0; c < 4; ++c)
       if (!std::isfinite(m(r, c)))
         ThrowInput(where, field + "[" + std::to_string(r) + "][" + std::to_string(c) + "]",
-                   "must be finite, got " + Num(m(r, c)));
+                   "must be finite, got " + FormatNumber(m(r, c)));
   const Eigen::RowVector4d last = m.row(3);
   if ((last - Eigen::RowVector4d(0, 0, 0, 1)).cwiseAbs().maxCoeff() > kOrthonormalTolerance) {
     std::ostringstream s;
@@ -42,10 +26,10 @@ Pose CheckedPose(const Eigen::Matrix4d& m, const std::string& where, const std::
   const double err = (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
   if (err > kOrthonormalTolerance)
     ThrowInput(where, field,
-               "rotation is not orthonormal (max |RᵀR − I| = " + Num(err) + ", tolerance 1e-6)");
+               "rotation is not orthonormal (max |RᵀR − I| = " + FormatNumber(err) + ", tolerance 1e-6)");
   const double det = R.determinant();
   if (std::abs(det - 1.0) > kOrthonormalTolerance)
-    ThrowInput(where, field, "rotation must have determinant +1, got " + Num(det));
+    ThrowInput(where, field, "rotation must have determinant +1, got " + FormatNumber(det));
   Pose X = Pose::Identity();
   X.linear() = R;
   X.translation() = m.topRightCorner<3, 1>();
@@ -62,8 +46,7 @@ Pose PoseFromJson(const nlohmann::json& j, const std::string& where, const std::
     if (!row.is_array() || row.size() != 4)
       ThrowInput(where, row_field, "expected 4 numbers, got " + row.dump());
     for (int c = 0; c < 4; ++c)
-      m(r, c) = NumberAt(row[static_cast<size_t>(c)], where,
-                         row_field + "[" + std::to_string(c) + "]");
+      m(r, c) = NumberValue(row[static_cast<size_t>(c)], where, row_field + "[" + std::to_string(c) + "]");
   }
   return CheckedPose(m, where, field);
 }
@@ -81,7 +64,7 @@ Eigen::Vector3d Vec3FromJson(const nlohmann::json& j, const std::string& where,
     ThrowInput(where, field, "expected an array of 3 numbers, got " + j.dump());
   Eigen::Vector3d v;
   for (int i = 0; i < 3; ++i)
-    v[i] = NumberAt(j[static_cast<size_t>(i)], where, field + "[" + std::to_string(i) + "]");
+    v[i] = NumberValue(j[static_cast<size_t>(i)], where, field + "[" + std::to_string(i) + "]");
   return v;
 }
 

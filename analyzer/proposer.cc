@@ -298,7 +298,7 @@ void AddPoses(const Setting& s, const AntipodalPair& pair, std::mt19937_64& rng,
       if (feasible.feasible) break;
     }
     if (!feasible.feasible) {
-      const bool table = feasible.reason.find("table") != std::string::npos;
+      const bool table = feasible.collision == Collision::kGripperTable;
       ++(table ? st.table_collisions : st.object_collisions);
       continue;
     }

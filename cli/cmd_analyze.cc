@@ -25,6 +25,7 @@ struct AnalyzeArgs {
 };
 
 int RunAnalyze(const AnalyzeArgs& args) {
+  CheckOutNotAnInput(args.out, {args.object, args.grasps, args.gripper, args.limits});
   const GripperSpec gripper = LoadGripperArg(args.gripper, args.limits);
   const ObjectModel object = LoadObjectArg(args.object, args.mass_kg);
   const std::vector<Grasp> grasps = ReadGrasps(args.grasps, &gripper);
@@ -42,7 +43,7 @@ int RunAnalyze(const AnalyzeArgs& args) {
     both += g.lift.stable && g.slide.stable;
   }
   std::cout << "analyzed " << analysis.grasps.size() << " grasps on " << object.name << " ("
-            << object.props_O.mass_kg << " kg): " << lift << " stable for lifting, " << slide
+            << FormatSig(object.props_O.mass_kg) << " kg): " << lift << " stable for lifting, " << slide
             << " for sliding, " << both << " for both; model " << TorqueModelName(analysis.model())
             << ", limits from " << gripper.tau_max_source << "; wrote " << args.out << '\n';
   return 0;
@@ -53,14 +54,15 @@ void AddAnalyze(CLI::App& app, Runner& run) {
   CLI::App* cmd = app.add_subcommand(
       "analyze", "Torque analysis of a grasp set: lift and slide stability, clusters, ranks");
   cmd->add_option("--object", args->object, ObjectHelp())->required();
-  cmd->add_option("--mass", args->mass_kg, "object mass [kg] (required for a bare mesh)");
+  cmd->add_option("--mass", args->mass_kg, "object mass [kg] (required for a bare mesh)")
+      ->check(RangeCheck(ranges::kMassKg));
   cmd->add_option("--grasps", args->grasps, "graspscore.grasps/1 file (poses in the object frame)")
       ->required();
   cmd->add_option("--gripper", args->gripper, "graspscore.gripper/1 spec (default: shipped Fetch)");
   cmd->add_option("--limits", args->limits, "graspscore.limits/1 file from `graspscore calibrate`");
   cmd->add_option("--table-friction", args->table_friction,
                   "friction coefficient between object and table (default 0.5)")
-      ->check(CLI::PositiveNumber);
+      ->check(RangeCheck(ranges::kFriction));
   cmd->add_option("--slide-directions", args->slide_directions,
                   "number K of slide directions 2πk/K (default 16)")
       ->check(CLI::Range(1, 3600));

@@ -27,24 +27,6 @@ struct CalibrateArgs {
   std::string out;
 };
 
-// The prior limits from a graspscore.limits/1 or graspscore.gripper/1 file.
-Limits ReadPrior(const std::string& path) {
-  const nlohmann::json j = ReadJsonFile(path);
-  const auto it = j.is_object() ? j.find("schema") : j.end();
-  const std::string schema = it != j.end() && it->is_string() ? it->get<std::string>() : "";
-  GripperSpec spec;
-  if (schema == "graspscore.gripper/1") {
-    spec = GripperSpecFromJson(j, path);
-  } else if (schema == "graspscore.limits/1") {
-    ApplyLimits(path, spec);
-  } else {
-    ThrowInput(path, "schema",
-               "expected \"graspscore.limits/1\" or \"graspscore.gripper/1\", got " +
-                   (it != j.end() ? it->dump() : std::string("none")));
-  }
-  return LimitsOf(spec);
-}
-
 // The limits an analysis was made with.
 Limits LimitsOfAnalysis(const Analysis& a) {
   Limits l = LimitsOf(a.gripper);
@@ -52,24 +34,16 @@ Limits LimitsOfAnalysis(const Analysis& a) {
   return l;
 }
 
-std::string Fixed(double v) {
-  if (!std::isfinite(v)) return "n/a";
-  std::ostringstream s;
-  s.precision(3);
-  s << std::fixed << v;
-  return s.str();
-}
-
 // "all a → b, lift a → b, ..." of one figure before and after.
 template <typename Figure>
 std::string BeforeAfter(const AgreementReport& before, const AgreementReport& after, Figure f) {
-  std::string s = "all " + Fixed(f(before.all)) + " -> " + Fixed(f(after.all));
+  std::string s = "all " + FormatFixed(f(before.all), 3) + " -> " + FormatFixed(f(after.all), 3);
   for (int t = 0; t < kNumTestKinds; ++t) {
     const auto& b = before.by_test[static_cast<size_t>(t)];
     const auto& a = after.by_test[static_cast<size_t>(t)];
     if (a.Total() == 0) continue;
-    s += std::string(", ") + TestKindName(static_cast<TestKind>(t)) + " " + Fixed(f(b)) + " -> " +
-         Fixed(f(a));
+    s += std::string(", ") + TestKindName(static_cast<TestKind>(t)) + " " + FormatFixed(f(b), 3) + " -> " +
+         FormatFixed(f(a), 3);
   }
   return s;
 }
@@ -79,8 +53,7 @@ int RunCalibrate(const CalibrateArgs& args) {
     ThrowInput("--rollouts", "",
                "expected one rollouts file per --analysis (" + std::to_string(args.analyses.size()) +
                    "), got " + std::to_string(args.rollouts.size()));
-  for (const auto& in : {args.analyses, args.rollouts})
-    for (const std::string& f : in) CheckNotSameFile(args.out, f, "--out");
+  for (const auto& in : {args.analyses, args.rollouts}) CheckOutNotAnInput(args.out, in);
   const std::optional<TorqueModel> model = ParseModelArg(args.model);
   PairingOptions pairing;
   pairing.slipped_is_unstable = !args.exclude_slipped;
@@ -91,7 +64,7 @@ int RunCalibrate(const CalibrateArgs& args) {
   std::string prior_source;
   int excluded = 0;
   if (!args.prior.empty()) {
-    prior = ReadPrior(args.prior);
+    prior = ReadPriorLimits(args.prior);
     prior_source = args.prior;
   }
   for (size_t i = 0; i < args.analyses.size(); ++i) {
@@ -149,8 +122,8 @@ int RunCalibrate(const CalibrateArgs& args) {
             << c.n_examples[2] << ") and " << data.loads.size() << " critical loads from " << c.n_objects
             << " objects; " << excluded << " rollouts excluded\n";
   for (const std::string& n : IdentificationNotes(c.fit)) std::cout << "  " << n << '\n';
-  std::cout << "margin thresholds: lift " << FormatShort(c.fit.limits.margin_threshold, 4) << ", slide "
-            << FormatShort(c.fit.limits.slide_margin_threshold, 4) << '\n';
+  std::cout << "margin thresholds: lift " << FormatSig(c.fit.limits.margin_threshold, 4) << ", slide "
+            << FormatSig(c.fit.limits.slide_margin_threshold, 4) << '\n';
   const CrossValidation& cv = c.cross_validation;
   if (cv.folds > 0) {
     std::cout << "held-out (" << cv.folds << " folds by object), prior -> fitted:\n"
@@ -183,7 +156,7 @@ void AddCalibrate(CLI::App& app, Runner& run) {
   cmd->add_option("--recall-floor", args->recall_floor,
                   "margin threshold: least recall of stable examples among recommended "
                   "(default 0.5)")
-      ->check(CLI::Range(0.0, 1.0));
+      ->check(RangeCheck(ranges::kUnit));
   cmd->add_option("--model", args->model, ModelHelp() + " (default: the prior's)");
   cmd->add_option("--bootstrap", args->bootstrap, "bootstrap resamples for the parameters' intervals (default 100)")
       ->check(CLI::Range(0, 100000));

@@ -1,7 +1,5 @@
 // graspscore experiment: reproducible experiments. `calibration`: propose, analyze,
 // validate and probe on the built-in objects, calibrate on folds of objects.
-#ifdef GRASPSCORE_HAVE_EXPERIMENTS
-
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -35,12 +33,9 @@ struct CalibrationArgs {
   std::string command;
 };
 
+// A figure of the summary with 3 decimals ("–" when it is null).
 std::string Fixed(const nlohmann::json& v) {
-  if (!v.is_number()) return "n/a";
-  std::ostringstream s;
-  s.precision(3);
-  s << std::fixed << v.get<double>();
-  return s.str();
+  return FormatFixed(v.is_number() ? v.get<double>() : std::nan(""), 3);
 }
 
 int RunCalibration(const CalibrationArgs& args) {
@@ -102,7 +97,8 @@ void AddExperiment(CLI::App& app, Runner& run) {
       ->check(CLI::Range(1, 100000));
   cal->add_option("--threads", args->threads, "worker threads (default 2); results do not depend on it")
       ->check(CLI::Range(1, 1024));
-  cal->add_option("--seed", args->seed, "seed of the proposer and the rollouts (default 1)");
+  cal->add_option("--seed", args->seed, "seed of the proposer and the rollouts (default 1)")
+      ->check(SeedCheck());
   cal->add_option("--slide-directions", args->slide_directions, "slide rollouts per grasp (default 8)")
       ->check(CLI::Range(1, 360));
   cal->add_option("--tests", args->tests, "rollouts per grasp (default lift,hold,slide,critical)");
@@ -110,7 +106,7 @@ void AddExperiment(CLI::App& app, Runner& run) {
       ->check(CLI::Range(2, 1000));
   cal->add_option("--recall-floor", args->recall_floor,
                   "margin thresholds: least recall of stable examples among recommended (default 0.5)")
-      ->check(CLI::Range(0.0, 1.0));
+      ->check(RangeCheck(ranges::kUnit));
   cal->add_option("--bootstrap", args->bootstrap, "bootstrap resamples of the fitted parameters (default 100)")
       ->check(CLI::Range(0, 100000));
   cal->add_option("--gripper", args->gripper,
@@ -142,5 +138,3 @@ void AddExperiment(CLI::App& app, Runner& run) {
 GRASPSCORE_COMMAND("experiment", AddExperiment);
 
 }  // namespace graspscore::cli
-
-#endif  // GRASPSCORE_HAVE_EXPERIMENTS

@@ -1,7 +1,5 @@
 // graspscore probe: the simulated gripper's maximum static torque per axis, measured by
 // ramping a torque on grasped objects until they turn in the fingers.
-#ifdef GRASPSCORE_HAVE_VALIDATOR
-
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -42,14 +40,10 @@ struct ProbeArgs {
   std::string out;
 };
 
-std::string Fixed(double v, int digits = 3) {
-  if (!std::isfinite(v)) return "n/a";
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
-  return buf;
-}
-
 int RunProbe(const ProbeArgs& args) {
+  std::vector<std::string> inputs = args.objects;
+  inputs.insert(inputs.end(), {args.gripper, args.scene, args.params, args.validator_params});
+  CheckOutNotAnInput(args.out, inputs);
   GripperSpec gripper = LoadGripperArg(args.gripper, "");
   if (args.grip_force_N) {
     if (!(*args.grip_force_N > 0))
@@ -131,8 +125,8 @@ int RunProbe(const ProbeArgs& args) {
     const AxisSummary& x = s[static_cast<size_t>(a)];
     char line[160];
     std::snprintf(line, sizeof line, "%-4s  %5d  %8d  %8d  %-7s  %-7s  %-7s  %-7s  %-7s\n", a == 0 ? "x" : a == 1 ? "y" : "z",
-                  x.n, x.censored, x.excluded, Fixed(x.median_Nm).c_str(), Fixed(x.min_Nm).c_str(),
-                  Fixed(x.q1_Nm).c_str(), Fixed(x.q3_Nm).c_str(), Fixed(x.max_Nm).c_str());
+                  x.n, x.censored, x.excluded, FormatFixed(x.median_Nm, 3).c_str(), FormatFixed(x.min_Nm, 3).c_str(),
+                  FormatFixed(x.q1_Nm, 3).c_str(), FormatFixed(x.q3_Nm, 3).c_str(), FormatFixed(x.max_Nm, 3).c_str());
     std::cout << line;
   }
   std::cout << "wrote " << args.out << '\n';
@@ -159,9 +153,10 @@ void AddProbe(CLI::App& app, Runner& run) {
   cmd->add_option("--grasps", args->grasps, "proposed grasps per --object (default 5)")
       ->check(CLI::Range(1, 10000));
   cmd->add_option("--box-friction", args->box_friction, "pad friction of the --widths boxes (default 0.8)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(RangeCheck(ranges::kFriction));
   cmd->add_option("--gripper", args->gripper, "graspscore.gripper/1 spec (default: shipped Fetch)");
-  cmd->add_option("--grip-force", args->grip_force_N, "squeeze force [N] (default: the gripper spec's)");
+  cmd->add_option("--grip-force", args->grip_force_N, "squeeze force [N] (default: the gripper spec's)")
+      ->check(RangeCheck(ranges::kForceN));
   cmd->add_option("--pad-model", args->pad_model, "pad contact model: dome, box or grid (default: the scene's)")
       ->check(CLI::IsMember({"dome", "box", "grid"}));
   cmd->add_option("--condim", args->condim, "pad contact dimension: 3, 4 or 6 (default: the scene's)")
@@ -173,12 +168,13 @@ void AddProbe(CLI::App& app, Runner& run) {
                   "validator parameters JSON: the ramps (critical_*) and the onset (rotated_rad)");
   cmd->add_option("--time-constant", args->time_constant_s,
                   "ramp time constant T [s]: the couple grows by e every T, i.e. at τ/T N·m/s (default 1)")
-      ->check(CLI::Range(1e-3, 100.0));
+      ->check(RangeCheck({1e-3, 100, false, "s"}));
   cmd->add_option("--onset-deg", args->onset_deg,
-                  "onset angle [deg] (default: the validator's rotated threshold, 5)")->check(CLI::Range(0.01, 90.0));
+                  "onset angle [deg] (default: the validator's rotated threshold, 5)")->check(RangeCheck({0.01, 90, false, "°"}));
   cmd->add_option("--threads", args->threads, "worker threads (default: all cores); results do not depend on it")
       ->check(CLI::Range(1, 1024));
-  cmd->add_option("--seed", args->seed, "seed of the grasp proposer (default 1)");
+  cmd->add_option("--seed", args->seed, "seed of the grasp proposer (default 1)")
+      ->check(SeedCheck());
   cmd->add_option("--out", args->out, "probe report to write (graspscore.probe_report/1)")->required();
   cmd->callback([args, &run] { run = [args] { return RunProbe(*args); }; });
 }
@@ -188,5 +184,3 @@ void AddProbe(CLI::App& app, Runner& run) {
 GRASPSCORE_COMMAND("probe", AddProbe);
 
 }  // namespace graspscore::cli
-
-#endif  // GRASPSCORE_HAVE_VALIDATOR

@@ -23,6 +23,7 @@ struct ProposeArgs {
 };
 
 int RunPropose(const ProposeArgs& args) {
+  CheckOutNotAnInput(args.out, {args.object, args.gripper});
   const GripperSpec gripper = LoadGripperArg(args.gripper, "");
   const ObjectModel object = LoadObjectArg(args.object, args.mass_kg);
   const Proposal proposal = ProposeGrasps(object, gripper, args.params);
@@ -49,14 +50,16 @@ void AddPropose(CLI::App& app, Runner& run) {
       "error: the set is written, the reason goes to stderr, and the exit code is 0. Bad "
       "input exits with 2. The same arguments give the same file.");
   cmd->add_option("--object", args->object, ObjectHelp())->required();
-  cmd->add_option("--mass", args->mass_kg, "object mass [kg] (required for a bare mesh)");
+  cmd->add_option("--mass", args->mass_kg, "object mass [kg] (required for a bare mesh)")
+      ->check(RangeCheck(ranges::kMassKg));
   cmd->add_option("--count", args->params.count, "number of grasps wanted (default 100)")
       ->check(CLI::Range(1, 1000000));
-  cmd->add_option("--seed", args->params.seed, "random seed (default 1)");
+  cmd->add_option("--seed", args->params.seed, "random seed (default 1)")
+      ->check(SeedCheck());
   cmd->add_option("--friction", args->params.friction,
                   "pad-object friction coefficient mu; contact normals must lie within atan(mu) "
                   "of the closing line (default 0.5)")
-      ->check(CLI::Range(0.001, 100.0));
+      ->check(RangeCheck({0.001, 100, false, ""}));
   cmd->add_option("--max-samples", args->params.max_surface_samples,
                   "surface points drawn at most (default 20000)")
       ->check(CLI::Range(1, 100000000));

@@ -1,6 +1,4 @@
 // graspscore report: the HTML report of an analysis, with rollouts and calibration when given.
-#ifdef GRASPSCORE_HAVE_RENDERS
-
 #include <algorithm>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -51,7 +49,8 @@ int RunReport(const ReportArgs& args) {
   std::optional<nlohmann::json> limits;
   if (!args.limits.empty()) {
     limits = ReadJsonFile(args.limits);
-    CheckSchema(*limits, "graspscore.limits/1", args.limits);
+    GripperSpec checked = DefaultGripperSpec();  // the same checks as analyze --limits
+    ApplyLimitsJson(*limits, args.limits, checked);
   }
 
   // The object: --object, else the analysis' object when it is a built-in one.
@@ -130,14 +129,16 @@ void AddReport(CLI::App& app, Runner& run) {
   cmd->add_option("--limits", args->limits, "graspscore.limits/1 file from `graspscore calibrate`");
   cmd->add_option("--object", args->object,
                   ObjectHelp() + "; needed to draw an object that is not built in");
-  cmd->add_option("--mass", args->mass_kg, "object mass [kg] (for a bare mesh)");
+  cmd->add_option("--mass", args->mass_kg, "object mass [kg] (for a bare mesh)")
+      ->check(RangeCheck(ranges::kMassKg));
   cmd->add_option("--gripper", args->gripper,
                   "graspscore.gripper/1 spec whose geometry is drawn (default: shipped Fetch)");
   cmd->add_option("--params", args->params, "validator parameters JSON of the rollouts (filmstrips)");
   cmd->add_option("--scene", args->scene, "scene options JSON of the rollouts (filmstrips)");
   cmd->add_option("--pad-model", args->pad_model, "pad contact model of the rollouts: dome, box or grid")
       ->check(CLI::IsMember({"dome", "box", "grid"}));
-  cmd->add_option("--seed", args->seed, "pose-noise seed of the rollouts (default 0)");
+  cmd->add_option("--seed", args->seed, "pose-noise seed of the rollouts (default 0)")
+      ->check(SeedCheck());
   cmd->add_flag("--no-images", args->no_images, "write the report without rendering");
   cmd->add_option("--width", args->width, "image width [px] (default 640)")->check(CLI::Range(64, 4096));
   cmd->add_option("--height", args->height, "image height [px] (default 480)")->check(CLI::Range(64, 4096));
@@ -154,5 +155,3 @@ void AddReport(CLI::App& app, Runner& run) {
 GRASPSCORE_COMMAND("report", AddReport);
 
 }  // namespace graspscore::cli
-
-#endif  // GRASPSCORE_HAVE_RENDERS

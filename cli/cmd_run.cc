@@ -68,8 +68,8 @@ int RunRun(const RunArgs& args) {
     return l;
   }();
   const AgreementReport agree = Agreement(r.pairing.data.examples, limits);
-  const auto ba = [&](TestKind t) { return FormatShort(BalancedAccuracy(agree.by_test[static_cast<size_t>(t)]), 3); };
-  std::cout << object.name << " (" << FormatShort(object.props_O.mass_kg) << " kg): " << a.grasps.size()
+  const auto ba = [&](TestKind t) { return FormatSig(BalancedAccuracy(agree.by_test[static_cast<size_t>(t)]), 3); };
+  std::cout << object.name << " (" << FormatSig(object.props_O.mass_kg) << " kg): " << a.grasps.size()
             << " grasps, " << lift << " analysed stable for lifting, " << slide << " for sliding ("
             << TorqueModelName(a.model()) << " model)\n"
             << "rollouts: " << r.rollouts.records.size() << " tests and " << r.rollouts.critical.size()
@@ -86,7 +86,8 @@ void AddRun(CLI::App& app, Runner& run) {
   CLI::App* cmd = app.add_subcommand(
       "run", "The whole job on one object: settle, propose, analyze, validate, calibrate, report");
   cmd->add_option("--object", args->object, ObjectHelp() + " (default hammer)");
-  cmd->add_option("--mass", args->mass_kg, "object mass [kg] (required for a bare mesh)");
+  cmd->add_option("--mass", args->mass_kg, "object mass [kg] (required for a bare mesh)")
+      ->check(RangeCheck(ranges::kMassKg));
   cmd->add_option("--gripper", args->gripper, "graspscore.gripper/1 spec (default: shipped Fetch)");
   cmd->add_option("--limits", args->limits, "graspscore.limits/1 file to analyse with");
   cmd->add_option("--model", args->model, ModelHelp());
@@ -94,9 +95,10 @@ void AddRun(CLI::App& app, Runner& run) {
   cmd->add_option("--tests", args->tests,
                   "rollouts per grasp, comma-separated: lift, hold, slide, critical (default all four)");
   cmd->add_option("--count", args->count, "grasps to propose (default 40)")->check(CLI::Range(1, 100000));
-  cmd->add_option("--seed", args->seed, "random seed of proposer and rollouts (default 1)");
+  cmd->add_option("--seed", args->seed, "random seed of proposer and rollouts (default 1)")
+      ->check(SeedCheck());
   cmd->add_option("--table-friction", args->table_friction, "object-table friction (default 0.5)")
-      ->check(CLI::Range(1e-6, 10.0));
+      ->check(RangeCheck(ranges::kFriction));
   cmd->add_option("--slide-directions", args->slide_directions,
                   "slide rollouts per grasp, θ_k = 2πk/K, also the analysis' K (default 8)")
       ->check(CLI::Range(1, 360));

@@ -1,6 +1,4 @@
 // graspscore validate: MuJoCo rollouts (lift, hold, slide, critical loads) of a grasp set on the Fetch gripper.
-#ifdef GRASPSCORE_HAVE_VALIDATOR
-
 #include <array>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -35,6 +33,7 @@ struct ValidateArgs {
 };
 
 int RunValidate(const ValidateArgs& args) {
+  CheckOutNotAnInput(args.out, {args.object, args.grasps, args.gripper, args.params, args.scene});
   const GripperSpec gripper = LoadGripperArg(args.gripper, "");
   const ObjectModel object = LoadObjectArg(args.object, args.mass_kg);
   const std::vector<Grasp> grasps = ReadGrasps(args.grasps, &gripper);
@@ -75,7 +74,7 @@ int RunValidate(const ValidateArgs& args) {
             << object.props_O.mass_kg << " kg, pad model " << PadModelName(scene_options.pad.model)
             << "): " << summary.rollouts << " rollouts";
   if (summary.skipped > 0) std::cout << " (" << summary.skipped << " already in " << args.out << ")";
-  std::cout << " in " << summary.wall_s << " s on " << options.threads << " thread(s); wrote "
+  std::cout << " in " << FormatFixed(summary.wall_s, 1) << " s on " << options.threads << " thread(s); wrote "
             << args.out << '\n';
   for (int t = 0; t < kNumTestKinds; ++t) {
     int sum = 0;
@@ -97,7 +96,8 @@ void AddValidate(CLI::App& app, Runner& run) {
       "MuJoCo rollouts of a grasp set on the Fetch gripper (lift, hold, slide, critical loads), one JSON line "
       "per rollout (graspscore.rollout/1)");
   cmd->add_option("--object", args->object, ObjectHelp())->required();
-  cmd->add_option("--mass", args->mass_kg, "object mass [kg] (required for a bare mesh)");
+  cmd->add_option("--mass", args->mass_kg, "object mass [kg] (required for a bare mesh)")
+      ->check(RangeCheck(ranges::kMassKg));
   cmd->add_option("--grasps", args->grasps, "graspscore.grasps/1 file (poses in the object frame)")
       ->required();
   cmd->add_option("--gripper", args->gripper, "graspscore.gripper/1 spec (default: shipped Fetch)");
@@ -120,7 +120,7 @@ void AddValidate(CLI::App& app, Runner& run) {
       ->check(CLI::IsMember({"dome", "box", "grid"}));
   cmd->add_option("--table-friction", args->table_friction,
                   "friction coefficient between object and table (default 0.5)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(RangeCheck(ranges::kFriction));
   cmd->add_option("--out", args->out, "rollouts file to write (graspscore.rollout/1 JSON lines)")
       ->required();
   cmd->callback([args, &run] { run = [args] { return RunValidate(*args); }; });
@@ -131,5 +131,3 @@ void AddValidate(CLI::App& app, Runner& run) {
 GRASPSCORE_COMMAND("validate", AddValidate);
 
 }  // namespace graspscore::cli
-
-#endif  // GRASPSCORE_HAVE_VALIDATOR

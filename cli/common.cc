@@ -1,25 +1,20 @@
 #include "cli/common.h"
 
+#include <cstdlib>
 #include <filesystem>
 
 #include "analyzer/error.h"
+#include "analyzer/json_util.h"
 #include "analyzer/object_io.h"
-#ifdef GRASPSCORE_HAVE_MJCF
 #include "mjcf/urdf.h"
-#endif
 
 namespace graspscore::cli {
 
 ObjectModel LoadObjectArg(const std::string& spec, std::optional<double> mass_kg) {
-  if (mass_kg && !(*mass_kg > 0))
-    ThrowInput("--mass", "", "must be > 0 kg, got " + std::to_string(*mass_kg));
+  if (mass_kg) CheckRange(*mass_kg, ranges::kMassKg, "--mass", "");
   const std::string ext = std::filesystem::path(spec).extension().string();
   if (ext == ".urdf" || ext == ".URDF") {
-#ifdef GRASPSCORE_HAVE_MJCF
     return LoadUrdfObject(spec, mass_kg);
-#else
-    ThrowInput(spec, "", "URDF objects need the mjcf library, which this build lacks");
-#endif
   }
   return LoadObject(spec, mass_kg);
 }
@@ -37,11 +32,42 @@ std::optional<TorqueModel> ParseModelArg(const std::string& name) {
   return m;
 }
 
-void CheckNotSameFile(const std::string& out, const std::string& input, const std::string& flag) {
-  std::error_code ec;
-  const bool same = std::filesystem::equivalent(out, input, ec);
-  if ((!ec && same) || std::filesystem::weakly_canonical(out, ec) == std::filesystem::weakly_canonical(input, ec))
-    ThrowInput(flag, "", "\"" + out + "\" is an input of this command (" + input + "); choose another output");
+void CheckOutNotAnInput(const std::string& out, const std::vector<std::string>& inputs) {
+  for (const std::string& in : inputs) CheckNotSameFile(out, in, "--out");
+}
+
+namespace {
+
+// `text` as a double when all of it is one.
+std::optional<double> ParsedDouble(const std::string& text) {
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (text.empty() || end != text.c_str() + text.size()) return std::nullopt;
+  return v;
+}
+
+}  // namespace
+
+CLI::Validator RangeCheck(const Range& r) {
+  return CLI::Validator(
+      [r](std::string& text) -> std::string {
+        const auto v = ParsedDouble(text);
+        if (!v) return "expected a number, got \"" + text + "\"";
+        if (!InRange(*v, r)) return "must be in " + RangeText(r) + ", got " + FormatNumber(*v);
+        return "";
+      },
+      "in " + RangeText(r));
+}
+
+CLI::Validator SeedCheck() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        const bool digits = !text.empty() && text.size() <= 19 &&
+                            text.find_first_not_of("0123456789") == std::string::npos;
+        if (!digits) return "expected a whole number in [0, 9223372036854775807], got \"" + text + "\"";
+        return "";
+      },
+      "seed ≥ 0");
 }
 
 std::string ModelHelp() {

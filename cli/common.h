@@ -1,11 +1,14 @@
 // Argument helpers shared by the subcommands.
 #pragma once
 
+#include <CLI/CLI.hpp>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "analyzer/gripper.h"
 #include "analyzer/object.h"
+#include "analyzer/ranges.h"
 
 namespace graspscore::cli {
 
@@ -21,8 +24,15 @@ std::string ObjectHelp();
 // --model: "thesis", "table" or "contact"; nullopt for "" (the gripper spec's model).
 std::optional<TorqueModel> ParseModelArg(const std::string& name);
 
-// Throws InputError (naming `flag`) when `out` is the same file as `input`.
-void CheckNotSameFile(const std::string& out, const std::string& input, const std::string& flag);
+// InputError naming --out when `out` is one of `inputs` (the files a command reads; "" skipped).
+void CheckOutNotAnInput(const std::string& out, const std::vector<std::string>& inputs);
+
+// A CLI11 check that a number lies in `r` (analyzer/ranges.h): a value that is not a number,
+// NaN, ±∞ or out of range fails with the range and the value.
+CLI::Validator RangeCheck(const Range& r);
+
+// A CLI11 check for seeds: a whole number in [0, 2^63 − 1].
+CLI::Validator SeedCheck();
 
 // The help text of --model.
 std::string ModelHelp();

@@ -1,6 +1,8 @@
 // The graspscore command: argument parsing and calls into the libraries.
 #include <unistd.h>
 
+#include <csignal>
+
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <iostream>
@@ -31,6 +33,8 @@ bool StderrIsTerminal() { return isatty(STDERR_FILENO) != 0; }
 
 int main(int argc, char** argv) {
   using namespace graspscore;
+  // A write beyond the file-size limit fails (and is reported) instead of killing the process.
+  std::signal(SIGXFSZ, SIG_IGN);
   CLI::App app{
       "graspscore: stable lifting and sliding grasps for a parallel gripper, analysed with\n"
       "the thesis' torque model and checked with MuJoCo rollouts."};

@@ -3,6 +3,9 @@
 # -Wno-restrict: GCC 12 reports a false -Wrestrict inside libstdc++ for `"literal" + std::string`
 # at -O2 (GCC bug 105329); it points at no project code.
 set(GRASPSCORE_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion -Wno-restrict)
+if(GRASPSCORE_WERROR)
+  list(APPEND GRASPSCORE_WARNINGS -Werror)
+endif()
 
 # graspscore_library(<folder> SOURCES ... [DEPS ...] [PRIVATE_DEPS ...])
 # Declares the library graspscore_<folder> with the alias graspscore::<folder>.

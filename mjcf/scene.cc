@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "analyzer/error.h"
+#include "analyzer/fields.h"
 #include "analyzer/json_util.h"
 
 namespace graspscore {
@@ -244,15 +245,40 @@ void Configure(mjModel* m, SceneIds& ids, const ObjectModel& object, const Gripp
   m->actuator_ctrlrange[2 * a + 1] = gripper.max_opening_m;
 }
 
+using namespace ranges;
+
+// The scene's numeric options: read, checked and written from this one list.
+const FieldList<SceneOptions>& SceneFields() {
+  static const FieldList<SceneOptions> fields = {
+      {"table_friction", &SceneOptions::table_friction, kFriction},
+      {"timestep_s", &SceneOptions::timestep_s, {0, 0.01, true, "s"}},
+      {"settle_max_time_s", &SceneOptions::settle_max_time_s, {0, 600, true, "s"}},
+      {"settle_tolerance_m", &SceneOptions::settle_tolerance_m, {0, 100, true, "m"}},
+      {"settle_tolerance_rad", &SceneOptions::settle_tolerance_rad, {0, 3.1416, true, "rad"}},
+      {"settle_min_time_s", &SceneOptions::settle_min_time_s, kTimeS},
+      {"rest_speed_mps", &SceneOptions::rest_speed_mps, {0, 100, true, "m/s"}},
+      {"rest_duration_s", &SceneOptions::rest_duration_s, kTimeS},
+      {"drop_height_m", &SceneOptions::drop_height_m, {0, 10, false, "m"}},
+      {"park_height_m", &SceneOptions::park_height_m, {0, 100, true, "m"}},
+  };
+  return fields;
+}
+
+// The pad's numeric options.
+const FieldList<PadContact>& PadFields() {
+  static const FieldList<PadContact> fields = {
+      {"patch_radius_m", &PadContact::patch_radius_m, {0, 0.1, false, "m"}},
+      {"rolling_friction_m", &PadContact::rolling_friction_m, {0, 0.1, false, "m"}},
+  };
+  return fields;
+}
+
 void CheckOptions(const SceneOptions& o) {
   const std::string where = "scene options";
   if (o.pad.condim != 3 && o.pad.condim != 4 && o.pad.condim != 6)
     ThrowInput(where, "pad.condim", "must be 3, 4 or 6, got " + std::to_string(o.pad.condim));
-  if (!(o.pad.patch_radius_m >= 0)) ThrowInput(where, "pad.patch_radius_m", "must be ≥ 0");
-  if (!(o.pad.rolling_friction_m >= 0)) ThrowInput(where, "pad.rolling_friction_m", "must be ≥ 0");
-  if (!(o.table_friction >= 0)) ThrowInput(where, "table_friction", "must be ≥ 0");
-  if (!(o.timestep_s > 0 && o.timestep_s <= 0.01))
-    ThrowInput(where, "timestep_s", "must be in (0, 0.01], got " + FormatNumber(o.timestep_s));
+  CheckFields(o.pad, PadFields(), where + ": pad");
+  CheckFields(o, SceneFields(), where);
 }
 
 // Largest distance from the object's origin to any point of its geoms [m].
@@ -288,63 +314,37 @@ PadModel PadModelFromName(const std::string& name, const std::string& where,
 SceneOptions SceneOptionsFromJson(const nlohmann::json& j, const std::string& where) {
   SceneOptions o;
   if (!j.is_object()) ThrowInput(where, "", "expected a JSON object, got " + j.dump());
-  static const std::set<std::string> keys = {
-      "pad",           "table_friction", "timestep_s",     "settle_max_time_s", "settle_min_time_s",
-      "rest_speed_mps", "rest_duration_s", "drop_height_m", "park_height_m", "settle_tolerance_m",
-      "settle_tolerance_rad"};
   for (const auto& [k, v] : j.items())
-    if (!keys.count(k)) ThrowInput(where, k, "unknown scene option");
+    if (k != "pad" && !IsField(SceneFields(), k)) ThrowInput(where, k, "unknown scene option");
   if (j.contains("pad")) {
     const nlohmann::json& p = j["pad"];
     const std::string pw = where + ": pad";
     if (!p.is_object()) ThrowInput(where, "pad", "expected a JSON object, got " + p.dump());
-    static const std::set<std::string> pad_keys = {"model", "condim", "patch_radius_m",
-                                                   "rolling_friction_m", "multiccd"};
     for (const auto& [k, v] : p.items())
-      if (!pad_keys.count(k)) ThrowInput(where, "pad." + k, "unknown pad option");
+      if (k != "model" && k != "condim" && k != "multiccd" && !IsField(PadFields(), k))
+        ThrowInput(where, "pad." + k, "unknown pad option");
     if (p.contains("model")) {
       if (!p["model"].is_string()) ThrowInput(where, "pad.model", "expected a string");
       o.pad.model = PadModelFromName(p["model"].get<std::string>(), where, "pad.model");
     }
     o.pad.condim = static_cast<int>(Number(p, "condim", pw, o.pad.condim));
-    o.pad.patch_radius_m = Number(p, "patch_radius_m", pw, o.pad.patch_radius_m);
-    o.pad.rolling_friction_m = Number(p, "rolling_friction_m", pw, o.pad.rolling_friction_m);
+    ReadFields(p, PadFields(), pw, o.pad);
     if (p.contains("multiccd")) {
       if (!p["multiccd"].is_boolean()) ThrowInput(where, "pad.multiccd", "expected true or false");
       o.pad.multiccd = p["multiccd"].get<bool>();
     }
   }
-  o.table_friction = Number(j, "table_friction", where, o.table_friction);
-  o.timestep_s = PositiveNumber(j, "timestep_s", where, o.timestep_s);
-  o.settle_max_time_s = PositiveNumber(j, "settle_max_time_s", where, o.settle_max_time_s);
-  o.settle_tolerance_m = PositiveNumber(j, "settle_tolerance_m", where, o.settle_tolerance_m);
-  o.settle_tolerance_rad = PositiveNumber(j, "settle_tolerance_rad", where, o.settle_tolerance_rad);
-  o.settle_min_time_s = Number(j, "settle_min_time_s", where, o.settle_min_time_s);
-  o.rest_speed_mps = PositiveNumber(j, "rest_speed_mps", where, o.rest_speed_mps);
-  o.rest_duration_s = Number(j, "rest_duration_s", where, o.rest_duration_s);
-  o.drop_height_m = Number(j, "drop_height_m", where, o.drop_height_m);
-  o.park_height_m = PositiveNumber(j, "park_height_m", where, o.park_height_m);
+  ReadFields(j, SceneFields(), where, o);
   CheckOptions(o);
   return o;
 }
 
 nlohmann::json SceneOptionsToJson(const SceneOptions& o) {
-  return {{"pad",
-           {{"model", PadModelName(o.pad.model)},
-            {"condim", o.pad.condim},
-            {"patch_radius_m", o.pad.patch_radius_m},
-            {"rolling_friction_m", o.pad.rolling_friction_m},
-            {"multiccd", o.pad.multiccd}}},
-          {"table_friction", o.table_friction},
-          {"timestep_s", o.timestep_s},
-          {"settle_max_time_s", o.settle_max_time_s},
-          {"settle_tolerance_m", o.settle_tolerance_m},
-          {"settle_tolerance_rad", o.settle_tolerance_rad},
-          {"settle_min_time_s", o.settle_min_time_s},
-          {"rest_speed_mps", o.rest_speed_mps},
-          {"rest_duration_s", o.rest_duration_s},
-          {"drop_height_m", o.drop_height_m},
-          {"park_height_m", o.park_height_m}};
+  nlohmann::json pad = {{"model", PadModelName(o.pad.model)}, {"condim", o.pad.condim}, {"multiccd", o.pad.multiccd}};
+  WriteFields(o.pad, PadFields(), pad);
+  nlohmann::json j = {{"pad", std::move(pad)}};
+  WriteFields(o, SceneFields(), j);
+  return j;
 }
 
 std::map<std::string, std::string> ComposeSceneFiles(const ObjectModel& object,

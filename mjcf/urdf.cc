@@ -1,15 +1,17 @@
 #include "mjcf/urdf.h"
 
-#include <filesystem>
-#include <fstream>
-#include <regex>
-#include <sstream>
+#include <console_bridge/console.h>
 #include <urdf_parser/urdf_parser.h>
+
+#include <filesystem>
+#include <mutex>
+#include <regex>
 
 #include "analyzer/error.h"
 #include "analyzer/json_util.h"
 #include "analyzer/mass_properties.h"
 #include "analyzer/object_io.h"
+#include "analyzer/ranges.h"
 
 namespace graspscore {
 namespace {
@@ -39,20 +41,41 @@ std::filesystem::path ResolveMesh(const std::string& ref, const std::filesystem:
   return p.is_absolute() ? p : dir / p;
 }
 
-std::string ReadText(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) ThrowInput(path, "", "cannot open file");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
+// Keeps urdfdom's messages (console_bridge) instead of printing them.
+class KeptMessages : public console_bridge::OutputHandler {
+ public:
+  void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
+    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR && first_error.empty()) first_error = text;
+  }
+  std::string first_error;
+};
+
+// urdfdom's parse of `xml`; its first error (if any) in `error`. urdfdom's handler is global.
+urdf::ModelInterfaceSharedPtr ParseQuietly(const std::string& xml, std::string& error) {
+  static std::mutex mutex;
+  std::lock_guard<std::mutex> lock(mutex);
+  KeptMessages kept;
+  console_bridge::useOutputHandler(&kept);
+  urdf::ModelInterfaceSharedPtr model;
+  try {
+    model = urdf::parseURDF(xml);
+  } catch (const std::exception& e) {
+    kept.first_error = e.what();
+  }
+  console_bridge::restorePreviousOutputHandler();
+  error = kept.first_error;
+  return model;
 }
 
 }  // namespace
 
 ObjectModel LoadUrdfObject(const std::string& path, std::optional<double> mass_kg) {
-  const std::string xml = ReadText(path);
-  const urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(xml);
-  if (!model) ThrowInput(path, "", "not a valid URDF (urdfdom could not parse it)");
+  CheckRegularFile(path);
+  const std::string xml = ReadTextFile(path);
+  std::string error;
+  const urdf::ModelInterfaceSharedPtr model = ParseQuietly(xml, error);
+  if (!model || !error.empty())
+    ThrowInput(path, "", "not a valid URDF: " + (error.empty() ? "urdfdom could not parse it" : error));
   if (model->links_.size() != 1)
     ThrowInput(path, "robot", "expected exactly one link, got " + std::to_string(model->links_.size()));
   const urdf::LinkConstSharedPtr link = model->getRoot();
@@ -75,8 +98,7 @@ ObjectModel LoadUrdfObject(const std::string& path, std::optional<double> mass_k
     } catch (const std::exception&) {
       ThrowInput(path, "contact.lateral_friction", "expected a number, got \"" + match[1].str() + "\"");
     }
-    if (!(object.friction >= 0))
-      ThrowInput(path, "contact.lateral_friction", "must be ≥ 0, got " + match[1].str());
+    CheckRange(object.friction, ranges::kFriction, path, "contact.lateral_friction");
   }
 
   for (size_t c = 0; c < link->collision_array.size(); ++c) {
@@ -135,12 +157,10 @@ ObjectModel LoadUrdfObject(const std::string& path, std::optional<double> mass_k
 
   std::optional<double> mass = mass_kg;
   if (!mass) {
-    if (!link->inertial || !(link->inertial->mass > 0))
-      ThrowInput(where, "inertial.mass", "missing or not > 0 (give --mass)");
-    mass = link->inertial->mass;
+    if (!link->inertial) ThrowInput(where, "inertial.mass", "missing (give --mass)");
+    mass = CheckRange(link->inertial->mass, ranges::kMassKg, where, "inertial.mass");
   }
-  ComputeMassProperties(object, mass);
-  object.X_WO = DefaultRestingPose(object);
+  FinishObject(object, mass, where);
   return object;
 }
 

@@ -73,8 +73,7 @@ void CheckSameGrasps(const std::vector<Grasp>& now, const std::vector<Grasp>& be
 
 PipelineResult RunPipeline(const ObjectModel& object, const PipelineOptions& o, const std::string& out_dir) {
   const auto t0 = Clock::now();
-  if (out_dir.empty()) ThrowInput("--out", "", "an output folder is required");
-  fs::create_directories(out_dir);
+  CreateOutputDir(out_dir);
   const fs::path dir(out_dir);
   const auto path = [&](const char* name) { return (dir / name).string(); };
   const auto log = [&](const std::string& s) {

@@ -267,22 +267,6 @@ std::string HtmlEscape(std::string_view text) {
   return out;
 }
 
-std::string FormatSig(double v, int digits) {
-  if (std::isnan(v)) return "\xE2\x80\x93";
-  if (std::isinf(v)) return v > 0 ? "\xE2\x88\x9E" : "\xE2\x88\x92\xE2\x88\x9E";
-  char s[48];
-  std::snprintf(s, sizeof s, "%.*g", digits, v);
-  return s;
-}
-
-std::string FormatFixed(double v, int decimals) {
-  if (std::isnan(v)) return "\xE2\x80\x93";
-  if (std::isinf(v)) return v > 0 ? "\xE2\x88\x9E" : "\xE2\x88\x92\xE2\x88\x9E";
-  char s[64];
-  std::snprintf(s, sizeof s, "%.*f", decimals, v);
-  return s;
-}
-
 std::string ScatterSvg(const ScatterPlot& plot) {
   const std::vector<const ScatterPoint*> shown = DrawablePoints(plot);
   const PlotFrame frame(plot, PlotRanges(plot, shown));

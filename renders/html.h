@@ -6,18 +6,14 @@
 #include <string_view>
 #include <vector>
 
+#include "analyzer/json_util.h"
+
 namespace graspscore {
 
 // Text safe inside HTML elements and quoted attributes: & < > " ' become entities, control
 // characters other than tab and newline are dropped, and bytes that are not valid UTF-8
 // become U+FFFD.
 std::string HtmlEscape(std::string_view text);
-
-// A number with `digits` significant digits ("%.*g"); "–" for NaN and "∞" for infinities.
-std::string FormatSig(double v, int digits = 3);
-
-// A number with `decimals` digits after the point ("%.*f"); "–" for NaN.
-std::string FormatFixed(double v, int decimals);
 
 // One point of a scatter plot.
 struct ScatterPoint {

@@ -13,6 +13,7 @@
 
 #include "analyzer/calibration.h"
 #include "analyzer/error.h"
+#include "analyzer/json_util.h"
 #include "analyzer/torque.h"
 #include "renders/filmstrip.h"
 #include "renders/html.h"
@@ -307,9 +308,7 @@ std::string ObjectName(const Analysis& analysis) {
 
 // Creates the report's folder (and its parents) when needed.
 std::filesystem::path MakeReportFolder(const std::string& out_dir) {
-  std::error_code ec;
-  std::filesystem::create_directories(out_dir, ec);
-  if (ec) ThrowInput(out_dir, "", "cannot create the report folder: " + ec.message());
+  CreateOutputDir(out_dir);
   return std::filesystem::path(out_dir);
 }
 
@@ -991,38 +990,7 @@ std::string PageHtml(const ReportData& data, const ReportImages& images,
   return h;
 }
 
-// Writes `text` to `path` through a temporary file, so that no reader sees half a page.
-void WriteAtomically(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
-  std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-  if (!out) ThrowInput(path, "", "cannot write the report");
-  out << text;
-  out.close();
-  if (!out) ThrowInput(path, "", "cannot write the report");
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) ThrowInput(path, "", "cannot write the report: " + ec.message());
-}
-
 }  // namespace
-
-std::vector<RolloutRecord> RolloutRecords(const std::vector<RolloutResult>& results) {
-  std::vector<RolloutRecord> records;
-  records.reserve(results.size());
-  for (const RolloutResult& r : results) {
-    RolloutRecord rec;
-    rec.grasp_id = r.grasp_id;
-    rec.test = r.test.kind;
-    rec.direction_deg = DirectionDeg(r.test).value_or(0.0);
-    rec.outcome = r.outcome;
-    rec.rotation_rad = r.rotation_rad;
-    rec.max_rotation_rad = r.max_rotation_rad;
-    rec.slip_m = r.slip_m;
-    rec.line = static_cast<int>(records.size()) + 1;
-    records.push_back(std::move(rec));
-  }
-  return records;
-}
 
 ReportSummary WriteReport(const ReportInput& input, const ReportOptions& options,
                           const std::string& out_dir, RenderContext* context) {
@@ -1037,7 +1005,7 @@ ReportSummary WriteReport(const ReportInput& input, const ReportOptions& options
     images = RenderImages(data, context, dir, summary);
   else if (options.images)
     summary.notes.push_back("no compiled scene of the object: images and filmstrips are left out");
-  WriteAtomically(summary.index_html, PageHtml(data, images, summary.notes));
+  WriteFileAtomically(summary.index_html, PageHtml(data, images, summary.notes));
   summary.total_ms = MsSince(start);
   return summary;
 }

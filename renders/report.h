@@ -54,10 +54,6 @@ struct ReportSummary {
   std::vector<std::string> notes;   // what the report had to leave out, and why
 };
 
-// The records of rollouts run in this process, as ReadRollouts would give them back from the
-// file the batch runner writes (lines numbered from 1 in order).
-std::vector<RolloutRecord> RolloutRecords(const std::vector<RolloutResult>& results);
-
 // Writes DIR/index.html and its images (DIR is created if needed). Renders with `context`
 // when given, else with a RenderContext of options.render made for the call. Throws
 // InputError for a missing analysis or an unwritable DIR, RenderError when rendering fails.

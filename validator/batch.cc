@@ -121,80 +121,63 @@ nlohmann::json RolloutToJson(const RolloutResult& r, const RecordContext& contex
   return j;
 }
 
+namespace {
+
+// The key of one complete record line (nullopt for a header line).
+std::optional<std::string> KeyOfLine(const nlohmann::json& j, const std::string& where) {
+  if (j.contains("schema")) CheckSchema(j, "graspscore.rollout/1", where);
+  if (!j.contains("grasp_id")) return std::nullopt;  // a header line
+  const nlohmann::json& id = j["grasp_id"];
+  const std::string grasp = id.is_string() ? id.get<std::string>() : id.dump();
+  const std::string test = RequiredString(j, "test", where);
+  if (test == "critical") {
+    const auto load = ParseCriticalLoad(j.value("load", ""));
+    if (!load) ThrowInput(where, "load", "expected \"weight\", \"couple\" or \"friction\"");
+    std::string couple;
+    if (*load == CriticalLoadKind::kCouple) {
+      couple = j.value("axis", "");
+      if (!CoupleAxis(couple))
+        ThrowInput(where, "axis", "expected a couple axis (\"+x\", ..., \"+x-y\"), got \"" + couple + "\"");
+    }
+    std::optional<double> deg;
+    if (*load == CriticalLoadKind::kFriction) deg = Number(j, "direction_deg", where, 0.0);
+    return CriticalKey(grasp, *load, couple, deg);
+  }
+  const auto kind = ParseTestKind(test);
+  if (!kind) ThrowInput(where, "test", "expected \"lift\", \"hold\" or \"slide\", got \"" + test + "\"");
+  std::optional<double> deg;
+  if (*kind == TestKind::kSlide) deg = RequiredNumber(j, "direction_deg", where);
+  return RecordKey(grasp, *kind, deg);
+}
+
+}  // namespace
+
+std::vector<RolloutRecord> RolloutRecords(const std::vector<RolloutResult>& results) {
+  std::vector<RolloutRecord> records;
+  records.reserve(results.size());
+  for (const RolloutResult& r : results) {
+    RolloutRecord rec;
+    rec.grasp_id = r.grasp_id;
+    rec.test = r.test.kind;
+    rec.direction_deg = DirectionDeg(r.test).value_or(0.0);
+    rec.outcome = r.outcome;
+    rec.rotation_rad = r.rotation_rad;
+    rec.max_rotation_rad = r.max_rotation_rad;
+    rec.slip_m = r.slip_m;
+    rec.line = static_cast<int>(records.size()) + 1;
+    records.push_back(std::move(rec));
+  }
+  return records;
+}
+
 std::set<std::string> ReadDoneKeys(const std::string& path) {
   std::set<std::string> keys;
   if (!std::filesystem::exists(path)) return keys;
-  std::string text;
-  {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) ThrowInput(path, "", "cannot open file");
-    std::ostringstream s;
-    s << in.rdbuf();
-    text = s.str();
-  }
-  // A run killed while writing leaves a last line without its newline: drop it.
-  const size_t complete = text.rfind('\n') == std::string::npos ? 0 : text.rfind('\n') + 1;
-  if (complete < text.size()) {
-    std::filesystem::resize_file(path, complete);
-    text.resize(complete);
-  }
-  std::istringstream lines(text);
-  std::string line;
-  for (int n = 1; std::getline(lines, line); ++n) {
-    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
-    const std::string where = path + ": line " + std::to_string(n);
-    nlohmann::json j;
-    try {
-      j = nlohmann::json::parse(line);
-    } catch (const nlohmann::json::exception& e) {
-      ThrowInput(where, "", std::string("malformed JSON: ") + e.what());
-    }
-    if (!j.is_object()) ThrowInput(where, "", "expected a JSON object");
-    if (j.contains("schema")) CheckSchema(j, "graspscore.rollout/1", where);
-    if (!j.contains("grasp_id")) continue;  // a header line
-    const nlohmann::json& id = j["grasp_id"];
-    const std::string grasp = id.is_string() ? id.get<std::string>() : id.dump();
-    const nlohmann::json& test = Require(j, "test", where, "");
-    if (!test.is_string()) ThrowInput(where, "test", "expected a string, got " + test.dump());
-    if (test == "critical") {
-      const auto load = ParseCriticalLoad(j.value("load", ""));
-      if (!load) ThrowInput(where, "load", "expected \"weight\", \"couple\" or \"friction\"");
-      std::string couple;
-      if (*load == CriticalLoadKind::kCouple) {
-        couple = j.value("axis", "");
-        if (!CoupleAxis(couple)) ThrowInput(where, "axis", "expected a couple axis (\"+x\", ..., \"+x-y\"), got \"" + couple + "\"");
-      }
-      std::optional<double> deg;
-      if (*load == CriticalLoadKind::kFriction) deg = Number(j, "direction_deg", where, 0.0);
-      keys.insert(CriticalKey(grasp, *load, couple, deg));
-      continue;
-    }
-    const auto kind = ParseTestKind(test.get<std::string>());
-    if (!kind) ThrowInput(where, "test", "expected \"lift\", \"hold\" or \"slide\", got " + test.dump());
-    std::optional<double> deg;
-    if (*kind == TestKind::kSlide) {
-      const nlohmann::json& d = Require(j, "direction_deg", where, "");
-      if (!d.is_number()) ThrowInput(where, "direction_deg", "expected a number, got " + d.dump());
-      deg = d.get<double>();
-    }
-    keys.insert(RecordKey(grasp, *kind, deg));
-  }
+  ForEachJsonLine(path, PartialLine::kRemoveFromFile,
+                  [&](const nlohmann::json& j, int, const std::string& where) {
+                    if (auto key = KeyOfLine(j, where)) keys.insert(*key);
+                  });
   return keys;
-}
-
-RolloutWriter::RolloutWriter(const std::string& path, bool append) : path_(path) {
-  file_ = std::fopen(path.c_str(), append ? "ab" : "wb");
-  if (file_ == nullptr) ThrowInput(path, "", "cannot open for writing");
-}
-
-RolloutWriter::~RolloutWriter() {
-  if (file_ != nullptr) std::fclose(file_);
-}
-
-void RolloutWriter::Write(const nlohmann::json& record) {
-  const std::string line = record.dump() + '\n';
-  if (std::fwrite(line.data(), 1, line.size(), file_) != line.size() || std::fflush(file_) != 0)
-    ThrowInput(path_, "", "write failed");
 }
 
 BatchSummary RunBatch(const Scene& scene, const ValidatorParams& params,
@@ -295,7 +278,7 @@ BatchSummary RunBatchToFile(const Scene& scene, const ValidatorParams& params,
                             const std::function<void(const RolloutResult&)>& also) {
   const bool append = resume && std::filesystem::exists(path);
   if (append) options.skip = ReadDoneKeys(path);
-  RolloutWriter writer(path, append);
+  JsonLinesWriter writer(path, append);
   if (!append || std::filesystem::file_size(path) == 0)
     writer.Write({{"schema", "graspscore.rollout/1"},
                   {"object", scene.object.name},

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "analyzer/agreement.h"
 #include "analyzer/grasp.h"
 #include "mjcf/scene.h"
 #include "validator/params.h"
@@ -76,27 +77,15 @@ struct RecordContext {
 // A graspscore.rollout/1 record (one JSON line).
 nlohmann::json RolloutToJson(const RolloutResult& r, const RecordContext& context);
 
+// The records of rollouts run in this process, as ReadRollouts would give them back from the
+// file the batch runner writes (lines numbered from 1 in order).
+std::vector<RolloutRecord> RolloutRecords(const std::vector<RolloutResult>& results);
+
 // Reads the RecordKeys of the complete records of an existing rollouts file (for --resume).
 // A last line cut short by a killed run is removed from the file. Other bad lines are
 // InputErrors naming the file and line. A missing file gives an empty set.
 std::set<std::string> ReadDoneKeys(const std::string& path);
 
-// Appends JSON lines to a file, flushing after each so that a killed run keeps them.
-class RolloutWriter {
- public:
-  // Opens `path` for appending (append = true) or truncates it. Throws InputError.
-  RolloutWriter(const std::string& path, bool append);
-  ~RolloutWriter();
-  RolloutWriter(const RolloutWriter&) = delete;
-  RolloutWriter& operator=(const RolloutWriter&) = delete;
-
-  // Writes one record as a line and flushes.
-  void Write(const nlohmann::json& record);
-
- private:
-  std::string path_;
-  std::FILE* file_ = nullptr;
-};
 
 // Runs the batch into a rollouts file: a header line (schema, object, pad model, how the
 // object settled) when the file is new or empty, then every record as it finishes. With

@@ -7,68 +7,65 @@
 #include <vector>
 
 #include "analyzer/error.h"
+#include "analyzer/fields.h"
 #include "analyzer/json_util.h"
 
 namespace graspscore {
 namespace {
 
-using DoubleField = std::pair<const char*, double ValidatorParams::*>;
+using namespace ranges;
 
-const std::vector<DoubleField>& DoubleFields() {
-  static const std::vector<DoubleField> fields = {
-      {"approach_distance_m", &ValidatorParams::approach_distance_m},
-      {"approach_speed_mps", &ValidatorParams::approach_speed_mps},
-      {"approach_clearance_m", &ValidatorParams::approach_clearance_m},
-      {"infeasible_penetration_m", &ValidatorParams::infeasible_penetration_m},
-      {"close_speed_mps", &ValidatorParams::close_speed_mps},
-      {"close_min_time_s", &ValidatorParams::close_min_time_s},
-      {"close_max_time_s", &ValidatorParams::close_max_time_s},
-      {"close_still_speed_mps", &ValidatorParams::close_still_speed_mps},
-      {"close_still_time_s", &ValidatorParams::close_still_time_s},
-      {"settle_time_s", &ValidatorParams::settle_time_s},
-      {"ramp_time_s", &ValidatorParams::ramp_time_s},
-      {"test_ramp_time_s", &ValidatorParams::test_ramp_time_s},
-      {"hold_load_ramp_s", &ValidatorParams::hold_load_ramp_s},
-      {"lift_height_m", &ValidatorParams::lift_height_m},
-      {"lift_speed_mps", &ValidatorParams::lift_speed_mps},
-      {"lift_hold_s", &ValidatorParams::lift_hold_s},
-      {"hold_time_s", &ValidatorParams::hold_time_s},
-      {"table_away_m", &ValidatorParams::table_away_m},
-      {"slide_distance_m", &ValidatorParams::slide_distance_m},
-      {"slide_speed_mps", &ValidatorParams::slide_speed_mps},
-      {"slide_hold_s", &ValidatorParams::slide_hold_s},
-      {"rotated_rad", &ValidatorParams::rotated_rad},
-      {"slipped_m", &ValidatorParams::slipped_m},
-      {"dropped_slip_m", &ValidatorParams::dropped_slip_m},
-      {"dropped_no_contact_s", &ValidatorParams::dropped_no_contact_s},
-      {"drop_confirm_s", &ValidatorParams::drop_confirm_s},
-      {"rest_window_s", &ValidatorParams::rest_window_s},
-      {"rest_rotation_rate_radps", &ValidatorParams::rest_rotation_rate_radps},
-      {"rest_slip_rate_mps", &ValidatorParams::rest_slip_rate_mps},
-      {"min_score_rotation_rad", &ValidatorParams::min_score_rotation_rad},
-      {"critical_time_constant_s", &ValidatorParams::critical_time_constant_s},
-      {"critical_relax_s", &ValidatorParams::critical_relax_s},
-      {"critical_search_time_constant_s", &ValidatorParams::critical_search_time_constant_s},
-      {"critical_search_rad", &ValidatorParams::critical_search_rad},
-      {"critical_restart_share", &ValidatorParams::critical_restart_share},
-      {"critical_weight_start", &ValidatorParams::critical_weight_start},
-      {"critical_weight_max", &ValidatorParams::critical_weight_max},
-      {"critical_couple_start_Nm", &ValidatorParams::critical_couple_start_Nm},
-      {"critical_couple_max_Nm", &ValidatorParams::critical_couple_max_Nm},
-      {"critical_friction_start", &ValidatorParams::critical_friction_start},
-      {"critical_friction_max", &ValidatorParams::critical_friction_max},
-      {"pose_noise_m", &ValidatorParams::pose_noise_m},
-      {"pose_noise_rad", &ValidatorParams::pose_noise_rad},
+const FieldList<ValidatorParams>& DoubleFields() {
+  static const FieldList<ValidatorParams> fields = {
+      {"approach_distance_m", &ValidatorParams::approach_distance_m, kDistanceM},
+      {"approach_speed_mps", &ValidatorParams::approach_speed_mps, kRatePerS},
+      {"approach_clearance_m", &ValidatorParams::approach_clearance_m, kDistanceM},
+      {"infeasible_penetration_m", &ValidatorParams::infeasible_penetration_m, kDistanceM},
+      {"close_speed_mps", &ValidatorParams::close_speed_mps, kRatePerS},
+      {"close_min_time_s", &ValidatorParams::close_min_time_s, kTimeS},
+      {"close_max_time_s", &ValidatorParams::close_max_time_s, kTimeS},
+      {"close_still_speed_mps", &ValidatorParams::close_still_speed_mps, kRatePerS},
+      {"close_still_time_s", &ValidatorParams::close_still_time_s, kTimeS},
+      {"settle_time_s", &ValidatorParams::settle_time_s, kTimeS},
+      {"ramp_time_s", &ValidatorParams::ramp_time_s, kTimeS},
+      {"test_ramp_time_s", &ValidatorParams::test_ramp_time_s, kTimeS},
+      {"hold_load_ramp_s", &ValidatorParams::hold_load_ramp_s, kTimeS},
+      {"lift_height_m", &ValidatorParams::lift_height_m, kDistanceM},
+      {"lift_speed_mps", &ValidatorParams::lift_speed_mps, kRatePerS},
+      {"lift_hold_s", &ValidatorParams::lift_hold_s, kTimeS},
+      {"hold_time_s", &ValidatorParams::hold_time_s, kTimeS},
+      {"table_away_m", &ValidatorParams::table_away_m, kDistanceM},
+      {"slide_distance_m", &ValidatorParams::slide_distance_m, kDistanceM},
+      {"slide_speed_mps", &ValidatorParams::slide_speed_mps, kRatePerS},
+      {"slide_hold_s", &ValidatorParams::slide_hold_s, kTimeS},
+      {"rotated_rad", &ValidatorParams::rotated_rad, kAngleRad},
+      {"slipped_m", &ValidatorParams::slipped_m, kDistanceM},
+      {"dropped_slip_m", &ValidatorParams::dropped_slip_m, kDistanceM},
+      {"dropped_no_contact_s", &ValidatorParams::dropped_no_contact_s, kTimeS},
+      {"drop_confirm_s", &ValidatorParams::drop_confirm_s, kTimeS},
+      {"rest_window_s", &ValidatorParams::rest_window_s, kTimeS},
+      {"rest_rotation_rate_radps", &ValidatorParams::rest_rotation_rate_radps, kRatePerS},
+      {"rest_slip_rate_mps", &ValidatorParams::rest_slip_rate_mps, kRatePerS},
+      {"min_score_rotation_rad", &ValidatorParams::min_score_rotation_rad, kAngleRad},
+      {"critical_time_constant_s", &ValidatorParams::critical_time_constant_s, kTimeS},
+      {"critical_relax_s", &ValidatorParams::critical_relax_s, kTimeS},
+      {"critical_search_time_constant_s", &ValidatorParams::critical_search_time_constant_s, kTimeS},
+      {"critical_search_rad", &ValidatorParams::critical_search_rad, kAngleRad},
+      {"critical_restart_share", &ValidatorParams::critical_restart_share, kUnit},
+      {"critical_weight_start", &ValidatorParams::critical_weight_start, kWeightMultiple},
+      {"critical_weight_max", &ValidatorParams::critical_weight_max, kWeightMultiple},
+      {"critical_couple_start_Nm", &ValidatorParams::critical_couple_start_Nm, kTorqueNm},
+      {"critical_couple_max_Nm", &ValidatorParams::critical_couple_max_Nm, kTorqueNm},
+      {"critical_friction_start", &ValidatorParams::critical_friction_start, kFriction},
+      {"critical_friction_max", &ValidatorParams::critical_friction_max, kFriction},
+      {"pose_noise_m", &ValidatorParams::pose_noise_m, kDistanceM},
+      {"pose_noise_rad", &ValidatorParams::pose_noise_rad, kAngleRad},
   };
   return fields;
 }
 
 void Positive(double v, const std::string& where, const char* field) {
   if (!(v > 0)) ThrowInput(where, field, "must be > 0, got " + FormatNumber(v));
-}
-
-void NonNegative(double v, const std::string& where, const char* field) {
-  if (!(v >= 0)) ThrowInput(where, field, "must be ≥ 0, got " + FormatNumber(v));
 }
 
 }  // namespace
@@ -100,7 +97,7 @@ void CheckValidatorParams(const ValidatorParams& p, const std::string& where) {
       ThrowInput(where, name, "must be finite and above the ramp's start (" + FormatNumber(lo) + "), got " +
                                   FormatNumber(hi));
   }
-  for (const auto& [name, member] : DoubleFields()) NonNegative(p.*member, where, name);
+  CheckFields(p, DoubleFields(), where);
   if (p.approach_checks < 0)
     ThrowInput(where, "approach_checks", "must be ≥ 0, got " + std::to_string(p.approach_checks));
 }
@@ -110,10 +107,10 @@ ValidatorParams ValidatorParamsFromJson(const nlohmann::json& j, const std::stri
   ValidatorParams p;
   for (const auto& [key, value] : j.items()) {
     bool known = key == "approach_checks" || key == "stop_when_decided" || key == "schema";
-    for (const auto& [name, member] : DoubleFields()) known = known || key == name;
+    known = known || IsField(DoubleFields(), key);
     if (!known) ThrowInput(where, key, "unknown validator parameter");
   }
-  for (const auto& [name, member] : DoubleFields()) p.*member = Number(j, name, where, p.*member);
+  ReadFields(j, DoubleFields(), where, p);
   if (j.contains("approach_checks")) {
     if (!j["approach_checks"].is_number_integer())
       ThrowInput(where, "approach_checks", "expected an integer, got " + j["approach_checks"].dump());
@@ -130,7 +127,7 @@ ValidatorParams ValidatorParamsFromJson(const nlohmann::json& j, const std::stri
 
 nlohmann::json ValidatorParamsToJson(const ValidatorParams& p) {
   nlohmann::json j = nlohmann::json::object();
-  for (const auto& [name, member] : DoubleFields()) j[name] = p.*member;
+  WriteFields(p, DoubleFields(), j);
   j["approach_checks"] = p.approach_checks;
   j["stop_when_decided"] = p.stop_when_decided;
   return j;

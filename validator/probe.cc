@@ -29,28 +29,6 @@ double Millis(std::chrono::steady_clock::time_point since) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - since).count();
 }
 
-const nlohmann::json& Field(const nlohmann::json& j, const char* key, const std::string& where) {
-  return Require(j, key, where, "");
-}
-
-double NumberField(const nlohmann::json& j, const char* key, const std::string& where) {
-  const nlohmann::json& v = Field(j, key, where);
-  if (!v.is_number()) ThrowInput(where, key, "expected a number, got " + v.dump());
-  return v.get<double>();
-}
-
-std::string StringField(const nlohmann::json& j, const char* key, const std::string& where) {
-  const nlohmann::json& v = Field(j, key, where);
-  if (!v.is_string()) ThrowInput(where, key, "expected a string, got " + v.dump());
-  return v.get<std::string>();
-}
-
-bool BoolField(const nlohmann::json& j, const char* key, const std::string& where) {
-  const nlohmann::json& v = Field(j, key, where);
-  if (!v.is_boolean()) ThrowInput(where, key, "expected true or false, got " + v.dump());
-  return v.get<bool>();
-}
-
 // The probe's ramps in canonical order.
 std::vector<CriticalSpec> RampsOf(const ProbeParams& p) {
   std::vector<CriticalSpec> out;
@@ -85,7 +63,7 @@ ProbeParams ProbeParamsFromJson(const nlohmann::json& j, const std::string& wher
       p.axes[static_cast<size_t>(it - std::begin(kAxisNames))] = true;
     }
   }
-  if (j.contains("both_signs")) p.both_signs = BoolField(j, "both_signs", where);
+  if (j.contains("both_signs")) p.both_signs = RequiredBool(j, "both_signs", where);
   CheckProbeParams(p, where);
   return p;
 }
@@ -243,68 +221,36 @@ GraspProbe GraspProbeFromJson(const nlohmann::json& j, const std::string& where)
   if (!j.is_object()) ThrowInput(where, "", "expected a JSON object");
   CheckSchema(j, "graspscore.probe/1", where);
   GraspProbe p;
-  p.object = StringField(j, "object", where);
-  p.grasp_id = StringField(j, "grasp_id", where);
-  p.feasible = BoolField(j, "feasible", where);
-  const std::string outcome = StringField(j, "outcome", where);
+  p.object = RequiredString(j, "object", where);
+  p.grasp_id = RequiredString(j, "grasp_id", where);
+  p.feasible = RequiredBool(j, "feasible", where);
+  const std::string outcome = RequiredString(j, "outcome", where);
   const auto o = ParseOutcome(outcome);
   if (!o) ThrowInput(where, "outcome", "unknown outcome \"" + outcome + "\"");
   p.outcome = *o;
-  p.reason = StringField(j, "reason", where);
-  p.opening_m = NumberField(j, "opening_m", where);
-  p.wall_ms = NumberField(j, "wall_ms", where);
-  const nlohmann::json& ramps = Field(j, "ramps", where);
+  p.reason = RequiredString(j, "reason", where);
+  p.opening_m = RequiredNumber(j, "opening_m", where);
+  p.wall_ms = RequiredNumber(j, "wall_ms", where);
+  const nlohmann::json& ramps = Require(j, "ramps", where);
   if (!ramps.is_array()) ThrowInput(where, "ramps", "expected an array");
   for (size_t k = 0; k < ramps.size(); ++k) {
     const nlohmann::json& rj = ramps[k];
     const std::string w = where + ": ramps[" + std::to_string(k) + "]";
     RampResult r;
-    const std::string axis = StringField(rj, "axis", w);
+    const std::string axis = RequiredString(rj, "axis", w);
     const auto it = std::find(std::begin(kAxisNames), std::end(kAxisNames), axis);
     if (it == std::end(kAxisNames)) ThrowInput(w, "axis", "expected \"x\", \"y\" or \"z\", got \"" + axis + "\"");
     r.axis = static_cast<int>(it - std::begin(kAxisNames));
-    r.sign = NumberField(rj, "sign", w) < 0 ? -1 : 1;
-    r.turned = BoolField(rj, "turned", w);
-    r.trigger = StringField(rj, "trigger", w);
-    r.reason = StringField(rj, "reason", w);
-    r.onset_Nm = NumberField(rj, "onset_Nm", w);
-    r.tau_G = Vec3FromJson(Field(rj, "tau_G", w), w, "tau_G");
-    r.steps = static_cast<int>(NumberField(rj, "steps", w));
+    r.sign = RequiredNumber(rj, "sign", w) < 0 ? -1 : 1;
+    r.turned = RequiredBool(rj, "turned", w);
+    r.trigger = RequiredString(rj, "trigger", w);
+    r.reason = RequiredString(rj, "reason", w);
+    r.onset_Nm = RequiredNumber(rj, "onset_Nm", w);
+    r.tau_G = Vec3FromJson(Require(rj, "tau_G", w), w, "tau_G");
+    r.steps = static_cast<int>(RequiredNumber(rj, "steps", w));
     p.ramps.push_back(std::move(r));
   }
   return p;
-}
-
-std::vector<GraspProbe> ReadProbeLines(const std::string& path) {
-  std::vector<GraspProbe> out;
-  if (!std::filesystem::exists(path)) return out;
-  std::string text;
-  {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) ThrowInput(path, "", "cannot open file");
-    std::ostringstream s;
-    s << in.rdbuf();
-    text = s.str();
-  }
-  const size_t complete = text.rfind('\n') == std::string::npos ? 0 : text.rfind('\n') + 1;
-  if (complete < text.size()) {
-    std::filesystem::resize_file(path, complete);
-    text.resize(complete);
-  }
-  std::istringstream lines(text);
-  std::string line;
-  for (int n = 1; std::getline(lines, line); ++n) {
-    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
-    const std::string where = path + ": line " + std::to_string(n);
-    nlohmann::json j;
-    try {
-      j = nlohmann::json::parse(line);
-    } catch (const nlohmann::json::exception& e) {
-      ThrowInput(where, "", std::string("malformed JSON: ") + e.what());
-    }
-    out.push_back(GraspProbeFromJson(j, where));
-  }
-  return out;
 }
 
 nlohmann::json ProbeSummaryToJson(const std::array<AxisSummary, 3>& summary) {

@@ -112,10 +112,6 @@ nlohmann::json GraspProbeToJson(const GraspProbe& p);
 // Reads a GraspProbeToJson document back; errors name `where`.
 GraspProbe GraspProbeFromJson(const nlohmann::json& j, const std::string& where);
 
-// Reads a probe JSON-lines file (GraspProbeToJson per line). A last line cut short by a
-// killed run is removed from the file. A missing file gives no probes.
-std::vector<GraspProbe> ReadProbeLines(const std::string& path);
-
 // {x: {n, censored, excluded, median_Nm, ...}, y: ..., z: ...}.
 nlohmann::json ProbeSummaryToJson(const std::array<AxisSummary, 3>& summary);
 

@@ -321,7 +321,7 @@ bool RolloutRunner::TakeGrasp(const Grasp& grasp, PreparedGrasp& out) {
   const Pose X_OG = scene_.X_WO_settled.inverse() * out.X_WG;  // pose noise included
   const Feasibility f =
       CheckApproach(object_at_rest_, bounds_, scene_.gripper, X_OG, grasp.width_m, p_.Approach());
-  if (!f.feasible) return Fail(out, Outcome::kInfeasible, f.reason + " (" + f.detail + ")");
+  if (!f.feasible) return Fail(out, Outcome::kInfeasible, f.Reason() + " (" + f.detail + ")");
 
   int steps = Approach(out.X_WG, f.opening_m);
   steps += Close(f.opening_m);

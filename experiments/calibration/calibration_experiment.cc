@@ -32,13 +32,6 @@ constexpr double kTauTolerance = 0.10;  // target: calibrated within 10 % of the
 
 double Seconds(Clock::time_point since) { return std::chrono::duration<double>(Clock::now() - since).count(); }
 
-std::string Fixed(double v, int digits = 2) {
-  if (!std::isfinite(v)) return "n/a";
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
-  return buf;
-}
-
 double Num(const nlohmann::json& j) { return j.is_number() ? j.get<double>() : std::nan(""); }
 
 // What on disk depends on: a rerun into the same folder must use the same.
@@ -192,7 +185,7 @@ std::vector<ObjectRun> RunObjects(const CalibrationExperimentOptions& o, const G
     po.progress = [&](const BatchProgress& p) {
       if (o.progress)
         o.progress(prefix + object.name + ": " + std::to_string(p.rollouts_done) + "/" +
-                   std::to_string(p.rollouts_total) + " rollouts, " + Fixed(p.elapsed_s, 0) + " s");
+                   std::to_string(p.rollouts_total) + " rollouts, " + FormatFixed(p.elapsed_s, 0) + " s");
     };
     const PipelineResult pr = RunPipeline(object, po, odir.string());
     rollouts_now += pr.rollouts_run;
@@ -207,7 +200,7 @@ std::vector<ObjectRun> RunObjects(const CalibrationExperimentOptions& o, const G
     if (o.log) {
       o.log(prefix + object.name + ": " + std::to_string(run.grasps) + " grasps, " +
             std::to_string(pr.rollouts.records.size() + pr.rollouts.critical.size()) + " rollouts (" +
-            std::to_string(pr.rollouts_run) + " run now), " + Fixed(Seconds(t0), 0) + " s");
+            std::to_string(pr.rollouts_run) + " run now), " + FormatFixed(Seconds(t0), 0) + " s");
       for (const std::string& n : pr.notes) o.log("      " + n);
     }
     runs.push_back(std::move(run));
@@ -292,13 +285,13 @@ std::vector<std::string> SharedYcbObjects() {
 
 nlohmann::json RunCalibrationExperiment(const CalibrationExperimentOptions& o) {
   const auto start = Clock::now();
-  if (o.out_dir.empty()) ThrowInput("--out", "", "an output folder is required");
+  CreateOutputDir(o.out_dir);
   if (o.count < 1) ThrowInput("--count", "", "must be ≥ 1, got " + std::to_string(o.count));
   CheckValidatorParams(o.validator, "validator parameters");
   const GripperSpec gripper = o.gripper ? *o.gripper : DefaultGripperSpec();
   const std::vector<std::string> names = ResolveObjects(o.objects);
   const fs::path dir(o.out_dir);
-  fs::create_directories(dir / "objects");
+  CreateOutputDir((dir / "objects").string());
   CheckOrWriteSettings(dir, Settings(o, gripper, names));
 
   std::int64_t rollouts_now = 0;
@@ -385,29 +378,29 @@ std::string CalibrationMarkdown(const nlohmann::json& r) {
   md << "# Calibration on held-out objects\n\n`" << r["command"].get<std::string>() << "`\n\n"
      << r["objects"].size() << " objects, " << r["grasps_per_object"].get<int>() << " proposed grasps each; pad model "
      << r["pad_model"].get<std::string>() << "; " << r["folds"].get<int>() << "-fold validation by object; "
-     << Fixed(Num(s["wall_s"]), 0) << " s (" << r["rollouts_run_now"].get<long long>() << " rollouts run now).\n\n";
+     << FormatFixed(Num(s["wall_s"]), 0) << " s (" << r["rollouts_run_now"].get<long long>() << " rollouts run now).\n\n";
   md << "## Held-out agreement per model (calibrated on the other folds; prior: the shipped parameters)\n\n"
      << "| model | test | balanced accuracy | prior | precision of recommended | prior |\n|---|---|---|---|---|---|\n";
   for (const auto& [model, tests] : s["held_out"].items())
     for (const char* t : {"lift", "hold", "slide"}) {
       const nlohmann::json& x = tests[t];
       md << "| " << model << (model == s["model"].get<std::string>() ? " (default)" : "") << " | " << t << " | "
-         << Fixed(Num(x["balanced_accuracy"])) << " | " << Fixed(Num(x["balanced_accuracy_prior"])) << " | "
-         << Fixed(Num(x["precision_recommended"])) << " (" << x["recommended"]["tp"].get<int>() << " of "
+         << FormatFixed(Num(x["balanced_accuracy"]), 2) << " | " << FormatFixed(Num(x["balanced_accuracy_prior"]), 2) << " | "
+         << FormatFixed(Num(x["precision_recommended"]), 2) << " (" << x["recommended"]["tp"].get<int>() << " of "
          << x["recommended"]["tp"].get<int>() + x["recommended"]["fp"].get<int>() << ") | "
-         << Fixed(Num(x["precision_recommended_prior"])) << " |\n";
+         << FormatFixed(Num(x["precision_recommended_prior"]), 2) << " |\n";
     }
   md << "\n## Constant limits against the same-criterion probe [N·m]\n\n"
      << "| axis | calibrated | interval | probe median (IQR) | ramps (held, excluded) | relative | within 10 % | "
         "identified |\n|---|---|---|---|---|---|---|---|\n";
   for (const auto& a : r["axes"]) {
-    md << "| " << a["axis"].get<std::string>() << " | " << Fixed(Num(a["calibrated_Nm"]), 3) << " | "
-       << (a["interval_Nm"].is_array() ? Fixed(Num(a["interval_Nm"][0]), 3) + "–" + Fixed(Num(a["interval_Nm"][1]), 3)
-                                       : std::string("n/a"))
-       << " | " << Fixed(Num(a["probe_median_Nm"]), 3) << " (" << Fixed(Num(a["probe_q1_Nm"]), 3) << "–"
-       << Fixed(Num(a["probe_q3_Nm"]), 3) << ") | " << a["probe_ramps"].get<int>() << " ("
+    md << "| " << a["axis"].get<std::string>() << " | " << FormatFixed(Num(a["calibrated_Nm"]), 3) << " | "
+       << (a["interval_Nm"].is_array() ? FormatFixed(Num(a["interval_Nm"][0]), 3) + "–" + FormatFixed(Num(a["interval_Nm"][1]), 3)
+                                       : std::string("–"))
+       << " | " << FormatFixed(Num(a["probe_median_Nm"]), 3) << " (" << FormatFixed(Num(a["probe_q1_Nm"]), 3) << "–"
+       << FormatFixed(Num(a["probe_q3_Nm"]), 3) << ") | " << a["probe_ramps"].get<int>() << " ("
        << a["probe_censored"].get<int>() << ", " << a["probe_excluded"].get<int>() << ") | "
-       << (std::isfinite(Num(a["relative_to_probe"])) ? Fixed(100 * Num(a["relative_to_probe"]), 1) + " %" : "n/a")
+       << (std::isfinite(Num(a["relative_to_probe"])) ? FormatFixed(100 * Num(a["relative_to_probe"]), 1) + " %" : "–")
        << " | " << (a["within_10_percent"].get<bool>() ? "yes" : "no") << " | "
        << (a["identified"].get<bool>() ? "yes" : "no: " + a["why"].get<std::string>()) << " |\n";
   }
@@ -419,11 +412,11 @@ std::string CalibrationMarkdown(const nlohmann::json& r) {
     md << "| " << model;
     for (const char* a : {"x", "y", "z"}) {
       const nlohmann::json& q = m["limit_over_probed_onset"][a];
-      md << " | " << Fixed(Num(q["median"])) << " (" << Fixed(Num(q["q1"])) << "–" << Fixed(Num(q["q3"])) << ")";
+      md << " | " << FormatFixed(Num(q["median"]), 2) << " (" << FormatFixed(Num(q["q1"]), 2) << "–" << FormatFixed(Num(q["q3"]), 2) << ")";
     }
     for (const char* a : {"x", "y", "z"})
-      md << " | " << FormatShort(Num(m["limit_over_probed_onset"][a]["limit_median_Nm"]), 3) << " / "
-         << FormatShort(Num(r["probe"][a]["median_Nm"]), 3);
+      md << " | " << FormatSig(Num(m["limit_over_probed_onset"][a]["limit_median_Nm"]), 3) << " / "
+         << FormatSig(Num(r["probe"][a]["median_Nm"]), 3);
     md << " |\n";
   }
   md << "\n## Fitted parameters per model\n\n| model | parameter | value | interval | identified | why |\n"
@@ -438,10 +431,10 @@ std::string CalibrationMarkdown(const nlohmann::json& r) {
     for (const auto& p : rows)
       md << "| " << model << " | " << p["parameter"].get<std::string>()
          << (p.contains("axis") ? "[" + p["axis"].get<std::string>() + "]" : std::string()) << " | "
-         << FormatShort(Num(p["value"]), 4) << " | "
+         << FormatSig(Num(p["value"]), 4) << " | "
          << (p["interval"].is_array()
-                 ? FormatShort(Num(p["interval"][0]), 3) + "–" + FormatShort(Num(p["interval"][1]), 3)
-                 : std::string("n/a"))
+                 ? FormatSig(Num(p["interval"][0]), 3) + "–" + FormatSig(Num(p["interval"][1]), 3)
+                 : std::string("–"))
          << " | " << (p["identified"].get<bool>() ? "yes" : "no") << " | " << p["why"].get<std::string>() << " |\n";
   }
   md << "\n## Per object\n\n| object | grasps | rollouts | critical loads | lift failed | slide failed | settled |\n"

@@ -297,7 +297,7 @@ TEST_F(ObjectIoTest, UnknownNameListsBuiltins) {
 
 TEST_F(ObjectIoTest, MeshFileNeedsMass) {
   EXPECT_CONTAINS(LoadError(WriteObj()), "--mass: required for a mesh file");
-  EXPECT_CONTAINS(LoadError(WriteObj(), -1.0), "--mass: must be > 0");
+  EXPECT_CONTAINS(LoadError(WriteObj(), -1.0), "--mass: must be in (0, 1000] kg, got -1");
 }
 
 TEST_F(ObjectIoTest, MeshFormatsLoadWithTheSameVolume) {

@@ -1,6 +1,7 @@
 // End-to-end tests of the graspscore command: exit codes and messages on bad input, and
 // the analysis file it writes.
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include <array>
 #include <cstdio>
@@ -16,8 +17,9 @@ struct Result {
   std::string output;  // stdout and stderr together
 };
 
-Result RunCli(const std::string& args) {
-  const std::string cmd = std::string(GRASPSCORE_EXE) + " " + args + " 2>&1";
+// Runs the graspscore command with `args` (after the shell commands `before`, e.g. a ulimit).
+Result RunCli(const std::string& args, const std::string& before = "") {
+  const std::string cmd = before + std::string(GRASPSCORE_EXE) + " " + args + " 2>&1";
   FILE* pipe = popen(cmd.c_str(), "r");
   std::string out;
   std::array<char, 4096> buf{};
@@ -234,6 +236,139 @@ TEST(Cli, ReportOfANonBuiltInObjectNeedsTheObject) {
                            (d / "r2").string());
   EXPECT_EQ(ok.code, 0) << ok.output;
   EXPECT_TRUE(std::filesystem::exists(d / "r2" / "index.html"));
+}
+
+}  // namespace
+
+namespace {
+
+// Names in a folder that look like temporary files left by a failed write.
+std::vector<std::string> TempFilesIn(const std::filesystem::path& d) {
+  std::vector<std::string> left;
+  for (const auto& e : std::filesystem::recursive_directory_iterator(d))
+    if (e.path().filename().string().find(".tmp") != std::string::npos) left.push_back(e.path().string());
+  return left;
+}
+
+struct BadCase {
+  std::string name, args;
+  std::vector<std::string> needles;  // each must appear in the output
+};
+
+// Each case exits 2, says each needle, prints no number of more than 17 characters, prints
+// no third-party "Error:" line before graspscore's own message, and leaves no temporary file.
+void ExpectAllExitTwo(const std::vector<BadCase>& cases, const std::filesystem::path& d) {
+  for (const BadCase& c : cases) {
+    const Result r = RunCli(c.args);
+    EXPECT_EQ(r.code, 2) << c.name << ": " << r.output;
+    for (const auto& n : c.needles)
+      EXPECT_NE(r.output.find(n), std::string::npos) << c.name << ": '" << n << "' not in: " << r.output;
+    EXPECT_EQ(r.output.find("0000000000000000000"), std::string::npos) << c.name << ": " << r.output;
+    EXPECT_EQ(r.output.rfind("Error:", 0), std::string::npos) << c.name << ": " << r.output;
+    EXPECT_EQ(r.output.find("internal error"), std::string::npos) << c.name << ": " << r.output;
+  }
+  EXPECT_TRUE(TempFilesIn(d).empty()) << TempFilesIn(d).front();
+}
+
+const char* kRecords =
+    "{\"grasp_id\":\"a\",\"test\":\"lift\",\"outcome\":\"stable\",\"object\":\"hammer\"}\n";
+
+TEST(Cli, DirectoriesNonFiniteAndAbsurdInputsExitTwoNamingThem) {
+  const auto d = Dir("bad_values");
+  std::filesystem::create_directories(d / "d.json");
+  const std::string dir = (d / "d.json").string(), out = (d / "a.json").string();
+  const std::string g = Write(d / "g.json", kGrasps);
+  const std::string far = Write(d / "far.json", R"({"schema":"graspscore.grasps/1","grasps":[
+      {"id":"a","X_OG":[[1,0,0,1e308],[0,1,0,0],[0,0,1,0],[0,0,0,1]],"width":0.04}]})");
+  const auto object = [&](const std::string& name, const std::string& fields) {
+    return Write(d / name, R"({"schema":"graspscore.object/1","name":"o",)" + fields + "}");
+  };
+  const std::string heavy = object("heavy.json", R"("mass_kg":1e300,
+      "parts":[{"type":"box","size":[0.02,0.02,0.02],"density":500}])");
+  const std::string distant = object("distant.json", R"("parts":[
+      {"type":"box","size":[0.02,0.02,0.02],"density":500,"pos":[-9.2e18,0,0]}])");
+  const std::string huge = object("huge.json", R"("parts":[{"type":"box","size":[1e300,0.02,0.02],"density":500}])");
+  ASSERT_EQ(RunCli("analyze --object hammer --grasps " + g + " --out " + out).code, 0);
+  const std::string rollouts = Write(d / "r.jsonl", kRecords);
+  const std::string twice = Write(d / "twice.jsonl", std::string(kRecords) + kRecords);
+  const std::string cube = Write(d / "cube.jsonl",
+      "{\"grasp_id\":\"a\",\"test\":\"lift\",\"outcome\":\"stable\",\"object\":\"cube\"}\n");
+  nlohmann::json overflow = nlohmann::json::parse(ReadAll(out));
+  overflow["object"]["mass"] = 1e308;
+  const std::string overflowed = Write(d / "overflow.json", overflow.dump());
+  const std::string neg = Write(d / "neg_limits.json",
+      R"({"schema":"graspscore.limits/1","tau_max_Nm":[-1,0.1,1]})");
+  const std::string urdf = Write(d / "nan.urdf", R"(<robot name="o"><link name="l">
+      <inertial><mass value="nan"/><inertia ixx="1" iyy="1" izz="1" ixy="0" ixz="0" iyz="0"/></inertial>
+      <collision><geometry><box size="0.04 0.04 0.04"/></geometry></collision></link></robot>)");
+  const std::string l = " --out " + (d / "l.json").string();
+  ExpectAllExitTwo({
+      {"dir as grasps", "analyze --object hammer --grasps " + dir + " --out " + out, {dir, "is a directory"}},
+      {"dir as validate grasps", "validate --object hammer --grasps " + dir + " --out " + (d / "v.jsonl").string(),
+       {dir, "is a directory"}},
+      {"dir as analysis", "calibrate --analysis " + dir + " --rollouts " + rollouts + l, {dir, "is a directory"}},
+      {"dir as rollouts", "report --analysis " + out + " --rollouts " + dir + " --no-images --out " +
+                              (d / "rep").string(), {dir, "is a directory"}},
+      {"nan friction", "analyze --object hammer --grasps " + g + " --table-friction nan --out " + out,
+       {"--table-friction", "nan"}},
+      {"overflowing mass", "analyze --object hammer --grasps " + g + " --mass 1e308 --out " + out,
+       {"--mass", "1e+308"}},
+      {"overflowing translation", "analyze --object hammer --grasps " + far + " --out " + out,
+       {"far.json", "grasps[0].X_OG[0][3]", "1e+308"}},
+      {"absurd object mass", "analyze --object " + heavy + " --grasps " + g + " --out " + out,
+       {"heavy.json", "mass_kg", "1e+300"}},
+      {"absurd part position", "analyze --object " + distant + " --grasps " + g + " --out " + out,
+       {"distant.json", "parts[0]", "pos[0]", "-9.2e+18"}},
+      {"absurd half-extents", "analyze --object " + huge + " --grasps " + g + " --out " + out,
+       {"huge.json", "parts[0]", "size[0]", "1e+300"}},
+      {"overflowed analysis", "calibrate --analysis " + overflowed + " --rollouts " + rollouts + l,
+       {"overflow.json", "object.mass", "1e+308"}},
+      {"records twice", "calibrate --analysis " + out + " --rollouts " + twice + l, {"twice.jsonl", "line 2", "repeats"}},
+      {"another object's rollouts", "calibrate --analysis " + out + " --rollouts " + cube + l,
+       {"cube.jsonl", "object", "cube"}},
+      {"negative limits in report", "report --analysis " + out + " --limits " + neg + " --no-images --out " +
+                                        (d / "rep2").string(), {"neg_limits.json", "tau_max_Nm[0]", "-1"}},
+      {"infinite grip force", "probe --objects hammer --grip-force inf --out " + (d / "p.json").string(),
+       {"--grip-force", "inf"}},
+      {"negative seed", "propose --object hammer --seed -1 --out " + (d / "s.json").string(), {"--seed", "-1"}},
+      {"nan URDF mass", "analyze --object " + urdf + " --grasps " + g + " --out " + out, {"nan.urdf", "mass"}},
+  }, d);
+}
+
+TEST(Cli, OutputsNeverReplaceInputsDirectoriesOrSpecialFiles) {
+  const auto d = Dir("bad_outputs");
+  const std::string g = Write(d / "g.json", kGrasps), a = (d / "a.json").string();
+  ASSERT_EQ(RunCli("analyze --object hammer --grasps " + g + " --out " + a).code, 0);
+  const std::string rollouts = Write(d / "r.jsonl", kRecords);
+  std::filesystem::create_directories(d / "dir.json");
+  ASSERT_EQ(mkfifo((d / "fifo.json").c_str(), 0600), 0);
+  const std::string grasps_before = ReadAll(g), analysis_before = ReadAll(a);
+  const std::string an = "analyze --object hammer --grasps " + g + " --out ";
+  ExpectAllExitTwo({
+      {"existing dir", an + (d / "dir.json").string(), {"dir.json", "is a directory"}},
+      {"empty name", an + "''", {"--out", "empty"}},
+      {"fifo", an + (d / "fifo.json").string(), {"fifo.json", "pipe"}},
+      {"unwritable folder", "run --object hammer --count 2 --out /proc/nope/run", {"/proc/nope/run"}},
+      {"unwritable experiment", "experiment calibration --count 1 --out /proc/nope/exp", {"/proc/nope/exp"}},
+      {"analyze over its grasps", an + g, {"--out", "is an input"}},
+      {"validate over its grasps", "validate --object hammer --grasps " + g + " --out " + g, {"is an input"}},
+      {"calibrate over its analysis", "calibrate --analysis " + a + " --rollouts " + rollouts + " --out " + a,
+       {"is an input"}},
+  }, d);
+  // A write cut short by the file-size limit (4 KiB; the analysis is larger) fails and leaves
+  // neither the file nor a temporary one.
+  const Result cut = RunCli("analyze --object hammer --grasps " + g + " --out " + (d / "big.json").string(),
+                            "ulimit -f 4; ");
+  EXPECT_EQ(cut.code, 2) << cut.output;
+  EXPECT_NE(cut.output.find("write failed"), std::string::npos) << cut.output;
+  EXPECT_FALSE(std::filesystem::exists(d / "big.json"));
+  EXPECT_TRUE(TempFilesIn(d).empty());
+  EXPECT_EQ(ReadAll(g), grasps_before);
+  EXPECT_EQ(ReadAll(a), analysis_before);
+  EXPECT_TRUE(std::filesystem::is_fifo(d / "fifo.json"));
+  std::filesystem::create_symlink("a.json", d / "link.json");
+  ASSERT_EQ(RunCli(an + (d / "link.json").string()).code, 0);
+  EXPECT_TRUE(std::filesystem::is_symlink(std::filesystem::symlink_status(d / "link.json")));
 }
 
 }  // namespace

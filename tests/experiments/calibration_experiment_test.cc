@@ -288,7 +288,7 @@ json HandMadeResult() {
                      {"outcomes", outcomes(0, 10)}, {"settle", {{"ok", false}}}}}}}};
 }
 
-TEST(CalibrationMarkdownTest, TablesShowEveryModelAxisAndObjectWithNaForMissingFigures) {
+TEST(CalibrationMarkdownTest, TablesShowEveryModelAxisAndObjectWithADashForMissingFigures) {
   const std::string md = CalibrationMarkdown(HandMadeResult());
   EXPECT_EQ(md.rfind("# Calibration on held-out objects\n\n"
                      "`graspscore experiment calibration --out DIR`\n",
@@ -297,27 +297,27 @@ TEST(CalibrationMarkdownTest, TablesShowEveryModelAxisAndObjectWithNaForMissingF
       << md;
   EXPECT_CONTAINS(md, "2 objects, 5 proposed grasps each; pad model dome; 2-fold validation by "
                       "object; 12 s (34 rollouts run now).");
-  // Held-out agreement: the default model marked, precision with its counts, n/a for null.
+  // Held-out agreement: the default model marked, precision with its counts, – for null.
   EXPECT_CONTAINS(md, "| thesis (default) | lift | 0.75 | 0.50 | 0.80 (4 of 5) | 0.60 |\n");
   EXPECT_CONTAINS(md, "| thesis (default) | slide | 0.60 | 0.55 | 0.50 (2 of 4) | 0.25 |\n");
   EXPECT_CONTAINS(md, "| contact | lift | 0.70 | 0.50 | 0.75 (3 of 4) | 0.60 |\n");
-  EXPECT_CONTAINS(md, "| contact | slide | n/a | n/a | n/a (0 of 0) | n/a |\n");
+  EXPECT_CONTAINS(md, "| contact | slide | – | – | – (0 of 0) | – |\n");
   EXPECT_EQ(md.find("| contact (default)"), std::string::npos);
   // Constant limits against the probe: interval, IQR, ramps, relative error in percent.
   EXPECT_CONTAINS(md, "| x | 0.123 | 0.100–0.150 | 0.120 (0.100–0.140) | 10 (2, 1) | 2.5 % | yes | "
                       "yes |\n");
-  EXPECT_CONTAINS(md, "| y | 0.500 | n/a | n/a (0.100–0.140) | 10 (2, 1) | n/a | no | "
+  EXPECT_CONTAINS(md, "| y | 0.500 | – | – (0.100–0.140) | 10 (2, 1) | – | no | "
                       "no: too few bracketing loads |\n");
-  EXPECT_CONTAINS(md, "| z | 0.200 | n/a | 0.100 (0.100–0.140) | 10 (2, 1) | 100.0 % | no | "
+  EXPECT_CONTAINS(md, "| z | 0.200 | – | 0.100 (0.100–0.140) | 10 (2, 1) | 100.0 % | no | "
                       "no: held throughout |\n");
   // Per-grasp ratios per model, and the fit's limit beside the probe's onset.
   EXPECT_CONTAINS(md, "| thesis | 1.05 (0.95–1.15) | 0.90 (0.80–1.00) | 2.00 (1.90–2.10) | "
                       "0.25 / 0.12 | ");
   // Fitted parameters: three axes and the two table-model parameters per model.
   EXPECT_CONTAINS(md, "| thesis | tau_max[x] | 0.5 | 0.45–0.55 | yes | bracketed |\n");
-  EXPECT_CONTAINS(md, "| contact | tau_max[z] | 0.5 | n/a | no | bracketed |\n");
-  EXPECT_CONTAINS(md, "| contact | wedge_factor | 1.2 | n/a | no | no slides |\n");
-  EXPECT_CONTAINS(md, "| thesis | jam_amplification | 3 | n/a | no | no slides |\n");
+  EXPECT_CONTAINS(md, "| contact | tau_max[z] | 0.5 | – | no | bracketed |\n");
+  EXPECT_CONTAINS(md, "| contact | wedge_factor | 1.2 | – | no | no slides |\n");
+  EXPECT_CONTAINS(md, "| thesis | jam_amplification | 3 | – | no | no slides |\n");
   // Per object: failures over the decided rollouts (infeasible ones are not rollouts).
   EXPECT_CONTAINS(md, "| can | 5 | 20 | 6 | 1/5 | 2/10 | yes |\n");
   EXPECT_CONTAINS(md, "| pan | 4 | 14 | 0 | 0/5 | 10/10 | no |\n");

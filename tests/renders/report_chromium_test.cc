@@ -16,6 +16,7 @@
 #include "mjcf/scene.h"
 #include "renders/image.h"
 #include "renders/report.h"
+#include "validator/batch.h"
 #include "validator/rollout.h"
 
 namespace graspscore {

@@ -8,6 +8,7 @@
 
 #include "analyzer/agreement.h"
 #include "analyzer/error.h"
+#include "analyzer/json_util.h"
 #include "analyzer/object_io.h"
 #include "tests/analyzer/test_util.h"
 #include "tests/mjcf/sim_test_util.h"
@@ -98,7 +99,7 @@ TEST_F(HammerBatchTest, ResumeAfterAKilledRunGivesTheSameFile) {
   const auto run = [&](const std::string& path, bool resume) {
     BatchOptions o = options_;
     if (resume) o.skip = ReadDoneKeys(path);
-    RolloutWriter writer(path, resume);
+    JsonLinesWriter writer(path, resume);
     return RunBatch(*scene_, ValidatorParams{}, HammerGrasps(), o,
                     [&](const RolloutResult& r) { writer.Write(RolloutToJson(r, context)); });
   };
