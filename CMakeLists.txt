@@ -11,6 +11,7 @@ endif()
 
 option(GRASPSCORE_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(GRASPSCORE_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(GRASPSCORE_FUZZ "Build only the libFuzzer harnesses of experiments/fuzz (clang)" OFF)
 
 include(cmake/graspscore.cmake)
 
@@ -27,6 +28,10 @@ set(GRASPSCORE_SOURCE_DIR "${CMAKE_CURRENT_SOURCE_DIR}")
 add_subdirectory(analyzer)
 if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/mjcf/CMakeLists.txt")
   add_subdirectory(mjcf)
+endif()
+if(GRASPSCORE_FUZZ)
+  add_subdirectory(experiments/fuzz)
+  return()
 endif()
 if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/validator/CMakeLists.txt")
   add_subdirectory(validator)

@@ -187,7 +187,7 @@ RolloutFile ReadRolloutFile(const std::string& path) {
     nlohmann::json j;
     try {
       j = nlohmann::json::parse(text);
-    } catch (const nlohmann::json::parse_error& e) {
+    } catch (const nlohmann::json::exception& e) {  // parse_error, out_of_range (1e999)
       ThrowInput(where, "", std::string("malformed JSON: ") + e.what());
     }
     if (!j.is_object()) ThrowInput(where, "", "expected a JSON object, got " + j.dump());

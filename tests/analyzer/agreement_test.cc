@@ -185,6 +185,8 @@ TEST(ReadRollouts, BadLinesNameTheFileAndLine) {
   };
   const Case cases[] = {
       {"{\"grasp_id\":\"g0\",\"test\":\"lift\",", "malformed JSON"},
+      {"{\"grasp_id\":\"g0\",\"test\":\"lift\",\"outcome\":\"stable\",\"slip_m\":1e999}",
+       "number overflow parsing '1e999'"},
       {"[1,2]", "expected a JSON object"},
       {"{\"test\":\"lift\",\"outcome\":\"stable\"}", "grasp_id: missing"},
       {"{\"grasp_id\":\"g0\",\"test\":\"push\",\"outcome\":\"stable\"}", "test: expected"},

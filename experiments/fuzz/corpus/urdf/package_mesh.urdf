@@ -1,0 +1,8 @@
+<?xml version="1.0"?>
+<robot name="obj">
+ <link name="base">
+  
+  
+  <collision><geometry><mesh filename="package://pkg/cube.obj"/></geometry></collision>
+ </link>
+</robot>

@@ -1,0 +1,20 @@
+// Fuzzes LoadUrdfObject (urdfdom) on a URDF file; inputs may reference the mesh file cube.obj
+// next to it.
+#include <console_bridge/console.h>
+
+#include "experiments/fuzz/fuzz_util.h"
+#include "mjcf/urdf.h"
+
+using graspscore::fuzz::Accepts;
+using graspscore::fuzz::kCubeObj;
+using graspscore::fuzz::WriteFile;
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  static const std::string cube = [] {
+    console_bridge::setLogLevel(console_bridge::CONSOLE_BRIDGE_LOG_NONE);  // urdfdom's chatter
+    return WriteFile("cube.obj", kCubeObj);
+  }();
+  const std::string path = WriteFile("object.urdf", data, size);
+  Accepts([&] { graspscore::LoadUrdfObject(path, std::nullopt); });
+  return 0;
+}
