@@ -81,7 +81,7 @@ double FiniteNumber(const nlohmann::json& j, const char* key, const std::string&
 CriticalRecord CriticalFromJson(const nlohmann::json& j, const std::string& where) {
   CriticalRecord r;
   r.grasp_id = GraspIdField(j, where);
-  r.object = j.value("object", "");
+  r.object = String(j, "object", where, "");
   const char* loads = "\"weight\", \"couple\" or \"friction\"";
   const std::string load = RequireString(j, "load", where, loads);
   const auto kind = ParseCriticalLoad(load);
@@ -115,7 +115,7 @@ CriticalRecord CriticalFromJson(const nlohmann::json& j, const std::string& wher
 RolloutRecord RecordFromJson(const nlohmann::json& j, const std::string& where) {
   RolloutRecord r;
   r.grasp_id = GraspIdField(j, where);
-  r.object = j.value("object", "");
+  r.object = String(j, "object", where, "");
   const char* tests = "\"lift\", \"hold\", \"slide\" or \"critical\"";
   const std::string test = RequireString(j, "test", where, tests);
   const auto kind = ParseTestKind(test);
@@ -196,7 +196,7 @@ RolloutFile ReadRolloutFile(const std::string& path) {
       if (!j.contains("grasp_id")) continue;  // header line
     }
     std::string key;
-    if (j.value("test", "") == "critical") {
+    if (String(j, "test", where, "") == "critical") {
       CriticalRecord r = CriticalFromJson(j, where);
       r.line = line;
       key = KeyOf(r);

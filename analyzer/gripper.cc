@@ -4,6 +4,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <nlohmann/json.hpp>
 
 #include "analyzer/error.h"
@@ -15,7 +16,7 @@ namespace {
 GripperBox BoxFromJson(const nlohmann::json& j, const std::string& where,
                        const std::string& field) {
   GripperBox b;
-  b.name = j.value("name", field);
+  b.name = String(j, "name", where + ": " + field, field);
   b.X_GB.translation() = Vec3FromJson(Require(j, "center_m", where, field), where,
                                       field + ".center_m");
   b.half_extents_m = Vec3FromJson(Require(j, "half_extents_m", where, field), where,
@@ -46,13 +47,13 @@ GripperSpec GripperSpecFromJson(const nlohmann::json& j, const std::string& wher
   if (!j.is_object()) ThrowInput(where, "", "expected a JSON object");
   CheckSchema(j, "graspscore.gripper/1", where);
   GripperSpec s;
-  s.name = j.value("name", s.name);
-  s.mjcf = j.value("mjcf", s.mjcf);
+  s.name = String(j, "name", where, s.name);
+  s.mjcf = String(j, "mjcf", where, s.mjcf);
   s.max_opening_m = PositiveNumber(j, "max_opening_m", where, s.max_opening_m);
   s.grip_force_N = PositiveNumber(j, "grip_force_N", where, s.grip_force_N);
   if (!j.contains("tau_max_Nm")) ThrowInput(where, "tau_max_Nm", "missing");
   ReadModelParams(j, where, s);
-  s.tau_max_source = j.value("tau_max_source", s.tau_max_source);
+  s.tau_max_source = String(j, "tau_max_source", where, s.tau_max_source);
   if (j.contains("clustering")) {
     const auto& c = j["clustering"];
     s.clustering.position_threshold_m =
@@ -67,14 +68,19 @@ GripperSpec GripperSpecFromJson(const nlohmann::json& j, const std::string& wher
         PositiveNumber(r, "margin_threshold", where + ": ranking", s.ranking.margin_threshold);
     s.ranking.slide_margin_threshold = PositiveNumber(
         r, "slide_margin_threshold", where + ": ranking", s.ranking.margin_threshold);
-    s.ranking.recommended_count = static_cast<int>(PositiveNumber(
-        r, "recommended_count", where + ": ranking", s.ranking.recommended_count));
+    const double count = PositiveNumber(r, "recommended_count", where + ": ranking",
+                                        s.ranking.recommended_count);
+    if (count > std::numeric_limits<int>::max())
+      ThrowInput(where + ": ranking", "recommended_count",
+                 "must be at most " + std::to_string(std::numeric_limits<int>::max()) +
+                     ", got " + FormatNumber(count));
+    s.ranking.recommended_count = static_cast<int>(count);
   }
   if (j.contains("pad")) {
     const auto& p = j["pad"];
     s.pad_length_m = PositiveNumber(p, "length_m", where + ": pad", s.pad_length_m);
     s.pad_height_m = PositiveNumber(p, "height_m", where + ": pad", s.pad_height_m);
-    s.pad_center_x_m = p.value("center_x_m", s.pad_center_x_m);
+    s.pad_center_x_m = Number(p, "center_x_m", where + ": pad", s.pad_center_x_m);
   }
   if (j.contains("palm_boxes")) {
     const auto& pb = j["palm_boxes"];

@@ -55,6 +55,15 @@ const nlohmann::json& Require(const nlohmann::json& j, const std::string& key,
   return *it;
 }
 
+std::string String(const nlohmann::json& j, const std::string& key, const std::string& where,
+                   const std::string& fallback) {
+  if (!j.is_object()) ThrowInput(where, "", "expected a JSON object, got " + j.dump());
+  auto it = j.find(key);
+  if (it == j.end()) return fallback;
+  if (!it->is_string()) ThrowInput(where, key, "expected a string, got " + it->dump());
+  return it->get<std::string>();
+}
+
 double Number(const nlohmann::json& j, const std::string& key, const std::string& where,
               double fallback) {
   if (!j.is_object()) ThrowInput(where, "", "expected a JSON object, got " + j.dump());

@@ -22,6 +22,10 @@ void CheckSchema(const nlohmann::json& j, const std::string& expected, const std
 const nlohmann::json& Require(const nlohmann::json& j, const std::string& key,
                               const std::string& where, const std::string& prefix);
 
+// A string at j[key]; `fallback` when absent.
+std::string String(const nlohmann::json& j, const std::string& key, const std::string& where,
+                   const std::string& fallback);
+
 // A finite number at j[key]; `fallback` when absent.
 double Number(const nlohmann::json& j, const std::string& key, const std::string& where,
               double fallback);

@@ -1,8 +1,9 @@
 #include "mjcf/urdf.h"
 
+#include <cctype>
 #include <filesystem>
 #include <fstream>
-#include <regex>
+#include <optional>
 #include <sstream>
 #include <urdf_parser/urdf_parser.h>
 
@@ -39,6 +40,34 @@ std::filesystem::path ResolveMesh(const std::string& ref, const std::filesystem:
   return p.is_absolute() ? p : dir / p;
 }
 
+// The value of the first <lateral_friction value="..."> (pybullet's friction extension, which
+// urdfdom skips). A plain scan: std::regex recurses once per character and overflows the
+// stack on a long value.
+std::optional<std::string> LateralFriction(const std::string& xml) {
+  const std::string tag = "<lateral_friction";
+  for (size_t at = xml.find(tag); at != std::string::npos; at = xml.find(tag, at + 1)) {
+    size_t i = at + tag.size();
+    const auto skip_space = [&] {
+      const size_t from = i;
+      while (i < xml.size() && std::isspace(static_cast<unsigned char>(xml[i]))) ++i;
+      return i > from;
+    };
+    if (!skip_space() || xml.compare(i, 5, "value") != 0) continue;
+    i += 5;
+    skip_space();
+    if (i >= xml.size() || xml[i] != '=') continue;
+    ++i;
+    skip_space();
+    if (i >= xml.size() || xml[i] != '"') continue;
+    const size_t end = xml.find('"', i + 1);
+    if (end != std::string::npos && end > i + 1) return xml.substr(i + 1, end - i - 1);
+  }
+  return std::nullopt;
+}
+
+// A value for messages, shortened when long.
+std::string Shown(const std::string& s) { return s.size() > 60 ? s.substr(0, 57) + "..." : s; }
+
 std::string ReadText(const std::string& path) {
   std::ifstream in(path);
   if (!in) ThrowInput(path, "", "cannot open file");
@@ -66,17 +95,15 @@ ObjectModel LoadUrdfObject(const std::string& path, std::optional<double> mass_k
   if (object.name.empty() || object.name.find(".urdf") != std::string::npos)
     object.name = std::filesystem::absolute(path).parent_path().filename().string();
 
-  // pybullet's friction extension, which urdfdom skips.
-  std::smatch match;
-  static const std::regex friction_re(R"re(<lateral_friction\s+value\s*=\s*"([^"]+)")re");
-  if (std::regex_search(xml, match, friction_re)) {
+  if (const std::optional<std::string> friction = LateralFriction(xml)) {
     try {
-      object.friction = std::stod(match[1].str());
+      object.friction = std::stod(*friction);
     } catch (const std::exception&) {
-      ThrowInput(path, "contact.lateral_friction", "expected a number, got \"" + match[1].str() + "\"");
+      ThrowInput(path, "contact.lateral_friction",
+                 "expected a number, got \"" + Shown(*friction) + "\"");
     }
     if (!(object.friction >= 0))
-      ThrowInput(path, "contact.lateral_friction", "must be ≥ 0, got " + match[1].str());
+      ThrowInput(path, "contact.lateral_friction", "must be ≥ 0, got " + Shown(*friction));
   }
 
   for (size_t c = 0; c < link->collision_array.size(); ++c) {

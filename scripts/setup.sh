@@ -6,6 +6,7 @@ packages=(
   libmujoco-dev libeigen3-dev libassimp-dev liburdfdom-dev libosmesa6-dev
   nlohmann-json3-dev libcli11-dev libspdlog-dev libpng-dev libhdf5-dev libtbb-dev
   libbullet-extras-dev libgtest-dev libbenchmark-dev
+  clang libclang-rt-14-dev
   chromium
 )
 missing=()

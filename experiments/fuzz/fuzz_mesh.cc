@@ -1,5 +1,8 @@
-// Fuzzes ReadMeshFile (assimp) on a file named by GRASPSCORE_FUZZ_MESH_EXT (".obj", ".stl"),
-// and, for a mesh it reads, LoadObject with a mass (mass properties, resting pose).
+// Fuzzes ReadMeshFile (assimp) on a file named by GRASPSCORE_FUZZ_MESH_EXT (".obj", ".stl").
+// For an STL it reads, also LoadObject with a mass (mass properties, resting pose); not for an
+// OBJ, as each OBJ read fills a 16 MiB buffer in assimp and would cost twice.
+#include <string_view>
+
 #include "analyzer/object_io.h"
 #include "experiments/fuzz/fuzz_util.h"
 
@@ -7,9 +10,9 @@ using graspscore::fuzz::Accepts;
 using graspscore::fuzz::WriteFile;
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  const std::string path =
-      WriteFile(std::string("mesh") + GRASPSCORE_FUZZ_MESH_EXT, data, size);
-  if (Accepts([&] { graspscore::ReadMeshFile(path); }))
+  constexpr bool kLoadObject = std::string_view(GRASPSCORE_FUZZ_MESH_EXT) == ".stl";
+  const std::string path = WriteFile(std::string("mesh") + GRASPSCORE_FUZZ_MESH_EXT, data, size);
+  if (Accepts([&] { graspscore::ReadMeshFile(path); }) && kLoadObject)
     Accepts([&] { graspscore::LoadObject(path, 0.5); });
   return 0;
 }

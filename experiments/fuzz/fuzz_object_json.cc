@@ -1,14 +1,14 @@
 // Fuzzes LoadObject on a graspscore.object/1 file, without and (when accepted) with a total
-// mass; inputs may reference the mesh file cube.obj next to them.
+// mass; inputs may reference the mesh file cube.stl next to them.
 #include "analyzer/object_io.h"
 #include "experiments/fuzz/fuzz_util.h"
 
 using graspscore::fuzz::Accepts;
-using graspscore::fuzz::kCubeObj;
+using graspscore::fuzz::CubeStl;
 using graspscore::fuzz::WriteFile;
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  static const std::string cube = WriteFile("cube.obj", kCubeObj);
+  static const std::string cube = WriteFile("cube.stl", CubeStl());
   const std::string path = WriteFile("object.json", data, size);
   if (Accepts([&] { graspscore::LoadObject(path, std::nullopt); }))
     Accepts([&] { graspscore::LoadObject(path, 0.7); });

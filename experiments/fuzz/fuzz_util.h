@@ -18,12 +18,21 @@
 
 namespace graspscore::fuzz {
 
-// A closed cube (0.02 m, outward faces) that inputs may reference as a mesh file.
-inline constexpr std::string_view kCubeObj =
-    "v 0 0 0\nv 0.02 0 0\nv 0.02 0.02 0\nv 0 0.02 0\n"
-    "v 0 0 0.02\nv 0.02 0 0.02\nv 0.02 0.02 0.02\nv 0 0.02 0.02\n"
-    "f 1 4 3\nf 1 3 2\nf 5 6 7\nf 5 7 8\nf 1 2 6\nf 1 6 5\n"
-    "f 2 3 7\nf 2 7 6\nf 3 4 8\nf 3 8 7\nf 4 1 5\nf 4 5 8\n";
+// A closed cube (edge 0.02 m, outward faces) as an ASCII STL, for inputs that reference a mesh
+// file. STL, not OBJ: assimp's OBJ importer fills a 16 MiB buffer for every file it reads.
+inline std::string CubeStl() {
+  // Vertex i at 0.02 m · (i & 1, i >> 1 & 1, i >> 2 & 1).
+  const int faces[12][3] = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
+                            {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
+  const auto coord = [](int i, int bit) { return (i >> bit & 1) ? " 0.02" : " 0"; };
+  std::string s = "solid cube\n";
+  for (const auto& f : faces) {
+    s += "facet normal 0 0 0\nouter loop\n";
+    for (int i : f) s += std::string("vertex") + coord(i, 0) + coord(i, 1) + coord(i, 2) + "\n";
+    s += "endloop\nendfacet\n";
+  }
+  return s + "endsolid cube\n";
+}
 
 // The scratch folder of this process: /dev/shm/graspscore-fuzz-<pid> (the temp folder when
 // /dev/shm cannot be used), made on first use and removed at exit.

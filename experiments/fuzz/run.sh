@@ -61,7 +61,11 @@ run_one() {
   local corpus=$scratch/corpus/$h log=$scratch/logs/$h.log
   mkdir -p "$corpus"
   cp -r "$here/corpus/$h/." "$corpus/"
-  local args=(-max_total_time="$seconds" -rss_limit_mb=2048 -timeout=10 -detect_leaks=1
+  # assimp leaks on malformed meshes (lsan.supp), and libFuzzer scans the whole heap after every
+  # input that leaks: the mesh harnesses look for leaks once, at exit, instead
+  local leaks=1
+  [[ $h == mesh_* ]] && leaks=0
+  local args=(-max_total_time="$seconds" -rss_limit_mb=2048 -timeout=10 -detect_leaks="$leaks"
               -print_final_stats=1 -artifact_prefix="$scratch/artifacts/$h-")
   [[ -f $here/dict/$h.dict ]] && args+=(-dict="$here/dict/$h.dict")
   local rc=0 pid

@@ -64,5 +64,37 @@ TEST(ApplyLimits, OverridesTorqueLimitsAndThreshold) {
   EXPECT_NE(s.tau_max_source.find(path), std::string::npos);
 }
 
+// Regression (experiments/fuzz): fields of the wrong type escaped as nlohmann_json exceptions,
+// and a huge recommended_count was converted to int (undefined behaviour).
+TEST(GripperSpec, WrongTypesAndOutOfRangeCountsAreInputErrorsNamingTheField) {
+  const auto dir = testing::TempDir("gripper_types");
+  const std::string box = R"({"center_m":[0,0.007,0],"half_extents_m":[0.03,0.007,0.0132]})";
+  const auto spec = [&](const std::string& extra) {
+    return R"({"schema":"graspscore.gripper/1","tau_max_Nm":[1,0.1,2],"finger_box":)" + box +
+           extra + "}";
+  };
+  const std::pair<std::string, std::string> cases[] = {
+      {R"(,"name":5)", "name: expected a string, got 5"},
+      {R"(,"mjcf":true)", "mjcf: expected a string, got true"},
+      {R"(,"tau_max_source":[])", "tau_max_source: expected a string, got []"},
+      {R"(,"pad":{"center_x_m":"x"})", "pad: center_x_m: expected a number, got \"x\""},
+      {R"(,"palm_boxes":[5])", "palm_boxes[0]: expected a JSON object, got 5"},
+      {R"(,"palm_boxes":[{"name":7,"center_m":[0,0,0],"half_extents_m":[1,1,1]}])",
+       "palm_boxes[0]: name: expected a string, got 7"},
+      {R"(,"ranking":{"recommended_count":1e300})",
+       "ranking: recommended_count: must be at most 2147483647, got 1e+300"},
+  };
+  for (const auto& [extra, expect] : cases) {
+    const std::string path = testing::WriteText(dir / "g.json", spec(extra));
+    try {
+      ReadGripperSpec(path);
+      ADD_FAILURE() << extra;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(path + ": " + expect), std::string::npos)
+          << extra << " -> " << e.what();
+    }
+  }
+}
+
 }  // namespace
 }  // namespace graspscore

@@ -88,6 +88,25 @@ TEST_F(UrdfTest, ErrorsNameTheFile) {
   EXPECT_THROW(LoadUrdfObject(garbage, std::nullopt), InputError);
 }
 
+// Regression (experiments/fuzz): the friction was matched with std::regex, which recursed once
+// per character of the value and overflowed the stack on a long one.
+TEST_F(UrdfTest, ALongFrictionValueIsAnInputError) {
+  const fs::path dir = testing::TempDir("urdf_long_friction");
+  const std::string path = testing::WriteText(
+      dir / "long.urdf", R"(<robot name="r"><link name="l"><contact><lateral_friction value=")" +
+                             std::string(1 << 20, '7') + R"("/></contact>
+      <collision><geometry><box size="0.1 0.1 0.1"/></geometry></collision></link></robot>)");
+  try {
+    LoadUrdfObject(path, 1.0);
+    FAIL();
+  } catch (const InputError& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find(path + ": contact.lateral_friction: expected a number"), std::string::npos)
+        << msg.substr(0, 200);
+    EXPECT_LT(msg.size(), 300u);
+  }
+}
+
 // The YCB objects are real data outside the project: skipped when the folder is absent.
 TEST_F(UrdfTest, YcbObjectsLoadAndSettle) {
   const fs::path ycb = fs::path(GRASPSCORE_SOURCE_DIR) / ".." / "shared" / "data" / "ycb";

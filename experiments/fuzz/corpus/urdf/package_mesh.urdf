@@ -3,6 +3,6 @@
  <link name="base">
   
   
-  <collision><geometry><mesh filename="package://pkg/cube.obj"/></geometry></collision>
+  <collision><geometry><mesh filename="package://pkg/cube.stl"/></geometry></collision>
  </link>
 </robot>
