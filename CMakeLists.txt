@@ -11,7 +11,7 @@ endif()
 
 option(GRASPSCORE_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(GRASPSCORE_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
-option(GRASPSCORE_WERROR "Treat compiler warnings as errors (on in CI)" OFF)
+option(GRASPSCORE_FUZZ "Build only the libFuzzer harnesses of experiments/fuzz (clang)" OFF)
 
 include(cmake/graspscore.cmake)
 
@@ -27,6 +27,10 @@ set(GRASPSCORE_SOURCE_DIR "${CMAKE_CURRENT_SOURCE_DIR}")
 
 add_subdirectory(analyzer)
 add_subdirectory(mjcf)
+if(GRASPSCORE_FUZZ)
+  add_subdirectory(experiments/fuzz)
+  return()
+endif()
 add_subdirectory(validator)
 add_subdirectory(renders)
 add_subdirectory(pipeline)

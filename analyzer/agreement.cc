@@ -48,7 +48,7 @@ std::string GraspIdField(const nlohmann::json& j, const std::string& where) {
 CriticalRecord CriticalFromJson(const nlohmann::json& j, const std::string& where) {
   CriticalRecord r;
   r.grasp_id = GraspIdField(j, where);
-  r.object = j.value("object", "");
+  r.object = String(j, "object", where, "");
   r.load = EnumField(j, "load", where, ParseCriticalLoad, "\"weight\", \"couple\" or \"friction\"");
   if (r.load == CriticalLoadKind::kCouple) {
     r.couple = RequiredString(j, "axis", where);
@@ -75,7 +75,7 @@ CriticalRecord CriticalFromJson(const nlohmann::json& j, const std::string& wher
 RolloutRecord RecordFromJson(const nlohmann::json& j, const std::string& where) {
   RolloutRecord r;
   r.grasp_id = GraspIdField(j, where);
-  r.object = j.value("object", "");
+  r.object = String(j, "object", where, "");
   r.test = EnumField(j, "test", where, ParseTestKind, "\"lift\", \"hold\", \"slide\" or \"critical\"");
   r.outcome = OutcomeField(j, where);
   if (r.test == TestKind::kSlide) r.direction_deg = RequiredNumber(j, "direction_deg", where);
@@ -186,7 +186,7 @@ RolloutFile ReadRolloutFile(const std::string& path) {
       if (!j.contains("grasp_id")) return;  // header line
     }
     std::string key;
-    if (j.value("test", "") == "critical") {
+    if (String(j, "test", where, "") == "critical") {
       CriticalRecord r = CriticalFromJson(j, where);
       r.line = line;
       key = KeyOf(r);

@@ -96,6 +96,10 @@ double RequiredNumber(const nlohmann::json& j, const std::string& key, const std
 std::string RequiredString(const nlohmann::json& j, const std::string& key, const std::string& where);
 bool RequiredBool(const nlohmann::json& j, const std::string& key, const std::string& where);
 
+// A string at j[key]; `fallback` when absent.
+std::string String(const nlohmann::json& j, const std::string& key, const std::string& where,
+                   const std::string& fallback);
+
 // A finite number at j[key]; `fallback` when absent.
 double Number(const nlohmann::json& j, const std::string& key, const std::string& where,
               double fallback);

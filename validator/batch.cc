@@ -131,11 +131,11 @@ std::optional<std::string> KeyOfLine(const nlohmann::json& j, const std::string&
   const std::string grasp = id.is_string() ? id.get<std::string>() : id.dump();
   const std::string test = RequiredString(j, "test", where);
   if (test == "critical") {
-    const auto load = ParseCriticalLoad(j.value("load", ""));
+    const auto load = ParseCriticalLoad(String(j, "load", where, ""));
     if (!load) ThrowInput(where, "load", "expected \"weight\", \"couple\" or \"friction\"");
     std::string couple;
     if (*load == CriticalLoadKind::kCouple) {
-      couple = j.value("axis", "");
+      couple = String(j, "axis", where, "");
       if (!CoupleAxis(couple))
         ThrowInput(where, "axis", "expected a couple axis (\"+x\", ..., \"+x-y\"), got \"" + couple + "\"");
     }

@@ -185,7 +185,12 @@ TEST(ReadRollouts, BadLinesNameTheFileAndLine) {
   };
   const Case cases[] = {
       {"{\"grasp_id\":\"g0\",\"test\":\"lift\",", "malformed JSON"},
+      {"{\"grasp_id\":\"g0\",\"test\":\"lift\",\"outcome\":\"stable\",\"slip_m\":1e999}",
+       "number overflow parsing '1e999'"},
       {"[1,2]", "expected a JSON object"},
+      {"{\"grasp_id\":\"g0\",\"test\":2,\"outcome\":\"stable\"}", "test: expected a string, got 2"},
+      {"{\"grasp_id\":\"g0\",\"test\":\"lift\",\"outcome\":\"stable\",\"object\":[1]}",
+       "object: expected a string, got [1]"},
       {"{\"test\":\"lift\",\"outcome\":\"stable\"}", "grasp_id: missing"},
       {"{\"grasp_id\":\"g0\",\"test\":\"push\",\"outcome\":\"stable\"}", "test: expected"},
       {"{\"grasp_id\":\"g0\",\"test\":\"lift\",\"outcome\":\"fine\"}", "outcome: expected"},
