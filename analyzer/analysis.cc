@@ -348,8 +348,8 @@ GraspContacts ContactsFromJson(const nlohmann::json& e, const std::string& path,
   if (!e.contains("contacts")) return c;
   const auto& j = e["contacts"];
   const std::string where = prefix + ".contacts";
-  c.found = j.value("found", false);
-  c.why_not = j.value("why_not", "");
+  c.found = Bool(j, "found", path + ": " + where, false);
+  c.why_not = String(j, "why_not", path + ": " + where, "");
   if (!c.found) return c;
   c.plus_G = Vec3FromJson(Require(j, "plus_G", path, where), path, where + ".plus_G");
   c.minus_G = Vec3FromJson(Require(j, "minus_G", path, where), path, where + ".minus_G");
@@ -360,14 +360,21 @@ GraspContacts ContactsFromJson(const nlohmann::json& e, const std::string& path,
   return c;
 }
 
+// A whole number at j[key] in [−1, 1e6] (clusters, ranks, counts); `fallback` when absent.
+int CountAt(const nlohmann::json& j, const char* key, const std::string& where, int fallback) {
+  const double v = CheckRange(Number(j, key, where, fallback), {-1, 1e6, false, ""}, where, key);
+  if (v != std::floor(v)) ThrowInput(where, key, "expected a whole number, got " + FormatNumber(v));
+  return static_cast<int>(v);
+}
+
 void ReadGripperSection(const nlohmann::json& gr, const std::string& path, GripperSpec& g) {
-  g.name = gr.value("name", g.name);
+  g.name = String(gr, "name", path + ": gripper", g.name);
   g.params.tau_max_Nm = Vec3FromJson(Require(gr, "tau_max", path, "gripper"), path, "gripper.tau_max");
   for (int i = 0; i < 3; ++i)
     if (!(g.params.tau_max_Nm[i] > 0))
       ThrowInput(path, "gripper.tau_max[" + std::to_string(i) + "]",
                  "must be > 0, got " + FormatNumber(g.params.tau_max_Nm[i]));
-  g.tau_max_source = gr.value("tau_max_source", g.tau_max_source);
+  g.tau_max_source = String(gr, "tau_max_source", path + ": gripper", g.tau_max_source);
   g.max_opening_m = PositiveNumber(gr, "max_opening_m", path + ": gripper", g.max_opening_m);
   g.grip_force_N = PositiveNumber(gr, "grip_force_N", path + ": gripper", g.grip_force_N);
   if (gr.contains("clustering")) {
@@ -384,8 +391,7 @@ void ReadGripperSection(const nlohmann::json& gr, const std::string& path, Gripp
     g.ranking.margin_threshold = PositiveNumber(r, "margin_threshold", where, g.ranking.margin_threshold);
     g.ranking.slide_margin_threshold =
         PositiveNumber(r, "slide_margin_threshold", where, g.ranking.margin_threshold);
-    g.ranking.recommended_count =
-        static_cast<int>(PositiveNumber(r, "recommended_count", where, g.ranking.recommended_count));
+    g.ranking.recommended_count = CountAt(r, "recommended_count", where, g.ranking.recommended_count);
   }
 }
 
@@ -396,7 +402,7 @@ Analysis ReadAnalysis(const std::string& path) {
   CheckSchema(j, "graspscore.analysis/1", path);
   Analysis a;
   const auto& obj = Require(j, "object", path, "");
-  a.object_name = obj.value("name", "");
+  a.object_name = String(obj, "name", path + ": object", "");
   a.mass_kg = CheckRange(RequiredNumber(obj, "mass", path + ": object"), ranges::kMassKg, path,
                          "object.mass");
   a.com_O = Vec3FromJson(Require(obj, "com_O", path, "object"), path, "object.com_O");
@@ -419,7 +425,8 @@ Analysis ReadAnalysis(const std::string& path) {
                                            " model needs the object's support region");
   a.options.table_friction =
       CheckRange(Number(j, "table_friction", path, 0.5), ranges::kFriction, path, "table_friction");
-  a.options.slide_directions = static_cast<int>(PositiveNumber(j, "slide_directions", path, 16));
+  a.options.slide_directions = CountAt(j, "slide_directions", path, 16);
+  if (a.options.slide_directions < 1) ThrowInput(path, "slide_directions", "must be ≥ 1");
   const auto& arr = Require(j, "grasps", path, "");
   if (!arr.is_array()) ThrowInput(path, "grasps", "expected an array");
   const TorqueScene scene = SceneOf(a);
@@ -437,19 +444,20 @@ Analysis ReadAnalysis(const std::string& path) {
     g.features = FeaturesOf(g.contacts, a.gripper, a.pad_friction);
     // Torques are recomputed from the file's own scene so that they are always consistent.
     AnalyzeOne(scene, a.options, g);
-    g.cluster = e.value("cluster", -1);
+    const std::string at = path + ": " + prefix;
+    g.cluster = CountAt(e, "cluster", at, -1);
     if (e.contains("rank")) {
-      g.rank_lift = e["rank"].value("lift", 0);
-      g.rank_slide = e["rank"].value("slide", 0);
+      g.rank_lift = CountAt(e["rank"], "lift", at + ".rank", 0);
+      g.rank_slide = CountAt(e["rank"], "slide", at + ".rank", 0);
     }
-    g.recommended_lift = e.value("recommended_lift", false);
-    g.recommended_slide = e.value("recommended_slide", false);
+    g.recommended_lift = Bool(e, "recommended_lift", at, false);
+    g.recommended_slide = Bool(e, "recommended_slide", at, false);
     a.grasps.push_back(std::move(g));
   }
   if (j.contains("settle")) {
     const auto& st = j["settle"];
     SettleReport r;
-    r.at_rest = st.value("at_rest", true);
+    r.at_rest = Bool(st, "at_rest", path + ": settle", true);
     r.time_s = Number(st, "time_s", path + ": settle", 0.0);
     r.moved_m = Number(st, "moved_m", path + ": settle", 0.0);
     r.turned_rad = Number(st, "turned_rad", path + ": settle", 0.0);

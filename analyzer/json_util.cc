@@ -233,6 +233,12 @@ double Number(const json& j, const std::string& key, const std::string& where, d
   return it == j.end() ? fallback : NumberValue(*it, where, key);
 }
 
+bool Bool(const json& j, const std::string& key, const std::string& where, bool fallback) {
+  if (!j.is_object()) ThrowInput(where, "", "expected a JSON object, got " + Shown(j));
+  auto it = j.find(key);
+  return it == j.end() ? fallback : BoolValue(*it, where, key);
+}
+
 std::string String(const json& j, const std::string& key, const std::string& where,
                    const std::string& fallback) {
   if (!j.is_object()) ThrowInput(where, "", "expected a JSON object, got " + Shown(j));

@@ -96,6 +96,9 @@ double RequiredNumber(const nlohmann::json& j, const std::string& key, const std
 std::string RequiredString(const nlohmann::json& j, const std::string& key, const std::string& where);
 bool RequiredBool(const nlohmann::json& j, const std::string& key, const std::string& where);
 
+// A boolean at j[key]; `fallback` when absent.
+bool Bool(const nlohmann::json& j, const std::string& key, const std::string& where, bool fallback);
+
 // A string at j[key]; `fallback` when absent.
 std::string String(const nlohmann::json& j, const std::string& key, const std::string& where,
                    const std::string& fallback);

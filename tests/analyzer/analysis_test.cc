@@ -204,6 +204,42 @@ TEST(AnalysisFile, RoundTripsThroughReadAnalysis) {
   EXPECT_EQ(AnalysisToJson(a).dump(), AnalysisToJson(b).dump());
 }
 
+// An analysis read back (calibrate, report) is checked like a new one: a wrong-typed field,
+// an overflowing count or an absurd mass is an InputError naming the file, the field and the
+// value, never a default, a JSON library error or a number cast out of range.
+TEST(AnalysisFile, WrongTypesAndAbsurdValuesReadBackAreInputErrorsNamingTheField) {
+  const auto dir = testing::TempDir("analysis_bad");
+  const Analysis a = AnalyzeGrasps(PointObject(), Spec(), {At("g", Pose::Identity())}, AnalysisOptions{});
+  const nlohmann::json good = AnalysisToJson(a);
+  struct Case {
+    std::string pointer;
+    nlohmann::json value;
+    std::string needle;
+  };
+  const std::vector<Case> cases = {
+      {"/grasps/0/cluster", "first", "grasps[0]: cluster: expected a number"},
+      {"/grasps/0/cluster", 1e300, "cluster: must be in [-1, 1000000]"},
+      {"/grasps/0/recommended_lift", "yes", "recommended_lift: expected true or false"},
+      {"/slide_directions", 1e300, "slide_directions: must be in"},
+      {"/object/name", 7, "object: name: expected a string"},
+      {"/object/mass", 1e308, "object.mass: must be in (0, 1000] kg, got 1e+308"},
+      {"/settle", nlohmann::json{{"at_rest", "no"}}, "settle: at_rest: expected true or false"},
+  };
+  for (const Case& c : cases) {
+    nlohmann::json bad = good;
+    bad[nlohmann::json::json_pointer(c.pointer)] = c.value;
+    const std::string path = (dir / "a.json").string();
+    WriteJsonFile(path, bad);
+    try {
+      ReadAnalysis(path);
+      ADD_FAILURE() << c.pointer << " accepted";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(c.needle), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+    }
+  }
+}
+
 }  // namespace
 }  // namespace graspscore
 
