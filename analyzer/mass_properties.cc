@@ -157,6 +157,27 @@ std::string PartWhere(const ObjectModel& object, size_t i) {
   return w;
 }
 
+// True when the mass is finite and > 0 and the centre of mass and inertia are finite.
+bool InRange(const MassProperties& mp) {
+  return std::isfinite(mp.mass_kg) && mp.mass_kg > 0 && mp.com_m.allFinite() &&
+         mp.inertia_kgm2.allFinite();
+}
+
+// Throws InputError naming the first part, or the sum, whose mass properties over- or
+// underflowed.
+void CheckInRange(const ObjectModel& object, const std::string& where) {
+  for (size_t i = 0; i < object.parts.size(); ++i)
+    if (!InRange(object.parts[i].props_O))
+      ThrowInput(PartWhere(object, i), "",
+                 "mass properties out of range (mass " +
+                     FormatNumber(object.parts[i].props_O.mass_kg) +
+                     " kg): size, density or mass too large or too small");
+  if (!InRange(object.props_O))
+    ThrowInput(where, "parts",
+               "mass properties out of range (total mass " + FormatNumber(object.props_O.mass_kg) +
+                   " kg): sizes, densities or masses too large or too small");
+}
+
 }  // namespace
 
 double PartVolume(const Part& part, const std::string& where) {
@@ -298,6 +319,7 @@ void ComputeMassProperties(ObjectModel& object, std::optional<double> total_mass
   }
   object.props_O = Combined(props);
   if (total_mass_kg) object.props_O.mass_kg = *total_mass_kg;
+  CheckInRange(object, where);
 }
 
 double LowestPointZ(const ObjectModel& object, const Pose& X_WO) {

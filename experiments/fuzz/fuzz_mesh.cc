@@ -7,12 +7,13 @@
 #include "experiments/fuzz/fuzz_util.h"
 
 using graspscore::fuzz::Accepts;
+using graspscore::fuzz::CheckObject;
 using graspscore::fuzz::WriteFile;
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   constexpr bool kLoadObject = std::string_view(GRASPSCORE_FUZZ_MESH_EXT) == ".stl";
   const std::string path = WriteFile(std::string("mesh") + GRASPSCORE_FUZZ_MESH_EXT, data, size);
   if (Accepts([&] { graspscore::ReadMeshFile(path); }) && kLoadObject)
-    Accepts([&] { graspscore::LoadObject(path, 0.5); });
+    Accepts([&] { CheckObject(graspscore::LoadObject(path, 0.5)); });
   return 0;
 }

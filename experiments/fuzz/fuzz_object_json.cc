@@ -4,13 +4,14 @@
 #include "experiments/fuzz/fuzz_util.h"
 
 using graspscore::fuzz::Accepts;
+using graspscore::fuzz::CheckObject;
 using graspscore::fuzz::CubeStl;
 using graspscore::fuzz::WriteFile;
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   static const std::string cube = WriteFile("cube.stl", CubeStl());
   const std::string path = WriteFile("object.json", data, size);
-  if (Accepts([&] { graspscore::LoadObject(path, std::nullopt); }))
-    Accepts([&] { graspscore::LoadObject(path, 0.7); });
+  if (Accepts([&] { CheckObject(graspscore::LoadObject(path, std::nullopt)); }))
+    Accepts([&] { CheckObject(graspscore::LoadObject(path, 0.7)); });
   return 0;
 }

@@ -6,6 +6,7 @@
 #include "mjcf/urdf.h"
 
 using graspscore::fuzz::Accepts;
+using graspscore::fuzz::CheckObject;
 using graspscore::fuzz::CubeStl;
 using graspscore::fuzz::WriteFile;
 
@@ -15,6 +16,6 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     return WriteFile("cube.stl", CubeStl());
   }();
   const std::string path = WriteFile("object.urdf", data, size);
-  Accepts([&] { graspscore::LoadUrdfObject(path, std::nullopt); });
+  Accepts([&] { CheckObject(graspscore::LoadUrdfObject(path, std::nullopt)); });
   return 0;
 }

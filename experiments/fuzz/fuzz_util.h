@@ -1,12 +1,13 @@
 // The skeleton shared by the libFuzzer harnesses. graspscore's readers take paths, so each
 // input is written to a file in a per-process scratch folder and the reader is called on
 // it. An InputError naming that file is the expected answer to bad input; anything else (an
-// InputError that does not name the file, another exception, a crash, a leak, UB) is a
-// finding.
+// InputError that does not name the file, another exception, a crash, a leak, UB, an object
+// accepted with mass properties out of range) is a finding.
 #pragma once
 
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -15,6 +16,7 @@
 #include <string_view>
 
 #include "analyzer/error.h"
+#include "analyzer/object.h"
 
 namespace graspscore::fuzz {
 
@@ -88,6 +90,18 @@ bool Accepts(Read&& read) {
     std::fprintf(stderr, "InputError that names no input file: %s\n", e.what());
     std::abort();
   }
+}
+
+// Aborts unless an accepted object's mass is finite and > 0 and its centre of mass, inertia
+// and resting pose are finite.
+inline void CheckObject(const ObjectModel& object) {
+  const MassProperties& mp = object.props_O;
+  if (std::isfinite(mp.mass_kg) && mp.mass_kg > 0 && mp.com_m.allFinite() &&
+      mp.inertia_kgm2.allFinite() && object.X_WO.matrix().allFinite())
+    return;
+  std::fprintf(stderr, "accepted an object with mass %g kg, CoM (%g, %g, %g), inertia[0][0] %g\n",
+               mp.mass_kg, mp.com_m.x(), mp.com_m.y(), mp.com_m.z(), mp.inertia_kgm2(0, 0));
+  std::abort();
 }
 
 }  // namespace graspscore::fuzz

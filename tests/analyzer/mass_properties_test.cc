@@ -310,6 +310,49 @@ TEST(MassPropertiesTest, BadPrimitiveSizeAndDensityAreRejected) {
   EXPECT_THROW(ComputeMassProperties(object, std::nullopt), InputError);
 }
 
+// Regression (experiments/fuzz): sizes and densities that are each finite but overflow or
+// underflow the mass properties gave an object of infinite mass, NaN inertia or zero mass.
+TEST(MassPropertiesTest, OutOfRangeMassPropertiesAreRejectedNamingThePart) {
+  struct Case {
+    Eigen::Vector3d size;
+    double density;
+    const char* mass;
+  };
+  const Case cases[] = {{{1, 1, 1}, 1e308, "mass inf kg"},
+                        {{1e300, 1, 1}, 1.0, "mass 8e+300 kg"},
+                        {{1e-120, 1e-120, 1e-120}, 1e-300, "mass 0 kg"}};
+  for (const Case& c : cases) {
+    Part box = Primitive(Shape::kBox, c.size);
+    box.density_kgm3 = c.density;
+    ObjectModel object;
+    object.source = "o.json";
+    object.parts = {box};
+    try {
+      ComputeMassProperties(object, std::nullopt);
+      ADD_FAILURE() << c.mass;
+    } catch (const InputError& e) {
+      const std::string expect =
+          "o.json: parts[0] (box): mass properties out of range (" + std::string(c.mass);
+      EXPECT_NE(std::string(e.what()).find(expect), std::string::npos) << e.what();
+    }
+  }
+  // Two parts each in range whose sum overflows.
+  Part heavy = Primitive(Shape::kBox, {1, 1, 1});
+  heavy.mass_kg = 1.5e308;
+  ObjectModel two;
+  two.source = "two.json";
+  two.parts = {heavy, heavy};
+  two.parts[1].X_OP.translation().x() = 3;
+  try {
+    ComputeMassProperties(two, std::nullopt);
+    ADD_FAILURE();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("two.json: parts: mass properties out of range"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 // Rotations used to check the lowest point: a few generic ones and the axis-aligned ones.
 std::vector<Eigen::Matrix3d> TestRotations() {
   std::vector<Eigen::Matrix3d> rs = {Eigen::Matrix3d::Identity()};
