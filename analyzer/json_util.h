@@ -117,6 +117,15 @@ double OptionalNumber(const nlohmann::json& j, const std::string& key, const std
 // A JSON value for messages, shortened to about 60 characters.
 std::string Shown(const nlohmann::json& v);
 
+// ---- Text ------------------------------------------------------------------------------
+
+// Length of the valid UTF-8 sequence starting at s[i] (1 to 4), or 0 when none starts there
+// (a stray byte, an overlong form, a surrogate, a code point above U+10FFFF, a cut sequence).
+size_t Utf8Length(std::string_view s, size_t i);
+
+// The offset of the first byte of `s` that starts no valid UTF-8 sequence, or npos.
+size_t FirstInvalidUtf8(std::string_view s);
+
 // ---- Numbers ---------------------------------------------------------------------------
 
 // The one number formatter of the command line, the reports and the messages.

@@ -101,6 +101,10 @@ std::string Shown(const std::string& s) { return s.size() > 60 ? s.substr(0, 57)
 ObjectModel LoadUrdfObject(const std::string& path, std::optional<double> mass_kg) {
   CheckRegularFile(path);
   const std::string xml = ReadTextFile(path);
+  // TinyXML (under urdfdom) reads past the end of its buffer on some invalid UTF-8 in names
+  // (found by experiments/fuzz); URDF is XML, which must be valid UTF-8 anyway.
+  if (const size_t bad = FirstInvalidUtf8(xml); bad != std::string_view::npos)
+    ThrowInput(path, "", "not valid UTF-8 (byte " + std::to_string(bad) + "); URDF files are UTF-8 XML");
   std::string error;
   const urdf::ModelInterfaceSharedPtr model = ParseQuietly(xml, error);
   if (!model || !error.empty())

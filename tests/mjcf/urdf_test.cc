@@ -206,6 +206,22 @@ TEST_F(UrdfTest, ALongFrictionValueIsAnInputError) {
   }
 }
 
+// Regression (experiments/fuzz): TinyXML, under urdfdom, read past the end of its buffer on
+// invalid UTF-8 in an element name; such a file is refused before it reaches the parser.
+TEST_F(UrdfTest, InvalidUtf8IsRefusedBeforeParsing) {
+  const fs::path dir = testing::TempDir("urdf_utf8");
+  const std::string path = testing::WriteText(
+      dir / "bad.urdf", "<robot name=\"r\"><link name=\"l\"><\xff\xff\xff\xff" "contact/>"
+                        "<collision><geometry><box size=\"0.1 0.1 0.1\"/></geometry></collision>"
+                        "</link></robot>");
+  try {
+    LoadUrdfObject(path, 1.0);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(path + ": not valid UTF-8 (byte 32)"), std::string::npos) << e.what();
+  }
+}
+
 // The YCB objects are real data outside the project: skipped when the folder is absent.
 TEST_F(UrdfTest, YcbObjectsLoadAndSettle) {
   const fs::path ycb = fs::path(GRASPSCORE_SOURCE_DIR) / ".." / "shared" / "data" / "ycb";
