@@ -166,9 +166,10 @@ ObjectModel LoadUrdfObject(const std::string& path, std::optional<double> mass_k
       case urdf::Geometry::MESH: {
         const auto& mesh = static_cast<const urdf::Mesh&>(*col->geometry);
         const std::filesystem::path file = ResolveMesh(mesh.filename, dir);
-        if (!std::filesystem::exists(file))
+        std::error_code ec;
+        if (!std::filesystem::is_regular_file(file, ec))
           ThrowInput(where, field + ".geometry.mesh.filename",
-                     "file not found: " + file.string() + " (from \"" + mesh.filename + "\")");
+                     "no such mesh file: " + file.string() + " (from \"" + mesh.filename + "\")");
         const Eigen::Vector3d scale(mesh.scale.x, mesh.scale.y, mesh.scale.z);
         if (!(scale.array() > 0).all())
           ThrowInput(where, field + ".geometry.mesh.scale", "must be > 0 on every axis");

@@ -222,6 +222,22 @@ TEST_F(UrdfTest, InvalidUtf8IsRefusedBeforeParsing) {
   }
 }
 
+// Regression (experiments/fuzz): a mesh reference that resolves to a folder ("package:///////"
+// is the root) is refused naming the URDF and the field, not read as a mesh file.
+TEST_F(UrdfTest, AMeshReferenceToAFolderNamesTheUrdfAndTheField) {
+  const fs::path dir = testing::TempDir("urdf_mesh_folder");
+  const std::string path = testing::WriteText(
+      dir / "folder.urdf", R"(<robot name="r"><link name="l"><collision><geometry>
+      <mesh filename="package:///////"/></geometry></collision></link></robot>)");
+  try {
+    LoadUrdfObject(path, 1.0);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(path + ": link 'l': collision[0].geometry.mesh.filename: no such mesh file"),
+              std::string::npos) << e.what();
+  }
+}
+
 // The YCB objects are real data outside the project: skipped when the folder is absent.
 TEST_F(UrdfTest, YcbObjectsLoadAndSettle) {
   const fs::path ycb = fs::path(GRASPSCORE_SOURCE_DIR) / ".." / "shared" / "data" / "ycb";
