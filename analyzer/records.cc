@@ -3,6 +3,17 @@
 #include <cmath>
 
 namespace graspscore {
+namespace {
+
+// The value among the first `count` of enum E (numbered from 0) whose name(value) is `name`.
+template <class E, class NameOf>
+std::optional<E> ByName(std::string_view name, int count, NameOf name_of) {
+  for (int i = 0; i < count; ++i)
+    if (name == name_of(static_cast<E>(i))) return static_cast<E>(i);
+  return std::nullopt;
+}
+
+}  // namespace
 
 const char* TestKindName(TestKind test) {
   switch (test) {
@@ -14,10 +25,7 @@ const char* TestKindName(TestKind test) {
 }
 
 std::optional<TestKind> ParseTestKind(std::string_view name) {
-  if (name == "lift") return TestKind::kLift;
-  if (name == "hold") return TestKind::kHold;
-  if (name == "slide") return TestKind::kSlide;
-  return std::nullopt;
+  return ByName<TestKind>(name, kNumTestKinds, TestKindName);
 }
 
 const char* CensoringName(Censoring c) {
@@ -30,9 +38,7 @@ const char* CensoringName(Censoring c) {
 }
 
 std::optional<Censoring> ParseCensoring(std::string_view name) {
-  for (Censoring c : {Censoring::kNone, Censoring::kHeld, Censoring::kBelow})
-    if (name == CensoringName(c)) return c;
-  return std::nullopt;
+  return ByName<Censoring>(name, kNumCensorings, CensoringName);
 }
 
 const char* OutcomeName(Outcome outcome) {
@@ -48,9 +54,7 @@ const char* OutcomeName(Outcome outcome) {
 }
 
 std::optional<Outcome> ParseOutcome(std::string_view name) {
-  for (int i = 0; i < kNumOutcomes; ++i)
-    if (name == OutcomeName(static_cast<Outcome>(i))) return static_cast<Outcome>(i);
-  return std::nullopt;
+  return ByName<Outcome>(name, kNumOutcomes, OutcomeName);
 }
 
 std::optional<Eigen::Vector3d> CoupleAxis(std::string_view name) {
@@ -80,9 +84,7 @@ const char* CriticalLoadName(CriticalLoadKind k) {
 }
 
 std::optional<CriticalLoadKind> ParseCriticalLoad(std::string_view name) {
-  for (auto k : {CriticalLoadKind::kWeight, CriticalLoadKind::kCouple, CriticalLoadKind::kFriction})
-    if (name == CriticalLoadName(k)) return k;
-  return std::nullopt;
+  return ByName<CriticalLoadKind>(name, kNumCriticalLoadKinds, CriticalLoadName);
 }
 
 }  // namespace graspscore

@@ -49,6 +49,7 @@ enum class Censoring {
   kHeld = 1,   // held to the ramp's maximum: the limit is above the last load
   kBelow = 2,  // failed at the ramp's first step: the limit is below the first load
 };
+inline constexpr int kNumCensorings = 3;
 
 // "none" | "held" | "below".
 const char* CensoringName(Censoring c);
@@ -109,6 +110,7 @@ struct RolloutRecord {
 
 // What a critical-load ramp of the validator's `critical` test ramped.
 enum class CriticalLoadKind { kWeight = 0, kCouple = 1, kFriction = 2 };
+inline constexpr int kNumCriticalLoadKinds = 3;
 
 // "weight" | "couple" | "friction".
 const char* CriticalLoadName(CriticalLoadKind k);

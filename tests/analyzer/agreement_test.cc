@@ -138,16 +138,7 @@ TEST(PairRollouts, UnknownGraspIdNamesFileLineAndId) {
   }
 }
 
-// The message of the InputError `f` throws ("" if none).
-template <typename F>
-std::string ErrorOf(F f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
+using testing::ErrorOf;
 
 TEST(ReadRollouts, ReadsRecordsSkippingBlankAndHeaderLines) {
   const auto dir = testing::TempDir("rollouts_read");

@@ -14,6 +14,7 @@
 
 #include "analyzer/error.h"
 #include "analyzer/ranges.h"
+#include "tests/analyzer/test_util.h"
 
 namespace graspscore {
 namespace {
@@ -41,16 +42,7 @@ std::vector<std::string> Names(const fs::path& d) {
   return names;
 }
 
-// The message of the InputError `f` throws ("" when it throws none).
-template <class F>
-std::string ErrorOf(F f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
+using testing::ErrorOf;
 
 TEST(WriteFileAtomically, ReplacesTheFileWholeAndLeavesNothingElse) {
   const fs::path d = Dir("whole");

@@ -7,9 +7,21 @@
 #include <random>
 #include <string>
 
+#include "analyzer/error.h"
 #include "analyzer/pose.h"
 
 namespace graspscore::testing {
+
+// The message of the InputError `f` throws ("" if none).
+template <typename F>
+std::string ErrorOf(F f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
 
 // A fresh, empty temporary directory for one test.
 inline std::filesystem::path TempDir(const std::string& name) {
