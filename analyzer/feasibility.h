@@ -6,13 +6,18 @@
 #include <string>
 #include <vector>
 
+#include "analyzer/geometry.h"
 #include "analyzer/gripper.h"
 #include "analyzer/object.h"
 #include "analyzer/pose.h"
 
 namespace graspscore {
 
-struct PartBound;
+// A box standing on the table beside the object (clutter): the gripper must not enter it.
+struct Obstacle {
+  std::string name;
+  OrientedBox box_W;  // centre, axes and half extents in W [m]
+};
 
 // How the hand approaches a grasp (the validator's protocol; the proposer checks the same).
 struct ApproachParams {
@@ -33,10 +38,12 @@ enum class Collision {
   kPalmObject,           // a palm box in the object
   kFingersAtWidth,       // a finger in the object with the fingers at the grasp width
   kObjectWiderThanOpening,  // a finger in the object at the approach opening and at the widest
+  kGripperObstacle,      // a gripper box in an obstacle
 };
 
 // "gripper_penetrates_table", "palm_penetrates_object",
-// "fingers_penetrate_object_at_grasp_width", "object_does_not_fit_opening" ("" for kNone).
+// "fingers_penetrate_object_at_grasp_width", "object_does_not_fit_opening",
+// "gripper_hits_obstacle" ("" for kNone).
 const char* CollisionName(Collision c);
 
 // The outcome of a feasibility check.
@@ -51,16 +58,24 @@ struct Feasibility {
 };
 
 // Checks the gripper boxes at X_OG with the fingers at `opening_m` against the object
-// (resting at object.X_WO) and the table top z = 0. `bounds` are PartBounds(object).
+// (resting at object.X_WO), the table top z = 0 and the obstacles (each grown by
+// `obstacle_margin_m` on every side). `bounds` are PartBounds(object).
 Feasibility CheckGripperPose(const ObjectModel& object, const std::vector<PartBound>& bounds,
                              const GripperSpec& gripper, const Pose& X_OG, double opening_m,
-                             double penetration_m);
+                             double penetration_m, const std::vector<Obstacle>& obstacles = {},
+                             double obstacle_margin_m = 0);
 
 // The whole check: at the grasp pose with the fingers at the grasp width (when it has one),
 // then with the approach opening (where the fingers meet the object there, with the maximum
 // opening instead), then at `checks` poses back along −x up to distance_m with that opening.
+// Obstacles (clutter) as in CheckGripperPose.
 Feasibility CheckApproach(const ObjectModel& object, const std::vector<PartBound>& bounds,
                           const GripperSpec& gripper, const Pose& X_OG, double width_m,
-                          const ApproachParams& p);
+                          const ApproachParams& p, const std::vector<Obstacle>& obstacles = {},
+                          double obstacle_margin_m = 0);
+
+// True when the object at X_WO comes within margin_m of an obstacle (its parts against the boxes).
+bool ObjectMeetsObstacle(const ObjectModel& object, const Pose& X_WO,
+                         const std::vector<Obstacle>& obstacles, double margin_m);
 
 }  // namespace graspscore

@@ -145,6 +145,33 @@ std::string GeomXml(const Part& p, const std::string& name, const ObjectModel& o
   return s;
 }
 
+// The table file with the obstacles composed into its marked place: one body of boxes, a child
+// of the (mocap) table, colliding like the table.
+std::string WithObstacles(std::string table_xml, const std::vector<Obstacle>& obstacles,
+                          const std::string& where) {
+  const std::string marker = "<!-- obstacles";
+  const size_t at = table_xml.find(marker);
+  if (at == std::string::npos) throw MujocoError("table.xml lacks the obstacles marker");
+  if (obstacles.empty()) return table_xml;
+  std::string body = "<body name=\"obstacles\">\n";
+  for (size_t i = 0; i < obstacles.size(); ++i) {
+    const OrientedBox& b = obstacles[i].box_W;
+    const std::string field = "obstacles[" + std::to_string(i) + "]";
+    if (!b.X_AB.matrix().allFinite() || !b.half_extents_m.allFinite() || !(b.half_extents_m.minCoeff() > 0))
+      ThrowInput(where, field, "must be a finite box with positive half extents");
+    double pos[3], quat[4];
+    PoseToPosQuat(b.X_AB, pos, quat);
+    const Eigen::Vector3d& h = b.half_extents_m;
+    body += "        <geom name=\"obstacle_" + std::to_string(i) + "\" type=\"box\" pos=\"" +
+            Nums({pos[0], pos[1], pos[2]}) + "\" quat=\"" + Nums({quat[0], quat[1], quat[2], quat[3]}) +
+            "\" size=\"" + Nums({h[0], h[1], h[2]}) +
+            "\" contype=\"2\" conaffinity=\"5\" condim=\"3\" priority=\"2\" rgba=\"0.45 0.55 0.70 1\"/>\n";
+  }
+  body += "      </body>\n      ";
+  table_xml.insert(at, body);
+  return table_xml;
+}
+
 std::string InertialXml(const MassProperties& mp) {
   const Eigen::Matrix3d& I = mp.inertia_kgm2;
   return "      <inertial pos=\"" + Nums({mp.com_m[0], mp.com_m[1], mp.com_m[2]}) + "\" mass=\"" +
@@ -201,6 +228,8 @@ SceneIds FindIds(const mjModel* m, PadModel pad) {
                       PadModelName(pad));
   ids.object_geom_begin = m->body_geomadr[ids.object_body];
   ids.object_geom_end = ids.object_geom_begin + m->body_geomnum[ids.object_body];
+  if (const int b = mj_name2id(m, mjOBJ_BODY, "obstacles"); b >= 0)
+    for (int g = m->body_geomadr[b]; g < m->body_geomadr[b] + m->body_geomnum[b]; ++g) ids.obstacle_geoms.push_back(g);
   return ids;
 }
 
@@ -228,6 +257,7 @@ void Configure(mjModel* m, SceneIds& ids, const ObjectModel& object, const Gripp
     if (m->geom_bodyid[g] == ids.finger_minus_body) ids.finger_minus_geoms.push_back(g);
   }
   m->geom_friction[3 * ids.table_geom] = o.table_friction;
+  for (int g : ids.obstacle_geoms) m->geom_friction[3 * g] = o.table_friction;
   if (o.pad.multiccd)
     m->opt.enableflags |= mjENBL_MULTICCD;
   else
@@ -349,7 +379,8 @@ nlohmann::json SceneOptionsToJson(const SceneOptions& o) {
 
 std::map<std::string, std::string> ComposeSceneFiles(const ObjectModel& object,
                                                      const GripperSpec& gripper,
-                                                     const SceneOptions& options) {
+                                                     const SceneOptions& options,
+                                                     const std::vector<Obstacle>& obstacles) {
   CheckOptions(options);
   const std::string where = object.source.empty() ? "object '" + object.name + "'" : object.source;
   if (object.parts.empty()) ThrowInput(where, "parts", "the object has no parts");
@@ -374,7 +405,8 @@ std::map<std::string, std::string> ComposeSceneFiles(const ObjectModel& object,
     files[chosen] = ReadTextFile(dir / chosen);
   }
   files[gripper_file] = gripper_xml;
-  files["table.xml"] = ReadTextFile(std::filesystem::path(DataDir()) / "mjcf" / "table.xml");
+  files["table.xml"] = WithObstacles(ReadTextFile(std::filesystem::path(DataDir()) / "mjcf" / "table.xml"),
+                                     obstacles, where);
 
   std::string assets, geoms;
   for (size_t i = 0; i < object.parts.size(); ++i) {
@@ -480,8 +512,8 @@ void ResetToSettled(const Scene& scene, mjData* d) {
 }
 
 Scene BuildScene(const ObjectModel& object, const GripperSpec& gripper,
-                 const SceneOptions& options) {
-  const std::map<std::string, std::string> files = ComposeSceneFiles(object, gripper, options);
+                 const SceneOptions& options, const std::vector<Obstacle>& obstacles) {
+  const std::map<std::string, std::string> files = ComposeSceneFiles(object, gripper, options, obstacles);
   const std::string where = object.source.empty() ? "object '" + object.name + "'" : object.source;
   Scene scene;
   try {
@@ -492,6 +524,7 @@ Scene BuildScene(const ObjectModel& object, const GripperSpec& gripper,
   scene.object = object;
   scene.gripper = gripper;
   scene.options = options;
+  scene.obstacles = obstacles;
   scene.mjcf = files.at(kSceneFileName);
   mjModel* m = scene.model.get();
   scene.ids = FindIds(m, options.pad.model);

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "analyzer/analysis.h"
+#include "analyzer/feasibility.h"  // Obstacle
 #include "analyzer/gripper.h"
 #include "analyzer/object.h"
 #include "analyzer/pose.h"
@@ -87,6 +88,7 @@ struct SceneIds {
   std::vector<int> finger_plus_geoms, finger_minus_geoms;  // colliding geoms of each finger
   std::vector<int> gripper_geoms;                          // every colliding gripper geom
   int object_geom_begin = -1, object_geom_end = -1;  // object geoms [begin, end)
+  std::vector<int> obstacle_geoms;                   // clutter on the table
 };
 
 // A compiled scene: the model (shared read-only by every rollout thread) and what was used to
@@ -97,6 +99,7 @@ struct Scene {
   ObjectModel object;
   GripperSpec gripper;
   SceneOptions options;
+  std::vector<Obstacle> obstacles;   // clutter on the table (boxes, in W)
   std::vector<double> qpos_settled;  // full qpos (nq) after settling, hand parked
   Pose X_WO_settled = Pose::Identity();  // object pose at rest on the table
   double settle_time_s = 0.0;        // simulated time it took to come to rest [s]
@@ -106,16 +109,18 @@ struct Scene {
 };
 
 // Builds the scene for an object: composes and compiles the MJCF, applies the pad model and
-// the gripper spec (grip force, opening), and lets the object come to rest on the table.
+// the gripper spec (grip force, opening), and lets the object come to rest on the table among
+// the obstacles (static boxes on the table, with the table's friction; they go away with it).
 // Throws InputError (with MuJoCo's message) when the object cannot be compiled.
 Scene BuildScene(const ObjectModel& object, const GripperSpec& gripper,
-                 const SceneOptions& options);
+                 const SceneOptions& options, const std::vector<Obstacle>& obstacles = {});
 
 // The composed scene MJCF for an object and the in-memory files it refers to (name →
 // contents); BuildScene compiles exactly this.
 std::map<std::string, std::string> ComposeSceneFiles(const ObjectModel& object,
                                                      const GripperSpec& gripper,
-                                                     const SceneOptions& options);
+                                                     const SceneOptions& options,
+                                                     const std::vector<Obstacle>& obstacles = {});
 
 // Name of the scene's main file in ComposeSceneFiles' map.
 inline constexpr const char* kSceneFileName = "scene.xml";

@@ -9,6 +9,10 @@
   again with every body whose bounding box contains the plane's origin, which would duplicate
   the object's table contacts. A plane is infinite, so only its height and normal matter; the
   box table_visual shows where the table is and does not collide.
+
+  Clutter (boxes standing on the table) is composed into the marked place below, as a child
+  body of the table: static, touching the gripper and the object like the table, and moving
+  away with it in the hold protocol.
 -->
 <mujoco model="table">
   <worldbody>
@@ -21,6 +25,7 @@
         <geom name="table_visual" type="box" pos="0 0 -0.02" size="0.6 0.6 0.02" contype="0"
               conaffinity="0" rgba="0.55 0.45 0.35 1"/>
       </body>
+      <!-- obstacles: the scene's clutter goes here (a body of boxes that moves with the table) -->
     </body>
   </worldbody>
 </mujoco>

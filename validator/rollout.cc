@@ -103,17 +103,20 @@ bool Fail(PreparedGrasp& out, Outcome outcome, const std::string& reason) {
   return false;
 }
 
-// The hand motion of a lift, hold or slide test.
-struct TestMotion {
+}  // namespace
+
+// The phases of a test from the grasped state: the hand's motion (straight, with the test
+// ramps), a still hold, and where the table goes away and the weight comes onto the grasp.
+struct RolloutRunner::Phases {
   Eigen::Vector3d dir = Eigen::Vector3d::Zero();  // direction of the hand's motion in W
   Motion motion{0, 0, 0};
-  double hold_s = 0;  // time after the motion [s]
-  int n_load = 0;     // hold: steps over which the weight comes onto the grasp
+  double hold_s = 0;       // time after the motion [s]
+  int table_away_at = 0;   // the table goes away before this step (0: never; 1: at the start)
+  int n_load = 0;          // hold: steps over which the weight comes onto the grasp
 };
 
-// The hand motion of `test` at time step dt.
-TestMotion TestMotionOf(const TestSpec& test, const ValidatorParams& p, double dt) {
-  TestMotion t;
+RolloutRunner::Phases RolloutRunner::PhasesOf(const TestSpec& test, const ValidatorParams& p, double dt) {
+  Phases t;
   switch (test.kind) {
     case TestKind::kLift:
       t.dir = Eigen::Vector3d::UnitZ();
@@ -123,6 +126,7 @@ TestMotion TestMotionOf(const TestSpec& test, const ValidatorParams& p, double d
     case TestKind::kHold:
       t.n_load = Steps(p.hold_load_ramp_s, dt);
       t.hold_s = p.hold_time_s + p.hold_load_ramp_s;
+      t.table_away_at = 1;
       break;
     case TestKind::kSlide:
       t.dir = Eigen::Vector3d(std::cos(test.direction_rad), std::sin(test.direction_rad), 0);
@@ -132,8 +136,6 @@ TestMotion TestMotionOf(const TestSpec& test, const ValidatorParams& p, double d
   }
   return t;
 }
-
-}  // namespace
 
 std::vector<TestSpec> MakeTests(const TestSelection& sel) {
   std::vector<TestSpec> tests;
@@ -194,6 +196,7 @@ RolloutRunner::RolloutRunner(const Scene& scene, const ValidatorParams& params)
   for (int g : ids.finger_minus_geoms) role_[g] = kPadMinus;
   for (int g = ids.object_geom_begin; g < ids.object_geom_end; ++g) role_[g] = kObject;
   role_[ids.table_geom] = kTable;
+  for (int g : ids.obstacle_geoms) role_[g] = kTable;  // clutter stands on the table
   bounds_ = PartBounds(scene.object);
   object_at_rest_ = scene.object;
   object_at_rest_.X_WO = scene.X_WO_settled;
@@ -293,13 +296,21 @@ bool RolloutRunner::ObjectInG(Pose* X_GO, std::string* error) const {
 }
 
 PreparedGrasp RolloutRunner::Prepare(const Grasp& grasp, std::uint64_t seed) {
+  return PrepareAt(grasp, scene_.X_WO_settled, seed, true);
+}
+
+PreparedGrasp RolloutRunner::PrepareHere(const Grasp& grasp, const Pose& X_WO, std::uint64_t seed) {
+  return PrepareAt(grasp, X_WO, seed, false);
+}
+
+PreparedGrasp RolloutRunner::PrepareAt(const Grasp& grasp, const Pose& X_WO, std::uint64_t seed, bool reset) {
   const auto start = std::chrono::steady_clock::now();
   PreparedGrasp out;
   out.grasp_id = grasp.id;
   snapshot_grasp_.clear();
-  out.X_WG = WithPoseNoise(scene_.X_WO_settled * grasp.X_OG, grasp.id, seed, p_);
+  out.X_WG = WithPoseNoise(X_WO * grasp.X_OG, grasp.id, seed, p_);
   try {
-    out.feasible = TakeGrasp(grasp, out);
+    out.feasible = TakeGrasp(grasp, X_WO, reset, out);
   } catch (const MujocoError& e) {
     d_->pstack = 0;
     Fail(out, Outcome::kSimError, e.what());
@@ -312,18 +323,20 @@ PreparedGrasp RolloutRunner::Prepare(const Grasp& grasp, std::uint64_t seed) {
   return out;
 }
 
-// Checks feasibility at out.X_WG, then approaches, closes and settles; fills `out` (its outcome
-// and reason on failure). Returns whether both fingers hold the object.
-bool RolloutRunner::TakeGrasp(const Grasp& grasp, PreparedGrasp& out) {
+// Checks feasibility at out.X_WG with the object at X_WO, then approaches (from the settled
+// scene when `reset`), closes and settles; fills `out` (its outcome and reason on failure).
+// Returns whether both fingers hold the object.
+bool RolloutRunner::TakeGrasp(const Grasp& grasp, const Pose& X_WO, bool reset, PreparedGrasp& out) {
   const mjData* d = d_.get();
   const SceneIds& ids = scene_.ids;
-  // Feasibility: the check the proposer makes, on the object where it settled.
-  const Pose X_OG = scene_.X_WO_settled.inverse() * out.X_WG;  // pose noise included
-  const Feasibility f =
-      CheckApproach(object_at_rest_, bounds_, scene_.gripper, X_OG, grasp.width_m, p_.Approach());
+  // Feasibility: the check the proposer makes, on the object where it rests, with the clutter.
+  object_at_rest_.X_WO = X_WO;
+  const Pose X_OG = X_WO.inverse() * out.X_WG;  // pose noise included
+  const Feasibility f = CheckApproach(object_at_rest_, bounds_, scene_.gripper, X_OG, grasp.width_m,
+                                      p_.Approach(), scene_.obstacles);
   if (!f.feasible) return Fail(out, Outcome::kInfeasible, f.Reason() + " (" + f.detail + ")");
 
-  int steps = Approach(out.X_WG, f.opening_m);
+  int steps = Approach(out.X_WG, f.opening_m, reset);
   steps += Close(f.opening_m);
   const int n_settle = Steps(p_.settle_time_s, scene_.model->opt.timestep);
   for (int i = 0; i < n_settle; ++i) Step();
@@ -347,12 +360,13 @@ bool RolloutRunner::TakeGrasp(const Grasp& grasp, PreparedGrasp& out) {
 }
 
 // Approach: the hand moves along its x from approach_distance_m behind X_WG to X_WG, the
-// fingers at `opening`. Returns the steps taken.
-int RolloutRunner::Approach(const Pose& X_WG, double opening) {
+// fingers at `opening`; the scene is reset to the settled state first when `reset`. Returns the
+// steps taken.
+int RolloutRunner::Approach(const Pose& X_WG, double opening, bool reset) {
   const mjModel* m = scene_.model.get();
   mjData* d = d_.get();
   const Eigen::Vector3d x_W = X_WG.linear().col(0);
-  ResetToSettled(scene_, d);
+  if (reset) ResetToSettled(scene_, d);
   Pose X_start = X_WG;
   X_start.translation() -= x_W * p_.approach_distance_m;
   SetHandPose(scene_, d, X_start);
@@ -441,10 +455,92 @@ RolloutResult RolloutRunner::Run(const PreparedGrasp& prepared, const TestSpec& 
   return r;
 }
 
+// The result of phases run from the current state (a pick trial's step) on `prepared`.
+RolloutResult RolloutRunner::RunHere(const PreparedGrasp& prepared, const TestSpec& test, const Phases& phases,
+                                     const std::function<void()>& at_motion_end) {
+  if (!prepared.feasible) return Run(prepared, test);
+  const auto start = std::chrono::steady_clock::now();
+  RolloutResult r = RunPhases(prepared, phases, at_motion_end);
+  r.grasp_id = prepared.grasp_id;
+  r.test = test;
+  r.pre_steps = prepared.pre_steps;
+  r.opening_m = prepared.opening_m;
+  r.pivot_G = prepared.pivot_G;
+  r.wall_ms = Millis(start);
+  return r;
+}
+
+RolloutResult RolloutRunner::SlideBy(const PreparedGrasp& prepared, const Eigen::Vector3d& offset_W) {
+  const Eigen::Vector3d flat(offset_W.x(), offset_W.y(), 0);
+  TestSpec test;
+  test.kind = TestKind::kSlide;
+  test.direction_index = 0;
+  test.directions = 1;
+  test.direction_rad = std::atan2(flat.y(), flat.x());
+  Phases ph;
+  ph.dir = flat.norm() > 0 ? Eigen::Vector3d(flat.normalized()) : Eigen::Vector3d::UnitX();
+  ph.motion = Motion(flat.norm(), p_.slide_speed_mps, p_.test_ramp_time_s);
+  ph.hold_s = p_.slide_hold_s;
+  return RunHere(prepared, test, ph);
+}
+
+RolloutResult RolloutRunner::LiftAndHold(const PreparedGrasp& prepared, const std::function<void()>& at_top) {
+  const double dt = scene_.model->opt.timestep;
+  TestSpec test;
+  test.kind = TestKind::kHold;
+  Phases ph = PhasesOf(TestSpec{TestKind::kLift, -1, 0, 0, std::nullopt}, p_, dt);
+  ph.hold_s = p_.lift_hold_s + p_.hold_time_s;
+  ph.table_away_at = Steps(ph.motion.duration() + p_.lift_hold_s, dt) + 1;
+  return RunHere(prepared, test, ph, at_top);
+}
+
+Pose RolloutRunner::Release(double max_rest_s) {
+  const mjModel* m = scene_.model.get();
+  mjData* d = d_.get();
+  const SceneIds& ids = scene_.ids;
+  const double dt = m->opt.timestep;
+  SetObjectForce(0);
+  SetObjectTorque(Eigen::Vector3d::Zero());
+  // Open, then back off along the grasp's −x at the approach speed.
+  d->ctrl[ids.grip_actuator] = scene_.gripper.max_opening_m;
+  for (int i = 0; i < Steps(p_.close_max_time_s * 0.25, dt); ++i) Step();
+  double* mocap = d->mocap_pos + 3 * ids.hand_mocap;
+  const Eigen::Vector3d p0(mocap[0], mocap[1], mocap[2]);
+  const Eigen::Vector3d back = -BodyPose(d, ids.gripper_body).linear().col(0);
+  const Motion away(p_.approach_distance_m, p_.approach_speed_mps, p_.ramp_time_s);
+  const int n_away = Steps(away.duration(), dt);
+  for (int i = 1; i <= n_away; ++i) {
+    const Eigen::Vector3d p = p0 + back * away.At(i * dt);
+    mju_copy3(mocap, p.data());
+    Step();
+  }
+  // Park the hand above the object, and let the object come to rest.
+  Pose X_WO = BodyPose(d, ids.object_body);
+  Pose X_park = Pose::Identity();
+  X_park.translation() = Eigen::Vector3d(X_WO.translation().x(), X_WO.translation().y(),
+                                         scene_.options.park_height_m);
+  SetHandPose(scene_, d, X_park);
+  mj_forward(m, d);
+  const int window = std::max(1, Steps(scene_.options.rest_duration_s, dt));
+  const double rest_move = scene_.options.rest_speed_mps * window * dt;
+  for (int i = 1; i <= Steps(max_rest_s, dt); ++i) {
+    Step();
+    if (i % window != 0) continue;
+    const Pose X_now = BodyPose(d, ids.object_body);
+    // How far a point 0.1 m from its origin moved.
+    const double moved = (X_now.translation() - X_WO.translation()).norm() +
+                         0.1 * RotationAngle(X_WO.linear(), X_now.linear());
+    X_WO = X_now;
+    if (moved < rest_move) break;
+  }
+  mj_forward(m, d);
+  return BodyPose(d, ids.object_body);
+}
+
 // What the steps of a lift, hold or slide test showed so far, and the checks that decide its
 // outcome (DESIGN.md "Rollout protocols").
 struct RolloutRunner::TestWatch {
-  TestWatch(RolloutRunner& owner, const PreparedGrasp& prepared, const TestMotion& tm);
+  TestWatch(RolloutRunner& owner, const PreparedGrasp& prepared, const Phases& tm);
   // Checks the state after step i into `r`; false once the test is over (a simulation error,
   // or decided with stop_when_decided).
   bool Check(int i, RolloutResult& r);
@@ -473,7 +569,7 @@ struct RolloutRunner::TestWatch {
 };
 
 RolloutRunner::TestWatch::TestWatch(RolloutRunner& owner, const PreparedGrasp& prepared,
-                                    const TestMotion& tm)
+                                    const Phases& tm)
     : runner(owner),
       p(owner.p_),
       dt(owner.scene_.model->opt.timestep),
@@ -571,12 +667,15 @@ void RolloutRunner::TestWatch::Decide(RolloutResult& r) {
 }
 
 RolloutResult RolloutRunner::RunTest(const PreparedGrasp& prepared, const TestSpec& test) {
+  return RunPhases(prepared, PhasesOf(test, p_, scene_.model->opt.timestep));
+}
+
+RolloutResult RolloutRunner::RunPhases(const PreparedGrasp& prepared, const Phases& tm,
+                                       const std::function<void()>& at_motion_end) {
   const mjModel* m = scene_.model.get();
   const SceneIds& ids = scene_.ids;
   const double dt = m->opt.timestep;
   const double weight_N = WeightOf(m, ids);
-  const TestMotion tm = TestMotionOf(test, p_, dt);
-  if (test.kind == TestKind::kHold) TableAway();
   double* mocap = d_->mocap_pos + 3 * ids.hand_mocap;
   const Eigen::Vector3d p0(mocap[0], mocap[1], mocap[2]);
   TestWatch watch(*this, prepared, tm);
@@ -586,8 +685,10 @@ RolloutResult RolloutRunner::RunTest(const PreparedGrasp& prepared, const TestSp
     for (i = 1; i <= watch.n; ++i) {
       const Eigen::Vector3d p = p0 + tm.dir * tm.motion.At(i * dt);
       mju_copy3(mocap, p.data());
+      if (i == tm.table_away_at) TableAway();
       if (i <= tm.n_load + 1) SetObjectForce(FadingWeight(weight_N, i, tm.n_load));
       Step();
+      if (i == watch.n_motion && at_motion_end) at_motion_end();
       if (!watch.Check(i, r)) break;
     }
   } catch (const MujocoError& e) {

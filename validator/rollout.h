@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -68,7 +69,7 @@ struct ContactFlags {
   bool pad_minus_end = false;  // the −y finger touches the object at the end
   bool lost_pad = false;       // some finger lost the object during the test
   bool palm = false;           // the object touched the palm during the test
-  bool gripper_table = false;  // the gripper touched the table during the test
+  bool gripper_table = false;  // the gripper touched the table (or clutter on it) during the test
 };
 
 // Result of one rollout.
@@ -120,6 +121,27 @@ class RolloutRunner {
   // Runs one test from the state of the last Prepare (which must be `prepared`).
   RolloutResult Run(const PreparedGrasp& prepared, const TestSpec& test);
 
+  // Steps of a pick trial (validator/README.md "Pick trials"). Each goes on from the current
+  // state instead of the settled scene, so that a trial can slide the object, let go of it and
+  // grasp it again where it came to rest.
+  //
+  // Like Prepare, for the object believed at X_WO now (the feasibility check is made there,
+  // against the table and the scene's obstacles) and without resetting: the parked hand is
+  // placed at the start of the approach.
+  PreparedGrasp PrepareHere(const Grasp& grasp, const Pose& X_WO, std::uint64_t seed);
+  // From the grasped state, moves the hand by offset_W along the table at the slide speed (with
+  // the test ramps) and holds slide_hold_s; the result is measured as a slide test's.
+  RolloutResult SlideBy(const PreparedGrasp& prepared, const Eigen::Vector3d& offset_W);
+  // From the grasped state, the thesis' trial: lift by lift_height_m and hold lift_hold_s, then
+  // the table (and the clutter on it) goes away and the hand holds still for hold_time_s. ΔR is
+  // the object's rotation in the hand from the grasped state; stability 1/ΔR, 0 when dropped.
+  // `at_top` (optional) sees the state at the top of the lift.
+  RolloutResult LiftAndHold(const PreparedGrasp& prepared, const std::function<void()>& at_top = {});
+  // Lets go: the fingers open fully, the hand backs off along its −x by the approach distance
+  // and is parked above the object; then the object gets up to `max_rest_s` to come to rest.
+  // Returns where it rests (its pose in W).
+  Pose Release(double max_rest_s = 2.0);
+
   // Simulation steps taken by this runner so far (all phases).
   std::int64_t total_steps() const { return total_steps_; }
 
@@ -128,15 +150,22 @@ class RolloutRunner {
  private:
   struct Monitor;
   struct TestWatch;
+  struct Phases;
   struct CriticalRamp;
   void Step();
   bool PadContacts(bool* plus, bool* minus, bool* palm, bool* table) const;
   Eigen::Vector3d PivotOf() const;
   bool ObjectInG(Pose* X_GO, std::string* error) const;
-  bool TakeGrasp(const Grasp& grasp, PreparedGrasp& out);
-  int Approach(const Pose& X_WG, double opening);
+  PreparedGrasp PrepareAt(const Grasp& grasp, const Pose& X_WO, std::uint64_t seed, bool reset);
+  bool TakeGrasp(const Grasp& grasp, const Pose& X_WO, bool reset, PreparedGrasp& out);
+  int Approach(const Pose& X_WG, double opening, bool reset);
   int Close(double opening);
   RolloutResult RunTest(const PreparedGrasp& prepared, const TestSpec& test);
+  static Phases PhasesOf(const TestSpec& test, const ValidatorParams& p, double dt);
+  RolloutResult RunHere(const PreparedGrasp& prepared, const TestSpec& test, const Phases& phases,
+                        const std::function<void()>& at_motion_end = {});
+  RolloutResult RunPhases(const PreparedGrasp& prepared, const Phases& phases,
+                          const std::function<void()>& at_motion_end = {});
   RolloutResult RunCritical(const PreparedGrasp& prepared, const TestSpec& test);
   void TableAway();
   void SetObjectForce(double up_N);
