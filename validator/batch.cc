@@ -1,19 +1,16 @@
 #include "validator/batch.h"
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
-#include <condition_variable>
-#include <exception>
 #include <filesystem>
 #include <fstream>
-#include <mutex>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <sstream>
-#include <thread>
 
 #include "analyzer/error.h"
 #include "analyzer/json_util.h"
+#include "analyzer/parallel.h"
 
 namespace graspscore {
 namespace {
@@ -202,71 +199,32 @@ BatchSummary RunBatch(const Scene& scene, const ValidatorParams& params,
   }
 
   std::vector<std::vector<RolloutResult>> results(n);
-  std::vector<char> ready(n, 0);
-  std::mutex mutex;
-  std::condition_variable cv;
-  std::atomic<size_t> next{0};
-  std::atomic<bool> stop{false};
-  std::atomic<std::int64_t> steps{0};
-  std::exception_ptr error;
-
-  const auto work = [&] {
-    try {
-      RolloutRunner runner(scene, params);
-      for (size_t i = next++; i < n && !stop; i = next++) {
-        std::vector<RolloutResult> out;
-        if (!todo[i].empty()) {
-          const PreparedGrasp prepared = runner.Prepare(grasps[i], options.seed);
-          for (const TestSpec& t : todo[i]) out.push_back(runner.Run(prepared, t));
-        }
-        std::lock_guard<std::mutex> lock(mutex);
-        results[i] = std::move(out);
-        ready[i] = 1;
-        cv.notify_all();
-      }
-      steps += runner.total_steps();
-    } catch (...) {
-      std::lock_guard<std::mutex> lock(mutex);
-      if (!error) error = std::current_exception();
-      stop = true;
-      cv.notify_all();
-    }
-  };
-
   const int threads = std::max(1, std::min<int>(options.threads, static_cast<int>(std::max<size_t>(n, 1))));
-  std::vector<std::thread> pool;
-  for (int t = 0; t < threads; ++t) pool.emplace_back(work);
-
-  // Hand results to the sink in order as they complete.
+  std::vector<std::unique_ptr<RolloutRunner>> runners(static_cast<size_t>(threads));  // one per worker
   BatchProgress progress;
   progress.grasps_total = static_cast<int>(n);
   progress.rollouts_total = total;
-  std::exception_ptr sink_error;
-  for (size_t i = 0; i < n; ++i) {
-    std::vector<RolloutResult> batch;
-    {
-      std::unique_lock<std::mutex> lock(mutex);
-      cv.wait(lock, [&] { return ready[i] || stop.load(); });
-      if (!ready[i]) break;
-      batch = std::move(results[i]);
-    }
-    try {
-      for (const RolloutResult& r : batch) sink(r);
-    } catch (...) {
-      sink_error = std::current_exception();
-      stop = true;
-      break;
-    }
-    summary.rollouts += static_cast<std::int64_t>(batch.size());
-    progress.grasps_done = static_cast<int>(i + 1);
-    progress.rollouts_done = summary.rollouts;
-    progress.elapsed_s =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    if (options.progress) options.progress(progress);
-  }
-  for (std::thread& t : pool) t.join();
-  if (error) std::rethrow_exception(error);
-  if (sink_error) std::rethrow_exception(sink_error);
+  RunInOrder(
+      n, threads,
+      [&](size_t i, int worker) {
+        std::unique_ptr<RolloutRunner>& runner = runners[static_cast<size_t>(worker)];
+        if (!runner) runner = std::make_unique<RolloutRunner>(scene, params);
+        if (todo[i].empty()) return;
+        const PreparedGrasp prepared = runner->Prepare(grasps[i], options.seed);
+        for (const TestSpec& t : todo[i]) results[i].push_back(runner->Run(prepared, t));
+      },
+      [&](size_t i) {  // hands the results to the sink in order as they complete
+        const std::vector<RolloutResult> batch = std::move(results[i]);
+        for (const RolloutResult& r : batch) sink(r);
+        summary.rollouts += static_cast<std::int64_t>(batch.size());
+        progress.grasps_done = static_cast<int>(i + 1);
+        progress.rollouts_done = summary.rollouts;
+        progress.elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        if (options.progress) options.progress(progress);
+      });
+  std::int64_t steps = 0;
+  for (const auto& runner : runners)
+    if (runner) steps += runner->total_steps();
   summary.steps = steps;
   summary.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return summary;
