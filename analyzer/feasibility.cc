@@ -46,6 +46,16 @@ int BoxMeetsObstacle(const OrientedBox& box_W, const std::vector<Obstacle>& obst
 
 }  // namespace
 
+int GripperMeetsObstacle(const GripperSpec& gripper, const Pose& X_WG, double opening_m,
+                         const std::vector<Obstacle>& obstacles, double penetration_m, double margin_m) {
+  if (obstacles.empty()) return -1;
+  for (const GripperBox& b : GripperBoxesAt(gripper, opening_m)) {
+    const int k = BoxMeetsObstacle({X_WG * b.X_GB, b.half_extents_m}, obstacles, penetration_m, margin_m);
+    if (k >= 0) return k;
+  }
+  return -1;
+}
+
 bool ObjectMeetsObstacle(const ObjectModel& object, const Pose& X_WO,
                          const std::vector<Obstacle>& obstacles, double margin_m) {
   for (const Obstacle& o : obstacles) {
@@ -74,8 +84,8 @@ Feasibility CheckGripperPose(const ObjectModel& object, const std::vector<PartBo
       return f;
     }
   for (const GripperBox& b : boxes) {
-    const OrientedBox box_W{object.X_WO * X_OG * b.X_GB, b.half_extents_m};
-    const int k = BoxMeetsObstacle(box_W, obstacles, penetration_m, obstacle_margin_m);
+    const int k = BoxMeetsObstacle({object.X_WO * X_OG * b.X_GB, b.half_extents_m}, obstacles, penetration_m,
+                                   obstacle_margin_m);
     if (k < 0) continue;
     f.feasible = false;
     f.collision = Collision::kGripperObstacle;

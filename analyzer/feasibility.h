@@ -74,6 +74,11 @@ Feasibility CheckApproach(const ObjectModel& object, const std::vector<PartBound
                           const ApproachParams& p, const std::vector<Obstacle>& obstacles = {},
                           double obstacle_margin_m = 0);
 
+// Index of the first obstacle (grown by margin_m) that a gripper box enters by more than
+// penetration_m, with the gripper at X_WG and the fingers at opening_m; −1 when none.
+int GripperMeetsObstacle(const GripperSpec& gripper, const Pose& X_WG, double opening_m,
+                         const std::vector<Obstacle>& obstacles, double penetration_m, double margin_m);
+
 // True when the object at X_WO comes within margin_m of an obstacle (its parts against the boxes).
 bool ObjectMeetsObstacle(const ObjectModel& object, const Pose& X_WO,
                          const std::vector<Obstacle>& obstacles, double margin_m);

@@ -1,5 +1,6 @@
 // graspscore experiment: reproducible experiments. `calibration`: propose, analyze,
-// validate and probe on the built-in objects, calibrate on folds of objects.
+// validate and probe on the built-in objects, calibrate on folds of objects. `thesis-table`:
+// the thesis' cluttered pick experiment, baseline against the analyzer's plan.
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -10,6 +11,7 @@
 #include "cli/command.h"
 #include "cli/common.h"
 #include "experiments/calibration/calibration_experiment.h"
+#include "experiments/thesis_table/thesis_table.h"
 
 namespace graspscore::cli {
 namespace {
@@ -78,8 +80,88 @@ int RunCalibration(const CalibrationArgs& args) {
   return 0;
 }
 
+struct ThesisTableArgs {
+  std::string out;
+  std::vector<std::string> objects;
+  int trials = 5;
+  int threads = 2;
+  std::uint64_t seed = 1;
+  int count = PlannerOptions{}.count;
+  bool no_render = false;
+  std::string gripper;
+  std::string scene;
+  std::string params;
+};
+
+int RunThesisTableCommand(const ThesisTableArgs& args, const std::string& command) {
+  ThesisTableOptions o;
+  o.out_dir = args.out;
+  o.objects = args.objects;
+  o.trials = args.trials;
+  o.threads = args.threads;
+  o.setup.seed = args.seed;
+  o.setup.planner.count = args.count;
+  o.setup.planner.seed = args.seed;
+  o.setup.gripper = LoadGripperArg(args.gripper, "");
+  if (!args.scene.empty()) o.setup.scene = SceneOptionsFromJson(ReadJsonFile(args.scene), args.scene);
+  if (!args.params.empty()) o.setup.validator = ValidatorParamsFromJson(ReadJsonFile(args.params), args.params);
+  o.setup.planner.approach = o.setup.validator.Approach();
+  o.setup.planner.analysis.table_friction = o.setup.scene.table_friction;
+  o.render = !args.no_render;
+  o.command = command;
+  o.log = [](const std::string& s) { std::cout << s << std::endl; };
+  const nlohmann::json doc = RunThesisTable(o);
+  const nlohmann::json& s = doc["summary"];
+  std::cout << "ours >= baseline on " << s["ours_at_least_baseline"].get<int>() << " of "
+            << s["objects"].get<size_t>() << " objects; not held at the end: baseline "
+            << s["baseline_drops"].get<int>() << ", ours " << s["ours_drops"].get<int>() << " ("
+            << FormatFixed(doc["wall_s"].get<double>(), 0) << " s)\n"
+            << "wrote " << args.out << "/thesis_table.json, thesis_table.md, trials.jsonl, scenes.json"
+            << (o.render ? ", index.html" : "") << "\n";
+  return 0;
+}
+
+// The command as given (for the reports).
+std::string CommandLine(const std::string& name, const CLI::App* cmd) {
+  std::string command = "graspscore experiment " + name;
+  for (const CLI::Option* opt : cmd->get_options()) {
+    if (opt->count() == 0 || opt->get_name() == "--help") continue;
+    std::string value;
+    for (const std::string& r : opt->results()) value += (value.empty() ? "" : ",") + r;
+    command += " " + opt->get_name() + (opt->get_expected_min() == 0 ? "" : " " + value);
+  }
+  return command;
+}
+
+void AddThesisTable(CLI::App* cmd, Runner& run) {
+  auto args = std::make_shared<ThesisTableArgs>();
+  CLI::App* t = cmd->add_subcommand(
+      "thesis-table",
+      "The thesis' simulation table (chapter 4): 12 cluttered scenes, 5 seeded trials per object of the baseline "
+      "(the proposer's best-scored reachable grasp) and ours (the analyzer's stable lift grasp, after a slide when "
+      "none is reachable); each trial grasps, lifts, removes the table and holds 5 s, scored 1/ΔR. Writes "
+      "DIR/thesis_table.json, thesis_table.md, trials.jsonl, scenes.json and index.html.");
+  t->add_option("--out", args->out, "output folder DIR")->required();
+  t->add_option("--objects", args->objects, "objects of the thesis' table, comma-separated (default: all 12)")
+      ->delimiter(',');
+  t->add_option("--trials", args->trials, "trials per object and method (default 5)")->check(CLI::Range(1, 1000));
+  t->add_option("--threads", args->threads, "worker threads (default 2); results do not depend on it")
+      ->check(CLI::Range(1, 1024));
+  t->add_option("--seed", args->seed, "seed of the scenes, the proposer and the trials (default 1)")->check(SeedCheck());
+  t->add_option("--count", args->count, "grasps the planner proposes per object (default " + std::to_string(args->count) + ")")
+      ->check(CLI::Range(1, 100000));
+  t->add_flag("--no-render", args->no_render, "skip the filmstrips and index.html");
+  t->add_option("--gripper", args->gripper, "graspscore.gripper/1 spec (default: shipped Fetch)");
+  t->add_option("--scene", args->scene, "scene options JSON (see mjcf/README.md)");
+  t->add_option("--params", args->params, "validator parameters JSON (see validator/README.md)");
+  t->callback([args, &run, t] {
+    const std::string command = CommandLine("thesis-table", t);
+    run = [args, command] { return RunThesisTableCommand(*args, command); };
+  });
+}
+
 void AddExperiment(CLI::App& app, Runner& run) {
-  CLI::App* cmd = app.add_subcommand("experiment", "Reproducible experiments (calibration)");
+  CLI::App* cmd = app.add_subcommand("experiment", "Reproducible experiments (calibration, thesis-table)");
   cmd->require_subcommand(1);
   auto args = std::make_shared<CalibrationArgs>();
   CLI::App* cal = cmd->add_subcommand(
@@ -120,17 +202,10 @@ void AddExperiment(CLI::App& app, Runner& run) {
   cal->add_option("--scene", args->scene, "scene options JSON (see mjcf/README.md)");
   cal->add_option("--params", args->params, "validator parameters JSON (see validator/README.md)");
   cal->callback([args, &run, cal] {
-    // The command as given (for the reports).
-    std::string command = "graspscore experiment calibration";
-    for (const CLI::Option* opt : cal->get_options()) {
-      if (opt->count() == 0 || opt->get_name() == "--help") continue;
-      std::string value;
-      for (const std::string& r : opt->results()) value += (value.empty() ? "" : ",") + r;
-      command += " " + opt->get_name() + " " + value;
-    }
-    args->command = command;
+    args->command = CommandLine("calibration", cal);
     run = [args] { return RunCalibration(*args); };
   });
+  AddThesisTable(cmd, run);
 }
 
 }  // namespace
