@@ -106,6 +106,7 @@ int RunThesisTableCommand(const ThesisTableArgs& args, const std::string& comman
   if (!args.scene.empty()) o.setup.scene = SceneOptionsFromJson(ReadJsonFile(args.scene), args.scene);
   if (!args.params.empty()) o.setup.validator = ValidatorParamsFromJson(ReadJsonFile(args.params), args.params);
   o.setup.planner.approach = o.setup.validator.Approach();
+  o.setup.planner.lift_height_m = o.setup.validator.lift_height_m;
   o.setup.planner.analysis.table_friction = o.setup.scene.table_friction;
   o.render = !args.no_render;
   o.command = command;

@@ -39,7 +39,7 @@ TrialFilm FilmTrial(RenderContext& context, const ClutterScene& scene, PickMetho
   });
   TrialFilm film;
   if (points.empty()) return film;
-  const FreeCamera camera = FitCamera(points, LongSideAzimuthDeg(points), -30.0, context.settings());
+  const FreeCamera camera = FitCamera(points, LongSideAzimuthDeg(points), -50.0, context.settings());
   film.result = RunTrial(scene, method, trial, setup, [&](const std::string& label, const Scene& s, mjData* d) {
     mj_forward(s.model.get(), d);
     film.labels.push_back(label);

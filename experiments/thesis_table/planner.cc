@@ -57,6 +57,20 @@ bool Reachable(const PlanningSet& set, int i, const Pose& X_WO, const std::vecto
       .feasible;
 }
 
+bool LiftClear(const PlanningSet& set, int i, const Pose& X_WO, const std::vector<Obstacle>& obstacles,
+               const PlannerOptions& o, double margin_m) {
+  const Grasp& g = set.analysis.grasps[static_cast<size_t>(i)].grasp;
+  const int steps = std::max(1, static_cast<int>(std::ceil(o.lift_height_m / o.path_step_m)));
+  for (int k = 1; k <= steps; ++k) {
+    const Pose X = Shifted(X_WO, Eigen::Vector3d(0, 0, o.lift_height_m * k / steps));
+    if (ObjectMeetsObstacle(set.object, X, obstacles, margin_m) ||
+        GripperMeetsObstacle(set.analysis.gripper, X * g.X_OG, g.width_m, obstacles, o.approach.penetration_m,
+                             margin_m) >= 0)
+      return false;
+  }
+  return true;
+}
+
 std::vector<int> StableLiftGrasps(const PlanningSet& set) {
   std::vector<int> stable;
   for (size_t i = 0; i < set.analysis.grasps.size(); ++i)
@@ -70,15 +84,17 @@ std::vector<int> StableLiftGrasps(const PlanningSet& set) {
 std::optional<int> BaselineGrasp(const PlanningSet& set, const std::vector<Obstacle>& obstacles,
                                  const PlannerOptions& o) {
   for (size_t i = 0; i < set.analysis.grasps.size(); ++i)
-    if (Reachable(set, static_cast<int>(i), set.object.X_WO, obstacles, o, o.obstacle_margin_m))
+    if (Reachable(set, static_cast<int>(i), set.object.X_WO, obstacles, o, o.obstacle_margin_m) &&
+        LiftClear(set, static_cast<int>(i), set.object.X_WO, obstacles, o, o.obstacle_margin_m))
       return static_cast<int>(i);
   return std::nullopt;
 }
 
 std::optional<int> BestStableLift(const PlanningSet& set, const Pose& X_WO, const std::vector<Obstacle>& obstacles,
-                                  const PlannerOptions& o) {
+                                  const PlannerOptions& o, std::optional<double> margin_m) {
+  const double margin = margin_m.value_or(o.obstacle_margin_m);
   for (int i : StableLiftGrasps(set))
-    if (Reachable(set, i, X_WO, obstacles, o, o.obstacle_margin_m)) return i;
+    if (Reachable(set, i, X_WO, obstacles, o, margin) && LiftClear(set, i, X_WO, obstacles, o, margin)) return i;
   return std::nullopt;
 }
 
@@ -109,7 +125,7 @@ std::optional<SlidePlan> PlanSlide(const PlanningSet& set, const std::vector<Obs
       const double t = theta[static_cast<size_t>(pairs[p].direction)];
       const Pose X_end = Shifted(set.object.X_WO, d * Eigen::Vector3d(std::cos(t), std::sin(t), 0));
       if (!Reachable(set, pairs[p].grasp, X_end, obstacles, o, o.obstacle_margin_m)) continue;  // the release
-      const std::optional<int> lift = BestStableLift(set, X_end, obstacles, o);
+      const std::optional<int> lift = BestStableLift(set, X_end, obstacles, o, o.slide_target_margin_m);
       if (!lift) continue;
       SlidePlan plan = pairs[p];
       plan.offset_W = X_end.translation() - set.object.X_WO.translation();

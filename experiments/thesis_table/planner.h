@@ -22,9 +22,13 @@ struct PlannerOptions {
   std::uint64_t seed = 1;            // proposer seed [-]
   double obstacle_margin_m = 0.005;  // plans keep the gripper and the slid object this far from the clutter [m]
   double path_step_m = 0.01;         // a slide path is checked at this spacing [m]
+  // At the end of a planned slide the lift grasp must be reachable with this margin, so that
+  // it stays reachable when the slid object lands a few millimetres off the plan [m].
+  double slide_target_margin_m = 0.012;
   // Slides tried, shortest first [m].
   std::vector<double> slide_distances_m = {0.06, 0.08, 0.10, 0.12, 0.15, 0.18, 0.21, 0.25, 0.30};
   ApproachParams approach;           // the validator's approach (ValidatorParams::Approach())
+  double lift_height_m = 0.10;       // the validator's lift: the lifted object and hand must clear the clutter [m]
   AnalysisOptions analysis{0.5, 8, true, std::nullopt};  // table friction, K slide directions (kept)
 };
 
@@ -47,13 +51,20 @@ bool Reachable(const PlanningSet& set, int i, const Pose& X_WO, const std::vecto
 // The stable lift grasps of the set, least lift margin first (the analyzer's ranking).
 std::vector<int> StableLiftGrasps(const PlanningSet& set);
 
-// The baseline's choice: the best-scored grasp reachable with the object where the set has it.
+// Whether the object held by grasp i at X_WO and the hand can rise by lift_height_m without
+// meeting the obstacles grown by margin_m (a shelf over it, say).
+bool LiftClear(const PlanningSet& set, int i, const Pose& X_WO, const std::vector<Obstacle>& obstacles,
+               const PlannerOptions& o, double margin_m);
+
+// The baseline's choice: the best-scored grasp reachable (and clear to lift) with the object
+// where the set has it.
 std::optional<int> BaselineGrasp(const PlanningSet& set, const std::vector<Obstacle>& obstacles,
                                  const PlannerOptions& o);
 
-// The analyzer's lift choice: the first of StableLiftGrasps reachable with the object at X_WO.
+// The analyzer's lift choice: the first of StableLiftGrasps reachable and clear to lift with
+// the object at X_WO, keeping margin_m from the clutter (default: obstacle_margin_m).
 std::optional<int> BestStableLift(const PlanningSet& set, const Pose& X_WO, const std::vector<Obstacle>& obstacles,
-                                  const PlannerOptions& o);
+                                  const PlannerOptions& o, std::optional<double> margin_m = std::nullopt);
 
 // A slide that brings the object where a stable lift grasp is reachable.
 struct SlidePlan {
@@ -67,7 +78,8 @@ struct SlidePlan {
 // The shortest slide (then the smallest slide margin) whose grasp is stable for sliding in its
 // direction and reachable where the object lies, whose path keeps the object and the hand clear
 // of the clutter, whose release (the approach path backwards) is clear at the end, and after
-// which a stable lift grasp is reachable. Nothing when no such slide exists.
+// which a stable lift grasp is reachable with slide_target_margin_m. Nothing when no such slide
+// exists.
 std::optional<SlidePlan> PlanSlide(const PlanningSet& set, const std::vector<Obstacle>& obstacles,
                                    const PlannerOptions& o);
 

@@ -1,6 +1,7 @@
 #include "experiments/thesis_table/report.h"
 
 #include <filesystem>
+#include <map>
 #include <nlohmann/json.hpp>
 
 #include "analyzer/json_util.h"
@@ -33,10 +34,49 @@ std::string TrialClause(const TrialResult& t) {
 
 }  // namespace
 
-std::string WhyNotBetter(const nlohmann::json& row, const std::vector<TrialResult>& trials) {
+namespace {
+
+// The grasps a method lifted, with how often they held: "g0030 (predicted unstable, lift margin
+// 2.76, held 5 of 5)".
+std::string GraspsOf(const std::vector<TrialResult>& trials, PickMethod m) {
+  std::map<std::string, std::pair<const TrialResult*, int>> seen;  // grasp → (a trial, held)
+  std::vector<std::string> order;
+  int n = 0;
+  for (const TrialResult& t : trials) {
+    if (t.method != m || t.grasp.empty()) continue;
+    ++n;
+    if (!seen.count(t.grasp)) order.push_back(t.grasp), seen[t.grasp] = {&t, 0};
+    seen[t.grasp].second += t.held;
+  }
+  std::string s;
+  for (const std::string& g : order) {
+    const TrialResult& t = *seen[g].first;
+    s += (s.empty() ? "" : ", ") + g + " (predicted " + (t.predicted_stable ? "stable" : "unstable") +
+         ", lift margin " + FormatFixed(t.lift_margin, 2) + ")";
+  }
+  return s;
+}
+
+}  // namespace
+
+std::string WhyNotBetter(const nlohmann::json& row, const std::vector<TrialResult>& trials, double rotated_rad) {
   const double baseline = row["baseline"].get<double>();
   if (row["ours"].get<double>() >= baseline && row["ours_drops"].get<int>() == 0) return "";
+  bool all_within = true;
+  for (const TrialResult& t : trials) all_within &= t.held && t.pick.rotation_rad <= rotated_rad;
   std::string s;
+  if (all_within) {
+    s = "both methods held the object in every trial with ΔR below the " + FormatFixed(kDeg * rotated_rad, 0) +
+        "° rotation threshold (median baseline " + Fixed(row["baseline_median_dR_deg"], 2) + "°, ours " +
+        Fixed(row["ours_median_dR_deg"], 2) + "°): both are stable, and 1/ΔR ranks sub-degree differences. Baseline: " +
+        GraspsOf(trials, PickMethod::kBaseline) + "; ours: " + GraspsOf(trials, PickMethod::kOurs);
+    for (const TrialResult& t : trials)
+      if (t.method == PickMethod::kBaseline && !t.predicted_stable) {
+        s += ". The baseline's grasp, predicted unstable, held: the analysis is conservative for it";
+        break;
+      }
+    return s;
+  }
   for (const TrialResult& t : trials)
     if (t.method == PickMethod::kOurs && (!t.held || t.stability < baseline))
       s += (s.empty() ? "" : "; ") + TrialClause(t);

@@ -12,8 +12,10 @@
 namespace graspscore {
 
 // For a row where ours is below the baseline or ours did not hold the object every time: what
-// the rollouts of ours' trials show, one clause per such trial ("" otherwise).
-std::string WhyNotBetter(const nlohmann::json& row, const std::vector<TrialResult>& trials);
+// the trials show ("" otherwise). When every trial of both methods held the object within
+// rotated_rad, it says so and names the grasps; otherwise one clause per trial of ours below
+// the baseline's mean.
+std::string WhyNotBetter(const nlohmann::json& row, const std::vector<TrialResult>& trials, double rotated_rad);
 
 // {placement_m, placement_deg, pose_noise_m, pose_noise_deg}.
 nlohmann::json TolerancesJson(const TrialTolerances& t);

@@ -80,27 +80,64 @@ void CentreAndAxis(const ObjectModel& object, Eigen::Vector2d* c, Eigen::Vector2
   *axis = es.eigenvectors().col(1).normalized();
 }
 
-// A candidate box beside the object near its CoM: random size and heading, `gap` from it.
-std::optional<Obstacle> CandidateNearCom(const ObjectModel& object, std::mt19937_64& rng, int n) {
+// A candidate box beside the object near its CoM: random size and heading, 10–22 mm from it.
+std::vector<Obstacle> BoxNearCom(const ObjectModel& object, std::mt19937_64& rng) {
   std::uniform_real_distribution<double> U(0.0, 1.0);
   Eigen::Vector2d c, axis;
   CentreAndAxis(object, &c, &axis);
   const Eigen::Vector3d half(0.015 + 0.025 * U(rng), 0.015 + 0.025 * U(rng), 0.03 + 0.06 * U(rng));
   const double heading = std::atan2(axis.y(), axis.x()) + (U(rng) < 0.5 ? 0.0 : kPi / 4 * (2 * U(rng) - 1));
-  Obstacle o = BoxOnTable("box " + std::to_string(n), 0, 0, heading, half);
+  Obstacle o = BoxOnTable("box", 0, 0, heading, half);
   const Eigen::Vector2d q = c + axis * (0.06 * (2 * U(rng) - 1));
   const double phi = 2 * kPi * U(rng);
-  if (!PlaceAtGap(object, o, q, {std::cos(phi), std::sin(phi)}, 0.010 + 0.012 * U(rng))) return std::nullopt;
-  return o;
+  if (!PlaceAtGap(object, o, q, {std::cos(phi), std::sin(phi)}, 0.010 + 0.012 * U(rng))) return {};
+  return {o};
 }
 
-// The stable lift grasps reachable with the object where the set has it, among `obstacles`
-// (exact check, no margin).
+// The object's highest point in W [m].
+double TopOf(const ObjectModel& object) {
+  double top = 0;
+  for (const Part& part : object.parts) top = std::max(top, PartShape(part, object.X_WO).Support(Eigen::Vector3d::UnitZ()).z());
+  return top;
+}
+
+// A candidate shelf over the object near its CoM: a plate on two pillars that stand 10–30 mm
+// beside it, across the object's long axis, high enough that the object can be lifted by
+// `lift_m` under it (15–40 mm more), low enough to be in the way of a hand reaching down.
+std::vector<Obstacle> ShelfNearCom(const ObjectModel& object, double lift_m, std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  Eigen::Vector2d c, axis;
+  CentreAndAxis(object, &c, &axis);
+  const Eigen::Vector2d across(-axis.y(), axis.x());
+  const double heading = std::atan2(axis.y(), axis.x());
+  const double bottom = TopOf(object) + lift_m + 0.015 + 0.025 * U(rng), along = 0.02 + 0.05 * U(rng);
+  const Eigen::Vector2d q = c + axis * (0.05 * (2 * U(rng) - 1));
+  std::vector<Obstacle> shelf;
+  for (double side : {1.0, -1.0}) {
+    Obstacle pillar = BoxOnTable("pillar", 0, 0, heading, {along, 0.015, 0.5 * bottom + 0.01});
+    if (!PlaceAtGap(object, pillar, q, side * across, 0.010 + 0.020 * U(rng))) return {};
+    shelf.push_back(pillar);
+  }
+  const Eigen::Vector2d a = shelf[0].box_W.X_AB.translation().head<2>(), b = shelf[1].box_W.X_AB.translation().head<2>();
+  Obstacle plate = BoxOnTable("shelf", 0, 0, heading, {along, 0.5 * (a - b).norm() + 0.015, 0.01});
+  plate.box_W.X_AB.translation() = Eigen::Vector3d(0.5 * (a.x() + b.x()), 0.5 * (a.y() + b.y()), bottom + 0.01);
+  shelf.push_back(plate);
+  return shelf;
+}
+
+// Names a group of boxes for the k-th place in a scene ("box 2", "shelf 3", "pillar 3", ...).
+void NameGroup(std::vector<Obstacle>& group, int k) {
+  for (Obstacle& o : group) o.name = o.name.substr(0, o.name.find(' ')) + " " + std::to_string(k);
+}
+
+// The stable lift grasps reachable and clear to lift with the object where the set has it,
+// among `obstacles` (exact check, no margin).
 std::vector<int> ReachableStableLifts(const PlanningSet& set, const std::vector<int>& among,
                                       const std::vector<Obstacle>& obstacles, const PlannerOptions& o) {
   std::vector<int> out;
   for (int i : among)
-    if (Reachable(set, i, set.object.X_WO, obstacles, o, 0.0)) out.push_back(i);
+    if (Reachable(set, i, set.object.X_WO, obstacles, o, 0.0) && LiftClear(set, i, set.object.X_WO, obstacles, o, 0.0))
+      out.push_back(i);
   return out;
 }
 
@@ -143,24 +180,30 @@ ClutterScene BlockedScene(int index, const ObjectModel& object, const GripperSpe
   std::vector<int> remaining = ReachableStableLifts(set, StableLiftGrasps(set), {}, o);
   scene.stable_lift = static_cast<int>(remaining.size());
   std::mt19937_64 rng(Mix(seed ^ Mix(static_cast<std::uint64_t>(index))));
-  std::vector<Obstacle> candidates;
-  for (int n = 0; n < 600; ++n)
-    if (auto c = CandidateNearCom(object, rng, n)) candidates.push_back(*c);
-  while (!remaining.empty() && scene.obstacles.size() < 12) {
+  std::vector<std::vector<Obstacle>> candidates;  // single boxes and shelves
+  for (int n = 0; n < 600; ++n) {
+    std::vector<Obstacle> c = n % 3 == 2 ? ShelfNearCom(object, o.lift_height_m, rng) : BoxNearCom(object, rng);
+    if (!c.empty()) candidates.push_back(std::move(c));
+  }
+  for (int placed = 1; !remaining.empty() && placed <= 8; ++placed) {
     // Candidates by how many of the remaining grasps they leave reachable (fewest first).
     std::vector<std::pair<size_t, size_t>> order;  // (left reachable, candidate)
     for (size_t c = 0; c < candidates.size(); ++c) {
-      if (Crowds(candidates[c], scene.obstacles, 0.005)) continue;
-      const size_t left = ReachableStableLifts(set, remaining, {candidates[c]}, o).size();
+      if (std::any_of(candidates[c].begin(), candidates[c].end(),
+                      [&](const Obstacle& b) { return Crowds(b, scene.obstacles, 0.005); }))
+        continue;
+      const size_t left = ReachableStableLifts(set, remaining, candidates[c], o).size();
       if (left < remaining.size()) order.push_back({left, c});
     }
     std::stable_sort(order.begin(), order.end());
     bool added = false;
-    for (size_t t = 0; t < order.size() && t < 20 && !added; ++t) {
+    for (size_t t = 0; t < order.size() && t < 40 && !added; ++t) {
+      std::vector<Obstacle> group = candidates[order[t].second];
+      NameGroup(group, placed);
       std::vector<Obstacle> trial = scene.obstacles;
-      trial.push_back(candidates[order[t].second]);
-      trial.back().name = "box " + std::to_string(trial.size());
-      if (!PlanSlide(set, trial, o)) continue;
+      trial.insert(trial.end(), group.begin(), group.end());
+      // The analyzer's plan must stay possible, and the baseline must keep a grasp to lift.
+      if (!BaselineGrasp(set, trial, o) || !PlanSlide(set, trial, o)) continue;
       scene.obstacles = trial;
       remaining = ReachableStableLifts(set, remaining, scene.obstacles, o);
       added = true;
@@ -168,7 +211,7 @@ ClutterScene BlockedScene(int index, const ObjectModel& object, const GripperSpe
     if (!added) break;
   }
   scene.stable_lift_reachable = static_cast<int>(remaining.size());
-  scene.note = std::to_string(scene.obstacles.size()) + " boxes leave " + std::to_string(remaining.size()) +
+  scene.note = std::to_string(scene.obstacles.size()) + (scene.obstacles.size() == 1 ? " box leaves " : " boxes leave ") + std::to_string(remaining.size()) +
                " of the " + std::to_string(scene.stable_lift) + " stable lift grasps reachable" +
                (remaining.empty() ? "" : " (no further box keeps a slide plan)");
   return scene;

@@ -44,9 +44,11 @@ struct ClutterScene {
 ClutterScene MakeScene(int index, const ObjectModel& object, const GripperSpec& gripper, const PlannerOptions& o,
                        std::uint64_t seed);
 
-// Scene 1–6: boxes chosen greedily among seeded candidates beside the object, each the one
-// that leaves the fewest stable lift grasps reachable, kept only while a slide plan
-// (PlanSlide) still exists, until none is reachable (or 12 boxes).
+// Scene 1–6: clutter chosen greedily among seeded candidates near the object's CoM (single
+// boxes beside it, and shelves: a plate over it on two pillars, high enough to lift the object
+// under it), each the one that leaves the fewest stable lift grasps reachable, kept only while
+// a slide plan (PlanSlide) and a grasp for the baseline (BaselineGrasp) still exist, until
+// none is reachable (or 8 pieces).
 ClutterScene BlockedScene(int index, const ObjectModel& object, const GripperSpec& gripper,
                           const PlannerOptions& o, std::uint64_t seed);
 

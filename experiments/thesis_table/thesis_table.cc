@@ -84,7 +84,7 @@ MethodFigures FiguresOf(const std::vector<TrialResult>& trials, PickMethod m) {
 
 }  // namespace
 
-nlohmann::json ThesisRowJson(const ClutterScene& scene, const std::vector<TrialResult>& trials) {
+nlohmann::json ThesisRowJson(const ClutterScene& scene, const std::vector<TrialResult>& trials, double rotated_rad) {
   const MethodFigures b = FiguresOf(trials, PickMethod::kBaseline), o = FiguresOf(trials, PickMethod::kOurs);
   const ThesisRow* row = ThesisRowOf(scene.object.name);
   nlohmann::json j = {{"object", scene.object.name}, {"scene", scene.index}, {"blocked", scene.blocked},
@@ -96,7 +96,7 @@ nlohmann::json ThesisRowJson(const ClutterScene& scene, const std::vector<TrialR
                       {"thesis_ours", row ? nlohmann::json(row->ours) : nlohmann::json(nullptr)},
                       {"thesis_mass", row ? nlohmann::json(row->mass_kg) : nlohmann::json(nullptr)},
                       {"ours_at_least_baseline", o.mean >= b.mean}, {"scene_note", scene.note}};
-  j["why"] = WhyNotBetter(j, trials);
+  j["why"] = WhyNotBetter(j, trials, rotated_rad);
   return j;
 }
 
@@ -143,7 +143,8 @@ nlohmann::json RunThesisTable(const ThesisTableOptions& o) {
   nlohmann::json rows = nlohmann::json::array();
   for (size_t i = 0; i < names.size(); ++i)
     rows.push_back(ThesisRowJson(scenes[i], std::vector<TrialResult>(trials.begin() + static_cast<long>(i * per_object),
-                                                                     trials.begin() + static_cast<long>((i + 1) * per_object))));
+                                                                     trials.begin() + static_cast<long>((i + 1) * per_object)),
+                                 o.setup.validator.rotated_rad));
   nlohmann::json doc = {{"schema", "graspscore.thesis_table/1"}, {"command", o.command}, {"trials", o.trials},
                         {"seed", o.setup.seed}, {"tolerances", TolerancesJson(o.setup.tolerances)}, {"rows", rows},
                         {"summary", TableSummary(rows)}};

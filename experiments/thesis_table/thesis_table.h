@@ -33,7 +33,8 @@ struct ThesisTableOptions {
 };
 
 // The row of one object from its trials (both methods).
-nlohmann::json ThesisRowJson(const ClutterScene& scene, const std::vector<TrialResult>& trials);
+// `rotated_rad` is the validator's rotation threshold (the explanations use it).
+nlohmann::json ThesisRowJson(const ClutterScene& scene, const std::vector<TrialResult>& trials, double rotated_rad);
 
 // Runs the experiment; returns the thesis_table.json document. Throws InputError for bad input.
 nlohmann::json RunThesisTable(const ThesisTableOptions& options);
