@@ -33,15 +33,15 @@ TrialFilm FilmTrial(RenderContext& context, const ClutterScene& scene, PickMetho
   // Two runs of the same (deterministic) trial: one finds what the camera must frame, the other
   // renders every moment from that camera.
   std::vector<Eigen::Vector3d> points;
+  // The hooks only read the state (positions as of the last step), so that the trial runs exactly
+  // as it does unfilmed.
   RunTrial(scene, method, trial, setup, [&](const std::string&, const Scene& s, mjData* d) {
-    mj_forward(s.model.get(), d);
     AddFramedPoints(s, d, points);
   });
   TrialFilm film;
   if (points.empty()) return film;
   const FreeCamera camera = FitCamera(points, LongSideAzimuthDeg(points), -50.0, context.settings());
   film.result = RunTrial(scene, method, trial, setup, [&](const std::string& label, const Scene& s, mjData* d) {
-    mj_forward(s.model.get(), d);
     film.labels.push_back(label);
     film.frames.push_back(context.Render(s.model.get(), d, camera, ViewEdits{}));
   });

@@ -145,6 +145,7 @@ TrialResult RunTrial(const ClutterScene& cs, PickMethod method, int trial, const
   RolloutRunner runner(st.scene, vp);
   if (moment) {
     ResetToSettled(st.scene, runner.data());
+    mj_forward(st.scene.model.get(), runner.data());
     moment("start", st.scene, runner.data());
   }
   const std::optional<int> choice = method == PickMethod::kBaseline

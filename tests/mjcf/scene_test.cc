@@ -364,3 +364,58 @@ TEST_F(SceneTest, OptionsJsonRoundTripAndErrors) {
 
 }  // namespace
 }  // namespace graspscore
+
+namespace graspscore {
+namespace {
+
+Obstacle Box(const std::string& name, const Eigen::Vector3d& centre, const Eigen::Vector3d& half) {
+  Obstacle o;
+  o.name = name;
+  o.box_W.X_AB.translation() = centre;
+  o.box_W.half_extents_m = half;
+  return o;
+}
+
+// Clutter is part of the table: static boxes with the table's friction that stop the object
+// and go away with the table.
+TEST_F(SceneTest, ObstaclesStandOnTheTableStopTheObjectAndMoveWithTheTable) {
+  SceneOptions o;
+  o.table_friction = 0.35;
+  const ObjectModel box = BoxObject({0.03, 0.02, 0.03}, 0.2, 0.8);
+  const Scene s = BuildScene(box, DefaultGripperSpec(), o, {Box("b", {0.0, 0.1, 0.05}, {0.05, 0.02, 0.05})});
+  const mjModel* m = s.model.get();
+  ASSERT_EQ(s.ids.obstacle_geoms.size(), 1u);
+  const int g = s.ids.obstacle_geoms[0];
+  EXPECT_DOUBLE_EQ(m->geom_friction[3 * g], 0.35);
+  EXPECT_EQ(m->body_dofnum[m->geom_bodyid[g]], 0);  // static
+  EXPECT_EQ(s.obstacles.size(), 1u);
+  // Pushed along +y, the object stops at the box (its face at y = 0.08, the object's at 0.02).
+  DataPtr data = MakeData(m);
+  mjData* d = data.get();
+  ResetToSettled(s, d);
+  for (int i = 0; i < 1500; ++i) {
+    d->xfrc_applied[6 * s.ids.object_body + 1] = 2.0;  // 2 N along +y
+    mj_step(m, d);
+  }
+  const double y = BodyPose(d, s.ids.object_body).translation().y();
+  EXPECT_GT(y, 0.05);
+  EXPECT_LT(y, 0.0605);
+  // The table goes away with the box on it.
+  d->mocap_pos[3 * s.ids.table_mocap + 2] -= 10.0;
+  mj_forward(m, d);
+  EXPECT_LT(d->geom_xpos[3 * g + 2], -9.0);
+}
+
+TEST_F(SceneTest, ADegenerateObstacleIsAnInputErrorNamingIt) {
+  const ObjectModel box = BoxObject({0.03, 0.02, 0.03}, 0.2, 0.8);
+  EXPECT_THROW(BuildScene(box, DefaultGripperSpec(), SceneOptions{}, {Box("flat", {0, 0.1, 0.05}, {0.05, 0, 0.05})}),
+               InputError);
+  try {
+    BuildScene(box, DefaultGripperSpec(), SceneOptions{}, {Box("flat", {0, 0.1, 0.05}, {0.05, 0, 0.05})});
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("obstacles[0]"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace graspscore

@@ -340,3 +340,78 @@ TEST_F(RolloutTest, ProposerAndValidatorAgreeOnFeasibilityOnTheBuiltIns) {
 
 }  // namespace
 }  // namespace graspscore
+
+namespace graspscore {
+namespace {
+
+// Pick-trial steps: a box grasped through its CoM slides 8 cm along +y with the hand without
+// turning, rests where it was let go, and is grasped there again and lifted with the table away
+// without turning.
+TEST_F(RolloutTest, SlidLetGoAndRegraspedABoxTravelsWithTheHandAndLiftsStill) {
+  const Scene s = BuildScene(SmallBox(), DefaultGripperSpec(), SceneOptions{});
+  RolloutRunner runner(s, FullLength());
+  const Grasp centre = MakeGrasp("com", kBoxCentreGrasp, 0.04);
+  const PreparedGrasp first = runner.Prepare(centre, 0);
+  ASSERT_TRUE(first.feasible) << first.reason;
+  const RolloutResult slide = runner.SlideBy(first, {0, 0.08, 0});
+  EXPECT_EQ(slide.outcome, Outcome::kStable) << slide.reason;
+  EXPECT_LT(slide.max_rotation_rad, 2 * kDeg);
+  const Pose X_WO = runner.Release();
+  const Eigen::Vector3d moved = X_WO.translation() - s.X_WO_settled.translation();
+  EXPECT_NEAR(moved.y(), 0.08, 0.005);
+  EXPECT_NEAR(moved.x(), 0.0, 0.003);
+  EXPECT_NEAR(moved.z(), 0.0, 0.001);
+  EXPECT_LT(RotationAngle(s.X_WO_settled.linear(), X_WO.linear()), 2 * kDeg);
+  // Let go: no finger touches it and the hand is parked above it.
+  const Pose X_WG = BodyPose(runner.data(), s.ids.gripper_body);
+  EXPECT_GT(X_WG.translation().z(), 0.5);
+
+  const PreparedGrasp again = runner.PrepareHere(centre, X_WO, 0);
+  ASSERT_TRUE(again.feasible) << again.reason;
+  const RolloutResult pick = runner.LiftAndHold(again);
+  EXPECT_EQ(pick.outcome, Outcome::kStable) << pick.reason;
+  EXPECT_LT(pick.max_rotation_rad, 1 * kDeg);
+  // The table went away: the box hangs in the hand at least the lift height above it.
+  const Pose X_end = BodyPose(runner.data(), s.ids.object_body);
+  EXPECT_GT(X_end.translation().z(), X_WO.translation().z() + 0.09);
+  EXPECT_LT(runner.data()->mocap_pos[3 * s.ids.table_mocap + 2], -1.0);
+}
+
+// The thesis' trial at both ends of the hammer: held at the handle end it turns in the hand
+// once lifted; held near its CoM it does not.
+TEST_F(RolloutTest, LiftAndHoldTurnsTheHammerHeldAtItsHandleEndOnly) {
+  const Scene s = BuildScene(LoadObject("hammer", std::nullopt), DefaultGripperSpec(), SceneOptions{});
+  RolloutRunner runner(s, FullLength());
+  const PreparedGrasp end = runner.Prepare(MakeGrasp("end", TopDownGrasp({0.03, 0, 0.034}), 0.032), 0);
+  ASSERT_TRUE(end.feasible) << end.reason;
+  bool saw_top = false;
+  const RolloutResult swung = runner.LiftAndHold(end, [&] { saw_top = true; });
+  EXPECT_TRUE(saw_top);
+  EXPECT_GT(swung.rotation_rad, 10 * kDeg) << OutcomeName(swung.outcome);
+  const PreparedGrasp com = runner.Prepare(MakeGrasp("com", TopDownGrasp({0.255, 0, 0.034}), 0.032), 0);
+  ASSERT_TRUE(com.feasible) << com.reason;
+  const RolloutResult still = runner.LiftAndHold(com);
+  EXPECT_EQ(still.outcome, Outcome::kStable) << still.reason;
+  EXPECT_LT(still.max_rotation_rad, 5 * kDeg);
+  EXPECT_GT(still.stability, swung.stability);
+}
+
+// A box standing where the hand must pass makes the grasp infeasible, naming the box; the same
+// grasp is feasible without it.
+TEST_F(RolloutTest, ClutterInTheHandsWayMakesAGraspInfeasible) {
+  Obstacle wall;
+  wall.name = "wall";
+  wall.box_W.X_AB.translation() = Eigen::Vector3d(0, 0.045, 0.05);
+  wall.box_W.half_extents_m = Eigen::Vector3d(0.05, 0.01, 0.05);
+  const Scene clear = BuildScene(SmallBox(), DefaultGripperSpec(), SceneOptions{});
+  const Scene cluttered = BuildScene(SmallBox(), DefaultGripperSpec(), SceneOptions{}, {wall});
+  const Grasp across = MakeGrasp("across", kBoxCentreGrasp, 0.04);  // fingers at y = ±0.03 and beyond
+  EXPECT_TRUE(RolloutRunner(clear, FullLength()).Prepare(across, 0).feasible);
+  const PreparedGrasp blocked = RolloutRunner(cluttered, FullLength()).Prepare(across, 0);
+  EXPECT_FALSE(blocked.feasible);
+  EXPECT_NE(blocked.reason.find("gripper_hits_obstacle"), std::string::npos) << blocked.reason;
+  EXPECT_NE(blocked.reason.find("wall"), std::string::npos) << blocked.reason;
+}
+
+}  // namespace
+}  // namespace graspscore
