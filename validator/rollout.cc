@@ -7,6 +7,7 @@
 #include <random>
 
 #include "analyzer/error.h"
+#include "analyzer/seed.h"
 #include "analyzer/torque.h"
 
 namespace graspscore {
@@ -50,13 +51,6 @@ int Steps(double seconds, double dt) {
   return std::max(0, static_cast<int>(std::llround(seconds / dt)));
 }
 
-std::uint64_t Mix(std::uint64_t x) {  // splitmix64 finaliser
-  x += 0x9e3779b97f4a7c15ULL;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-  return x ^ (x >> 31);
-}
-
 std::uint64_t Hash(const std::string& s) {  // FNV-1a
   std::uint64_t h = 1469598103934665603ULL;
   for (unsigned char c : s) h = (h ^ c) * 1099511628211ULL;
@@ -83,7 +77,7 @@ double FadingWeight(double weight_N, int i, int n_load) {
 Pose WithPoseNoise(Pose X_WG, const std::string& grasp_id, std::uint64_t seed,
                    const ValidatorParams& p) {
   if (p.pose_noise_m > 0 || p.pose_noise_rad > 0) {
-    std::mt19937_64 rng(Mix(seed ^ Mix(Hash(grasp_id))));
+    std::mt19937_64 rng(MixSeed(seed ^ MixSeed(Hash(grasp_id))));
     std::normal_distribution<double> n01(0.0, 1.0);
     const Eigen::Vector3d dp(n01(rng), n01(rng), n01(rng));
     Eigen::Vector3d axis(n01(rng), n01(rng), n01(rng));
@@ -446,6 +440,12 @@ RolloutResult RolloutRunner::Run(const PreparedGrasp& prepared, const TestSpec& 
   Restore(snapshot_);
   const auto start = std::chrono::steady_clock::now();
   RolloutResult r = test.critical ? RunCritical(prepared, test) : RunTest(prepared, test);
+  return Stamped(std::move(r), prepared, test, start);
+}
+
+// A test's result with what it shares with its grasp and its wall time since `start`.
+RolloutResult RolloutRunner::Stamped(RolloutResult r, const PreparedGrasp& prepared, const TestSpec& test,
+                                     std::chrono::steady_clock::time_point start) {
   r.grasp_id = prepared.grasp_id;
   r.test = test;
   r.pre_steps = prepared.pre_steps;
@@ -460,14 +460,7 @@ RolloutResult RolloutRunner::RunHere(const PreparedGrasp& prepared, const TestSp
                                      const std::function<void()>& at_motion_end) {
   if (!prepared.feasible) return Run(prepared, test);
   const auto start = std::chrono::steady_clock::now();
-  RolloutResult r = RunPhases(prepared, phases, at_motion_end);
-  r.grasp_id = prepared.grasp_id;
-  r.test = test;
-  r.pre_steps = prepared.pre_steps;
-  r.opening_m = prepared.opening_m;
-  r.pivot_G = prepared.pivot_G;
-  r.wall_ms = Millis(start);
-  return r;
+  return Stamped(RunPhases(prepared, phases, at_motion_end), prepared, test, start);
 }
 
 RolloutResult RolloutRunner::SlideBy(const PreparedGrasp& prepared, const Eigen::Vector3d& offset_W) {

@@ -2,6 +2,7 @@
 // with the metrics and outcome of DESIGN.md "Rollout protocols".
 #pragma once
 
+#include <chrono>
 #include <cstdint>
 #include <functional>
 #include <optional>
@@ -162,6 +163,8 @@ class RolloutRunner {
   int Close(double opening);
   RolloutResult RunTest(const PreparedGrasp& prepared, const TestSpec& test);
   static Phases PhasesOf(const TestSpec& test, const ValidatorParams& p, double dt);
+  static RolloutResult Stamped(RolloutResult r, const PreparedGrasp& prepared, const TestSpec& test,
+                               std::chrono::steady_clock::time_point start);
   RolloutResult RunHere(const PreparedGrasp& prepared, const TestSpec& test, const Phases& phases,
                         const std::function<void()>& at_motion_end = {});
   RolloutResult RunPhases(const PreparedGrasp& prepared, const Phases& phases,

@@ -7,19 +7,13 @@
 #include <random>
 
 #include "analyzer/error.h"
+#include "analyzer/seed.h"
 #include "analyzer/json_util.h"
 
 namespace graspscore {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-
-std::uint64_t Mix(std::uint64_t x) {  // splitmix64 finaliser
-  x += 0x9e3779b97f4a7c15ULL;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-  return x ^ (x >> 31);
-}
 
 // A box standing on the table: centre (x, y) at half its height, turned by yaw.
 Obstacle BoxOnTable(const std::string& name, double x, double y, double yaw, const Eigen::Vector3d& half) {
@@ -179,7 +173,7 @@ ClutterScene BlockedScene(int index, const ObjectModel& object, const GripperSpe
   const PlanningSet set = ProposeAndAnalyze(object, gripper, o);
   std::vector<int> remaining = ReachableStableLifts(set, StableLiftGrasps(set), {}, o);
   scene.stable_lift = static_cast<int>(remaining.size());
-  std::mt19937_64 rng(Mix(seed ^ Mix(static_cast<std::uint64_t>(index))));
+  std::mt19937_64 rng(MixSeed(seed ^ MixSeed(static_cast<std::uint64_t>(index))));
   std::vector<std::vector<Obstacle>> candidates;  // single boxes and shelves
   for (int n = 0; n < 600; ++n) {
     std::vector<Obstacle> c = n % 3 == 2 ? ShelfNearCom(object, o.lift_height_m, rng) : BoxNearCom(object, rng);
@@ -219,7 +213,7 @@ ClutterScene BlockedScene(int index, const ObjectModel& object, const GripperSpe
 
 ClutterScene RandomScene(int index, const ObjectModel& object, const GripperSpec& gripper,
                          const PlannerOptions& o, std::uint64_t seed) {
-  std::mt19937_64 rng(Mix(seed ^ Mix(static_cast<std::uint64_t>(index))));
+  std::mt19937_64 rng(MixSeed(seed ^ MixSeed(static_cast<std::uint64_t>(index))));
   std::uniform_real_distribution<double> U(0.0, 1.0);
   ClutterScene scene;
   scene.index = index;

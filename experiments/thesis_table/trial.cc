@@ -6,18 +6,12 @@
 
 #include "analyzer/json_util.h"
 #include "analyzer/pose.h"
+#include "analyzer/seed.h"
 
 namespace graspscore {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-
-std::uint64_t Mix(std::uint64_t x) {  // splitmix64 finaliser
-  x += 0x9e3779b97f4a7c15ULL;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-  return x ^ (x >> 31);
-}
 
 // What a trial runs on: the scene built with the object placed, the planner's grasps where it
 // settled, and the runner.
@@ -48,7 +42,7 @@ Grasp Executed(const PlanningSet& set, int i, const Pose& X_WO, const std::vecto
                const TrialSetup& s, std::uint64_t seed) {
   const Grasp& planned = set.analysis.grasps[static_cast<size_t>(i)].grasp;
   std::uint64_t h = seed;
-  for (unsigned char c : planned.id) h = Mix(h ^ c);
+  for (unsigned char c : planned.id) h = MixSeed(h ^ c);
   std::mt19937_64 rng(h);
   std::uniform_real_distribution<double> U(-1.0, 1.0);
   ObjectModel at = set.object;
@@ -137,7 +131,7 @@ TrialResult RunTrial(const ClutterScene& cs, PickMethod method, int trial, const
   r.scene = cs.index;
   r.method = method;
   r.trial = trial;
-  r.seed = Mix(s.seed ^ Mix(static_cast<std::uint64_t>(cs.index) * 1000 + static_cast<std::uint64_t>(trial)));
+  r.seed = MixSeed(s.seed ^ MixSeed(static_cast<std::uint64_t>(cs.index) * 1000 + static_cast<std::uint64_t>(trial)));
   Setting st = Place(cs, s, r);
   ValidatorParams vp = s.validator;
   vp.stop_when_decided = false;

@@ -33,13 +33,7 @@ Pose TopDown() {
   return X;
 }
 
-Obstacle Box(const std::string& name, const Eigen::Vector3d& centre, const Eigen::Vector3d& half) {
-  Obstacle o;
-  o.name = name;
-  o.box_W.X_AB.translation() = centre;
-  o.box_W.half_extents_m = half;
-  return o;
-}
+using testing::ObstacleBox;
 
 TEST(Feasibility, AnObstacleWhereAFingerGoesBlocksTheGraspAndIsNamed) {
   const ObjectModel box = SmallBox();
@@ -48,21 +42,21 @@ TEST(Feasibility, AnObstacleWhereAFingerGoesBlocksTheGraspAndIsNamed) {
   const ApproachParams p;
   ASSERT_TRUE(CheckApproach(box, bounds, g, TopDown(), 0.04, p).feasible);
   // Beside the box where the +y finger comes down (the box's face at y = 0.02).
-  const Obstacle wall = Box("wall", {0, 0.045, 0.05}, {0.05, 0.01, 0.05});
+  const Obstacle wall = ObstacleBox("wall", {0, 0.045, 0.05}, {0.05, 0.01, 0.05});
   const Feasibility f = CheckApproach(box, bounds, g, TopDown(), 0.04, p, {wall});
   EXPECT_FALSE(f.feasible);
   EXPECT_EQ(f.collision, Collision::kGripperObstacle);
   EXPECT_EQ(f.Reason(), "gripper_hits_obstacle");
   EXPECT_NE(f.detail.find("wall"), std::string::npos) << f.detail;
   // Far along x it is out of the way; grown by a margin that reaches the finger it blocks.
-  const Obstacle far = Box("far", {0.3, 0.045, 0.05}, {0.05, 0.01, 0.05});
+  const Obstacle far = ObstacleBox("far", {0.3, 0.045, 0.05}, {0.05, 0.01, 0.05});
   EXPECT_TRUE(CheckApproach(box, bounds, g, TopDown(), 0.04, p, {far}).feasible);
   EXPECT_FALSE(CheckApproach(box, bounds, g, TopDown(), 0.04, p, {far}, 0.5).feasible);
 }
 
 TEST(Feasibility, AnObjectMeetsAnObstacleWithinTheMargin) {
   const ObjectModel box = SmallBox();  // its +y face at y = 0.02
-  const Obstacle beside = Box("beside", {0, 0.04, 0.05}, {0.05, 0.01, 0.05});  // its face at y = 0.03
+  const Obstacle beside = ObstacleBox("beside", {0, 0.04, 0.05}, {0.05, 0.01, 0.05});  // its face at y = 0.03
   EXPECT_FALSE(ObjectMeetsObstacle(box, box.X_WO, {beside}, 0.005));
   EXPECT_TRUE(ObjectMeetsObstacle(box, box.X_WO, {beside}, 0.011));
   Pose moved = box.X_WO;
@@ -75,9 +69,9 @@ TEST(Feasibility, GripperMeetsTheFirstObstacleItEnters) {
   Pose X_WG = TopDown();
   X_WG.translation() = Eigen::Vector3d(0, 0, 0.05);
   // The palm is behind G (above it, for a grasp from above); G itself lies between the fingers.
-  const std::vector<Obstacle> boxes = {Box("far", {1, 1, 0.05}, {0.01, 0.01, 0.01}),
-                                       Box("palm", {0, 0, 0.15}, {0.02, 0.02, 0.05})};
-  EXPECT_EQ(GripperMeetsObstacle(g, X_WG, 0.04, {Box("between", {0, 0, 0.05}, {0.005, 0.005, 0.005})}, 1e-4, 0), -1);
+  const std::vector<Obstacle> boxes = {ObstacleBox("far", {1, 1, 0.05}, {0.01, 0.01, 0.01}),
+                                       ObstacleBox("palm", {0, 0, 0.15}, {0.02, 0.02, 0.05})};
+  EXPECT_EQ(GripperMeetsObstacle(g, X_WG, 0.04, {ObstacleBox("between", {0, 0, 0.05}, {0.005, 0.005, 0.005})}, 1e-4, 0), -1);
   EXPECT_EQ(GripperMeetsObstacle(g, X_WG, 0.04, boxes, 1e-4, 0), 1);
   EXPECT_EQ(GripperMeetsObstacle(g, X_WG, 0.04, {boxes[0]}, 1e-4, 0), -1);
 }

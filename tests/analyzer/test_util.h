@@ -8,6 +8,7 @@
 #include <string>
 
 #include "analyzer/error.h"
+#include "analyzer/feasibility.h"
 #include "analyzer/pose.h"
 
 namespace graspscore::testing {
@@ -55,6 +56,15 @@ inline Pose RandomPose(std::mt19937_64& rng, double extent_m) {
   X.linear() = q.toRotationMatrix();
   X.translation() = Eigen::Vector3d(u(rng), u(rng), u(rng));
   return X;
+}
+
+// An axis-aligned box of clutter with its centre and half extents in W [m].
+inline Obstacle ObstacleBox(const std::string& name, const Eigen::Vector3d& centre, const Eigen::Vector3d& half) {
+  Obstacle o;
+  o.name = name;
+  o.box_W.X_AB.translation() = centre;
+  o.box_W.half_extents_m = half;
+  return o;
 }
 
 }  // namespace graspscore::testing

@@ -12,6 +12,7 @@
 
 #include "analyzer/error.h"
 #include "analyzer/object_io.h"
+#include "tests/analyzer/test_util.h"
 #include "tests/mjcf/sim_test_util.h"
 
 namespace graspscore {
@@ -368,13 +369,7 @@ TEST_F(SceneTest, OptionsJsonRoundTripAndErrors) {
 namespace graspscore {
 namespace {
 
-Obstacle Box(const std::string& name, const Eigen::Vector3d& centre, const Eigen::Vector3d& half) {
-  Obstacle o;
-  o.name = name;
-  o.box_W.X_AB.translation() = centre;
-  o.box_W.half_extents_m = half;
-  return o;
-}
+using testing::ObstacleBox;
 
 // Clutter is part of the table: static boxes with the table's friction that stop the object
 // and go away with the table.
@@ -382,7 +377,7 @@ TEST_F(SceneTest, ObstaclesStandOnTheTableStopTheObjectAndMoveWithTheTable) {
   SceneOptions o;
   o.table_friction = 0.35;
   const ObjectModel box = BoxObject({0.03, 0.02, 0.03}, 0.2, 0.8);
-  const Scene s = BuildScene(box, DefaultGripperSpec(), o, {Box("b", {0.0, 0.1, 0.05}, {0.05, 0.02, 0.05})});
+  const Scene s = BuildScene(box, DefaultGripperSpec(), o, {ObstacleBox("b", {0.0, 0.1, 0.05}, {0.05, 0.02, 0.05})});
   const mjModel* m = s.model.get();
   ASSERT_EQ(s.ids.obstacle_geoms.size(), 1u);
   const int g = s.ids.obstacle_geoms[0];
@@ -408,10 +403,10 @@ TEST_F(SceneTest, ObstaclesStandOnTheTableStopTheObjectAndMoveWithTheTable) {
 
 TEST_F(SceneTest, ADegenerateObstacleIsAnInputErrorNamingIt) {
   const ObjectModel box = BoxObject({0.03, 0.02, 0.03}, 0.2, 0.8);
-  EXPECT_THROW(BuildScene(box, DefaultGripperSpec(), SceneOptions{}, {Box("flat", {0, 0.1, 0.05}, {0.05, 0, 0.05})}),
+  EXPECT_THROW(BuildScene(box, DefaultGripperSpec(), SceneOptions{}, {ObstacleBox("flat", {0, 0.1, 0.05}, {0.05, 0, 0.05})}),
                InputError);
   try {
-    BuildScene(box, DefaultGripperSpec(), SceneOptions{}, {Box("flat", {0, 0.1, 0.05}, {0.05, 0, 0.05})});
+    BuildScene(box, DefaultGripperSpec(), SceneOptions{}, {ObstacleBox("flat", {0, 0.1, 0.05}, {0.05, 0, 0.05})});
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("obstacles[0]"), std::string::npos) << e.what();
   }
