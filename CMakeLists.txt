@@ -13,6 +13,7 @@ option(GRASPSCORE_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(GRASPSCORE_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(GRASPSCORE_FUZZ "Build only the libFuzzer harnesses of experiments/fuzz (clang)" OFF)
 
+include(GNUInstallDirs)
 include(cmake/graspscore.cmake)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -21,9 +22,16 @@ find_package(assimp REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
 
-# Absolute path of the source tree: built-in data (objects, gripper MJCF) are found from it
-# unless GRASPSCORE_DATA_DIR is set at run time.
+# The source tree, for the tests and benchmarks only (their test data). The libraries find the
+# built-in data at run time (analyzer/gripper.h, DataDir): staged here in the build tree as
+# <build>/share/graspscore, installed as <prefix>/share/graspscore.
 set(GRASPSCORE_SOURCE_DIR "${CMAKE_CURRENT_SOURCE_DIR}")
+file(GLOB graspscore_data CONFIGURE_DEPENDS RELATIVE ${PROJECT_SOURCE_DIR}
+     mjcf/*.xml mjcf/*.json mjcf/objects/*.json)
+foreach(file IN LISTS graspscore_data)
+  configure_file(${file} ${PROJECT_BINARY_DIR}/share/graspscore/${file} COPYONLY)
+endforeach()
+install(DIRECTORY ${PROJECT_BINARY_DIR}/share/graspscore/ DESTINATION ${CMAKE_INSTALL_DATADIR}/graspscore)
 
 add_subdirectory(analyzer)
 add_subdirectory(mjcf)
@@ -37,6 +45,7 @@ add_subdirectory(pipeline)
 add_subdirectory(experiments/calibration)
 add_subdirectory(experiments/thesis_table)
 add_subdirectory(cli)
+include(cmake/install.cmake)
 if(GRASPSCORE_BUILD_BENCHMARKS)
   add_subdirectory(experiments)
 endif()

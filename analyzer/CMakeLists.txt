@@ -3,3 +3,6 @@ graspscore_library(analyzer
   SOURCES ${analyzer_sources}
   DEPS Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads
   PRIVATE_DEPS assimp::assimp)
+# Where an installed graspscore finds its data when nothing else says (analyzer/gripper.h, DataDir).
+target_compile_definitions(graspscore_analyzer PRIVATE
+  GRASPSCORE_INSTALL_DATA_DIR="${CMAKE_INSTALL_FULL_DATADIR}/graspscore")

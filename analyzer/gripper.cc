@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <mutex>
 #include <nlohmann/json.hpp>
 
 #include "analyzer/error.h"
@@ -99,10 +100,47 @@ GripperSpec ReadGripperSpec(const std::string& path) {
   return GripperSpecFromJson(ReadJsonFile(path), path);
 }
 
+namespace {
+
+std::mutex data_dir_mutex;
+std::string& RegisteredDataDir() {
+  static std::string dir;
+  return dir;
+}
+
+bool HoldsData(const std::filesystem::path& dir) {
+  std::error_code ec;
+  return std::filesystem::is_regular_file(dir / "mjcf" / "fetch_gripper.json", ec);
+}
+
+}  // namespace
+
+void SetDataDir(const std::string& dir) {
+  std::lock_guard<std::mutex> lock(data_dir_mutex);
+  RegisteredDataDir() = dir;
+}
+
 std::string DataDir() {
-  if (const char* env = std::getenv("GRASPSCORE_DATA_DIR"); env != nullptr && *env != '\0')
-    return env;
-  return GRASPSCORE_SOURCE_DIR;
+  if (const char* env = std::getenv("GRASPSCORE_DATA_DIR"); env != nullptr && *env != '\0') return env;
+  {
+    std::lock_guard<std::mutex> lock(data_dir_mutex);
+    if (!RegisteredDataDir().empty()) return RegisteredDataDir();
+  }
+  // Beside the running program: <prefix>/bin/x → <prefix>/share/graspscore, and in the build
+  // tree <build>/<folder>/x → <build>/share/graspscore.
+  std::error_code ec;
+  std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  std::string looked;
+  for (int up = 0; !ec && up < 3 && exe.has_parent_path(); ++up) {
+    exe = exe.parent_path();
+    const std::filesystem::path dir = exe / "share" / "graspscore";
+    if (HoldsData(dir)) return dir.string();
+    looked += dir.string() + ", ";
+  }
+  if (HoldsData(GRASPSCORE_INSTALL_DATA_DIR)) return GRASPSCORE_INSTALL_DATA_DIR;
+  ThrowInput("graspscore data", "",
+             "the built-in data (mjcf/fetch_gripper.json, the built-in objects) is not in " + looked +
+                 GRASPSCORE_INSTALL_DATA_DIR + ": set GRASPSCORE_DATA_DIR to the folder that holds it");
 }
 
 GripperSpec DefaultGripperSpec() {

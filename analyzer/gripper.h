@@ -73,7 +73,14 @@ void ApplyLimitsJson(const nlohmann::json& j, const std::string& where, GripperS
 // into spec, checking each (> 0, finite); `where` names the file in errors.
 void ReadModelParams(const nlohmann::json& j, const std::string& where, GripperSpec& spec);
 
-// Root of the built-in data (GRASPSCORE_DATA_DIR, else the source tree).
+// Root of the built-in data (the folder holding mjcf/fetch_gripper.json, the gripper MJCF and
+// mjcf/objects/): GRASPSCORE_DATA_DIR when set, else the folder given to SetDataDir, else
+// share/graspscore beside the running program (<prefix>/bin → <prefix>/share/graspscore; the
+// build tree stages it in <build>/share/graspscore), else the installed data folder. InputError
+// saying where it looked when none holds it. No source path is compiled in.
 std::string DataDir();
+
+// Makes `dir` the data folder (the Python module points it at its own copy).
+void SetDataDir(const std::string& dir);
 
 }  // namespace graspscore

@@ -8,16 +8,27 @@ if(GRASPSCORE_WERROR)
 endif()
 
 # graspscore_library(<folder> SOURCES ... [DEPS ...] [PRIVATE_DEPS ...])
-# Declares the library graspscore_<folder> with the alias graspscore::<folder>.
+# Declares the library graspscore_<folder> with the alias graspscore::<folder>, installed (with
+# the folder's headers under include/graspscore/<folder>/) and exported as graspscore::<folder>.
 function(graspscore_library name)
   cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;PRIVATE_DEPS" ${ARGN})
   add_library(graspscore_${name} STATIC ${ARG_SOURCES})
   add_library(graspscore::${name} ALIAS graspscore_${name})
-  target_include_directories(graspscore_${name} PUBLIC ${PROJECT_SOURCE_DIR})
+  set_target_properties(graspscore_${name} PROPERTIES EXPORT_NAME ${name} POSITION_INDEPENDENT_CODE ON)
+  target_include_directories(graspscore_${name} PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+                             $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/graspscore>
+                             $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_link_libraries(graspscore_${name} PUBLIC ${ARG_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
   target_compile_options(graspscore_${name} PRIVATE ${GRASPSCORE_WARNINGS})
-  target_compile_definitions(graspscore_${name}
-    PRIVATE GRASPSCORE_SOURCE_DIR="${GRASPSCORE_SOURCE_DIR}")
+  install(TARGETS graspscore_${name} EXPORT graspscoreTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  graspscore_install_headers()
+endfunction()
+
+# Installs the headers of the calling folder under include/graspscore/<its path>/.
+function(graspscore_install_headers)
+  file(RELATIVE_PATH folder ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
+  file(GLOB headers ${CMAKE_CURRENT_SOURCE_DIR}/*.h)
+  install(FILES ${headers} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/graspscore/${folder})
 endfunction()
 
 # graspscore_test(<name> SOURCES ... DEPS ...)

@@ -9,3 +9,9 @@ foreach(folder analyzer mjcf validator renders pipeline cli experiments)
     target_compile_definitions(cli_tests PRIVATE GRASPSCORE_EXE="$<TARGET_FILE:graspscore>")
   endif()
 endforeach()
+
+# The installed package: a downstream project builds against it with find_package(graspscore).
+add_test(NAME InstallTest.ADownstreamProjectBuildsAndRunsAgainstTheInstalledPackage
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/run.sh ${PROJECT_BINARY_DIR}
+                 ${PROJECT_BINARY_DIR}/install_test)
+set_tests_properties(InstallTest.ADownstreamProjectBuildsAndRunsAgainstTheInstalledPackage PROPERTIES TIMEOUT 600)

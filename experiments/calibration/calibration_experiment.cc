@@ -271,7 +271,7 @@ void WriteText(const fs::path& path, const std::string& text) {
 
 std::vector<std::string> SharedYcbObjects() {
   const char* env = std::getenv("GRASPSCORE_SHARED_DIR");
-  const fs::path shared = env != nullptr && *env != '\0' ? fs::path(env) : fs::path(DataDir()) / ".." / "shared";
+  const fs::path shared = env != nullptr && *env != '\0' ? fs::path(env) : fs::path("..") / "shared";
   const fs::path ycb = shared / "data" / "ycb";
   if (!fs::is_directory(ycb))
     ThrowInput("--objects shared-ycb", "", "no folder " + ycb.string() + " (set GRASPSCORE_SHARED_DIR)");
