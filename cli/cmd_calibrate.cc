@@ -7,6 +7,7 @@
 #include "analyzer/agreement.h"
 #include "analyzer/analysis.h"
 #include "analyzer/calibration.h"
+#include "analyzer/calibrate_files.h"
 #include "analyzer/error.h"
 #include "analyzer/json_util.h"
 #include "cli/command.h"
@@ -28,13 +29,6 @@ struct CalibrateArgs {
 };
 
 // The limits an analysis was made with.
-Limits LimitsOfAnalysis(const Analysis& a) {
-  Limits l = LimitsOf(a.gripper);
-  l.model = a.model();
-  return l;
-}
-
-// "all a → b, lift a → b, ..." of one figure before and after.
 template <typename Figure>
 std::string BeforeAfter(const AgreementReport& before, const AgreementReport& after, Figure f) {
   std::string s = "all " + FormatFixed(f(before.all), 3) + " -> " + FormatFixed(f(after.all), 3);
@@ -54,69 +48,25 @@ int RunCalibrate(const CalibrateArgs& args) {
                "expected one rollouts file per --analysis (" + std::to_string(args.analyses.size()) +
                    "), got " + std::to_string(args.rollouts.size()));
   for (const auto& in : {args.analyses, args.rollouts}) CheckOutNotAnInput(args.out, in);
-  const std::optional<TorqueModel> model = ParseModelArg(args.model);
-  PairingOptions pairing;
-  pairing.slipped_is_unstable = !args.exclude_slipped;
-  CalibrationData data;
-  nlohmann::json inputs = nlohmann::json::array();
-  std::vector<std::string> warnings;
-  Limits prior;
-  std::string prior_source;
-  int excluded = 0;
-  if (!args.prior.empty()) {
-    prior = ReadPriorLimits(args.prior);
-    prior_source = args.prior;
-  }
-  for (size_t i = 0; i < args.analyses.size(); ++i) {
-    Analysis analysis = ReadAnalysis(args.analyses[i]);
-    const Limits from_analysis = LimitsOfAnalysis(analysis);
-    if (i == 0 && args.prior.empty()) {
-      prior = from_analysis;
-      prior_source = "the limits of " + args.analyses[0] + " (" + analysis.gripper.tau_max_source + ")";
-    } else if (args.prior.empty() && (from_analysis.params.tau_max_Nm != prior.params.tau_max_Nm ||
-                                      from_analysis.model != prior.model)) {
-      warnings.push_back(args.analyses[i] + " was analysed with other limits than " + args.analyses[0] +
-                         "; the prior is the latter's");
-    }
-    if (model) prior.model = *model;
-    // The loads of the model being calibrated.
-    if (analysis.model() != prior.model) analysis = Reanalyze(analysis, prior.model, prior.params);
-    const Pairing p = PairRollouts(analysis, args.analyses[i], ReadRolloutFile(args.rollouts[i]),
-                                   args.rollouts[i], pairing);
-    excluded += p.excluded;
-    inputs.push_back({{"analysis", args.analyses[i]},
-                      {"rollouts", args.rollouts[i]},
-                      {"object", analysis.object_name},
-                      {"n_examples", p.data.examples.size()},
-                      {"n_critical_loads", p.data.loads.size()},
-                      {"excluded", p.excluded},
-                      {"outcomes", OutcomeCountsToJson(p.outcomes)}});
-    Append(data, p.data);
-  }
-  if (data.examples.empty() && data.loads.empty())
-    ThrowInput(args.rollouts.empty() ? "--rollouts" : args.rollouts[0], "",
-               "no labelled examples and no critical loads (every rollout infeasible, sim_error or excluded)");
-  CalibrationParams params;
-  params.folds = args.folds;
-  params.recall_floor = args.recall_floor;
-  params.bootstrap = args.bootstrap;
-  const Calibration c = Calibrate(data, prior, params);
+  CalibrateFilesOptions o;
+  o.analyses = args.analyses;
+  o.rollouts = args.rollouts;
+  o.prior = args.prior;
+  o.model = ParseModelArg(args.model);
+  o.exclude_slipped = args.exclude_slipped;
+  o.params.folds = args.folds;
+  o.params.recall_floor = args.recall_floor;
+  o.params.bootstrap = args.bootstrap;
+  const CalibratedFiles r = CalibrateFiles(o);
+  const Calibration& c = r.calibration;
+  WriteJsonFile(args.out, r.limits);
+  const nlohmann::json& fitted = r.limits["fitted"];
+  const Limits& prior = c.prior;
+  const int excluded = r.excluded;
+  const CalibrationData& data = r.data;
 
-  std::ostringstream source;
-  source << "graspscore calibrate (" << TorqueModelName(prior.model) << " model): " << data.examples.size()
-         << " labelled examples (lift " << c.n_examples[0] << ", hold " << c.n_examples[1] << ", slide "
-         << c.n_examples[2] << ") and " << data.loads.size() << " critical loads on " << c.n_objects
-         << " objects, " << c.cross_validation.folds << "-fold validation by object; prior from " << prior_source;
-  nlohmann::json doc = LimitsToJson(c, source.str());
-  nlohmann::json& fitted = doc["fitted"];
-  fitted["inputs"] = std::move(inputs);
-  fitted["excluded"] = excluded;
-  fitted["slipped"] = args.exclude_slipped ? "excluded" : "unstable";
-  fitted["prior"]["source"] = prior_source;
-  for (const auto& w : warnings) fitted["warnings"].push_back(w);
-  WriteJsonFile(args.out, doc);
-
-  for (const auto& w : fitted["warnings"]) std::cerr << "graspscore: warning: " << w.get<std::string>() << '\n';
+  if (fitted.contains("warnings"))
+    for (const auto& w : fitted["warnings"]) std::cerr << "graspscore: warning: " << w.get<std::string>() << '\n';
   std::cout << "calibrated the " << TorqueModelName(prior.model) << " model on " << data.examples.size()
             << " examples (lift " << c.n_examples[0] << ", hold " << c.n_examples[1] << ", slide "
             << c.n_examples[2] << ") and " << data.loads.size() << " critical loads from " << c.n_objects

@@ -12,7 +12,7 @@
 #include "cli/command.h"
 #include "cli/common.h"
 #include "mjcf/scene.h"
-#include "renders/report.h"
+#include "renders/report_files.h"
 #include "validator/params.h"
 
 namespace graspscore::cli {
@@ -37,78 +37,26 @@ struct ReportArgs {
   std::string out;
 };
 
-bool IsBuiltin(const std::string& name) {
-  const std::vector<std::string> names = BuiltinObjectNames();
-  return std::find(names.begin(), names.end(), name) != names.end();
-}
-
 int RunReport(const ReportArgs& args) {
-  const Analysis analysis = ReadAnalysis(args.analysis);
-  std::optional<std::vector<RolloutRecord>> rollouts;
-  if (!args.rollouts.empty()) rollouts = ReadRollouts(args.rollouts);
-  std::optional<nlohmann::json> limits;
-  if (!args.limits.empty()) {
-    limits = ReadJsonFile(args.limits);
-    GripperSpec checked = DefaultGripperSpec();  // the same checks as analyze --limits
-    ApplyLimitsJson(*limits, args.limits, checked);
-  }
-
-  // The object: --object, else the analysis' object when it is a built-in one.
-  std::optional<ObjectModel> object;
-  if (!args.object.empty()) {
-    object = LoadObjectArg(args.object, args.mass_kg);
-    if (object->name != analysis.object_name)
-      std::cerr << "graspscore: warning: --object is '" << object->name << "' but "
-                << args.analysis << " analysed '" << analysis.object_name << "'\n";
-  } else if (!args.no_images) {
-    if (!IsBuiltin(analysis.object_name))
-      ThrowInput(args.analysis, "object.name",
-                 "'" + analysis.object_name +
-                     "' is not a built-in object, so the report cannot draw it: pass --object "
-                     "<file> (the object the analysis was made for) or --no-images");
-    object = LoadObject(analysis.object_name, std::nullopt);
-  }
-
-  // The scene, with the analysis' limits on the shipped (or given) gripper geometry.
-  std::optional<Scene> scene;
-  ValidatorParams params;
-  if (!args.params.empty()) params = ValidatorParamsFromJson(ReadJsonFile(args.params), args.params);
-  if (object && !args.no_images) {
-    GripperSpec gripper = LoadGripperArg(args.gripper, "");
-    gripper.params = analysis.gripper.params;
-    gripper.model = analysis.gripper.model;
-    gripper.tau_max_source = analysis.gripper.tau_max_source;
-    gripper.max_opening_m = analysis.gripper.max_opening_m;
-    gripper.grip_force_N = analysis.gripper.grip_force_N;
-    SceneOptions options =
-        args.scene.empty() ? SceneOptions{} : SceneOptionsFromJson(ReadJsonFile(args.scene), args.scene);
-    if (args.scene.empty()) options.table_friction = analysis.options.table_friction;
-    if (!args.pad_model.empty()) options.pad.model = PadModelFromName(args.pad_model, "--pad-model", "");
-    scene = BuildScene(*object, gripper, options);
-  }
-
-  ReportInput input;
-  input.analysis = &analysis;
-  input.analysis_source = args.analysis;
-  if (rollouts) {
-    input.rollouts = &*rollouts;
-    input.rollouts_source = args.rollouts;
-  }
-  if (limits) {
-    input.limits = &*limits;
-    input.limits_source = args.limits;
-  }
-  input.scene = scene ? &*scene : nullptr;
-  input.object = object ? &*object : nullptr;
-  input.validator = &params;
-  input.seed = args.seed;
-  ReportOptions options;
-  options.render.width_px = args.width;
-  options.render.height_px = args.height;
-  options.max_glyphs = args.max_glyphs;
-  options.filmstrips = args.filmstrips;
-  options.images = !args.no_images;
-  const ReportSummary summary = WriteReport(input, options, args.out);
+  ReportFilesOptions o;
+  o.analysis = args.analysis;
+  o.rollouts = args.rollouts;
+  o.limits = args.limits;
+  o.object = args.object;
+  o.mass_kg = args.mass_kg;
+  o.gripper = args.gripper;
+  o.params = args.params;
+  o.scene = args.scene;
+  o.pad_model = args.pad_model;
+  o.seed = args.seed;
+  o.report.render.width_px = args.width;
+  o.report.render.height_px = args.height;
+  o.report.max_glyphs = args.max_glyphs;
+  o.report.filmstrips = args.filmstrips;
+  o.report.images = !args.no_images;
+  o.out_dir = args.out;
+  o.warn = [](const std::string& w) { std::cerr << "graspscore: warning: " << w << '\n'; };
+  const ReportSummary summary = WriteReportFromFiles(o);
   std::cout << "wrote " << summary.index_html << " with " << summary.images.size() << " images";
   if (summary.renders > 0)
     std::cout << " (" << summary.renders << " renders in " << static_cast<int>(summary.render_ms)

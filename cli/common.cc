@@ -12,11 +12,7 @@ namespace graspscore::cli {
 
 ObjectModel LoadObjectArg(const std::string& spec, std::optional<double> mass_kg) {
   if (mass_kg) CheckRange(*mass_kg, ranges::kMassKg, "--mass", "");
-  const std::string ext = std::filesystem::path(spec).extension().string();
-  if (ext == ".urdf" || ext == ".URDF") {
-    return LoadUrdfObject(spec, mass_kg);
-  }
-  return LoadObject(spec, mass_kg);
+  return LoadAnyObject(spec, mass_kg);
 }
 
 GripperSpec LoadGripperArg(const std::string& gripper_path, const std::string& limits_path) {

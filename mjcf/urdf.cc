@@ -196,4 +196,10 @@ ObjectModel LoadUrdfObject(const std::string& path, std::optional<double> mass_k
   return object;
 }
 
+ObjectModel LoadAnyObject(const std::string& spec, std::optional<double> mass_kg) {
+  const std::string ext = std::filesystem::path(spec).extension().string();
+  if (ext == ".urdf" || ext == ".URDF") return LoadUrdfObject(spec, mass_kg);
+  return LoadObject(spec, mass_kg);
+}
+
 }  // namespace graspscore

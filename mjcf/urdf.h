@@ -1,4 +1,5 @@
-// Importing an object from a URDF file (urdfdom): one link, collision geometry as parts.
+// Importing an object from a URDF file (urdfdom): one link, collision geometry as parts; and the
+// one loader of every object input.
 #pragma once
 
 #include <optional>
@@ -15,5 +16,9 @@ namespace graspscore {
 // (the URDF's inertia and CoM origin are not used; mjcf/README.md says why). The friction is
 // a pybullet <contact><lateral_friction> when present. Throws InputError naming the file.
 ObjectModel LoadUrdfObject(const std::string& path, std::optional<double> mass_kg);
+
+// Any object input: a URDF (by its .urdf extension) through LoadUrdfObject, else LoadObject
+// (built-in name, graspscore.object/1 JSON, mesh file).
+ObjectModel LoadAnyObject(const std::string& spec, std::optional<double> mass_kg);
 
 }  // namespace graspscore

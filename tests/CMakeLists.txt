@@ -15,3 +15,9 @@ add_test(NAME InstallTest.ADownstreamProjectBuildsAndRunsAgainstTheInstalledPack
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/run.sh ${PROJECT_BINARY_DIR}
                  ${PROJECT_BINARY_DIR}/install_test)
 set_tests_properties(InstallTest.ADownstreamProjectBuildsAndRunsAgainstTheInstalledPackage PROPERTIES TIMEOUT 600)
+
+# The Python module's tests (pytest, on the interpreter the module is built for).
+add_test(NAME PythonTest.TheModule
+         COMMAND ${GRASPSCORE_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+set_tests_properties(PythonTest.TheModule PROPERTIES TIMEOUT 600
+                     ENVIRONMENT "PYTHONPATH=${GRASPSCORE_PYTHON_DIR}")

@@ -81,12 +81,6 @@ std::vector<std::string> ResolveObjects(const std::vector<std::string>& given) {
   return out;
 }
 
-ObjectModel LoadAny(const std::string& spec) {
-  const std::string ext = fs::path(spec).extension().string();
-  if (ext == ".urdf" || ext == ".URDF") return LoadUrdfObject(spec, std::nullopt);
-  return LoadObject(spec, std::nullopt);
-}
-
 // One object's pipeline output that the models are evaluated on.
 struct ObjectRun {
   std::string name;
@@ -166,7 +160,7 @@ std::vector<ObjectRun> RunObjects(const CalibrationExperimentOptions& o, const G
   for (size_t k = 0; k < names.size(); ++k) {
     const auto t0 = Clock::now();
     const std::string prefix = "[" + std::to_string(k + 1) + "/" + std::to_string(names.size()) + "] ";
-    const ObjectModel object = LoadAny(names[k]);
+    const ObjectModel object = LoadAnyObject(names[k], std::nullopt);
     const fs::path odir = dir / "objects" / object.name;
     PipelineOptions po;
     po.gripper = gripper;

@@ -1,0 +1,89 @@
+#include "renders/report_files.h"
+
+#include <algorithm>
+#include <nlohmann/json.hpp>
+
+#include "analyzer/agreement.h"
+#include "analyzer/analysis.h"
+#include "analyzer/error.h"
+#include "analyzer/json_util.h"
+#include "analyzer/object_io.h"
+#include "analyzer/ranges.h"
+#include "mjcf/scene.h"
+#include "mjcf/urdf.h"
+#include "validator/params.h"
+
+namespace graspscore {
+namespace {
+
+bool IsBuiltin(const std::string& name) {
+  const std::vector<std::string> names = BuiltinObjectNames();
+  return std::find(names.begin(), names.end(), name) != names.end();
+}
+
+}  // namespace
+
+ReportSummary WriteReportFromFiles(const ReportFilesOptions& args) {
+  const Analysis analysis = ReadAnalysis(args.analysis);
+  std::optional<std::vector<RolloutRecord>> rollouts;
+  if (!args.rollouts.empty()) rollouts = ReadRollouts(args.rollouts);
+  std::optional<nlohmann::json> limits;
+  if (!args.limits.empty()) {
+    limits = ReadJsonFile(args.limits);
+    GripperSpec checked = DefaultGripperSpec();  // the same checks as analyze --limits
+    ApplyLimitsJson(*limits, args.limits, checked);
+  }
+
+  // The object: --object, else the analysis' object when it is a built-in one.
+  std::optional<ObjectModel> object;
+  if (!args.object.empty()) {
+    if (args.mass_kg) CheckRange(*args.mass_kg, ranges::kMassKg, "--mass", "");
+    object = LoadAnyObject(args.object, args.mass_kg);
+    if (object->name != analysis.object_name && args.warn)
+      args.warn("--object is '" + object->name + "' but " + args.analysis + " analysed '" + analysis.object_name + "'");
+  } else if (args.report.images) {
+    if (!IsBuiltin(analysis.object_name))
+      ThrowInput(args.analysis, "object.name",
+                 "'" + analysis.object_name +
+                     "' is not a built-in object, so the report cannot draw it: pass --object "
+                     "<file> (the object the analysis was made for) or --no-images");
+    object = LoadObject(analysis.object_name, std::nullopt);
+  }
+
+  // The scene, with the analysis' limits on the shipped (or given) gripper geometry.
+  std::optional<Scene> scene;
+  ValidatorParams params;
+  if (!args.params.empty()) params = ValidatorParamsFromJson(ReadJsonFile(args.params), args.params);
+  if (object && args.report.images) {
+    GripperSpec gripper = args.gripper.empty() ? DefaultGripperSpec() : ReadGripperSpec(args.gripper);
+    gripper.params = analysis.gripper.params;
+    gripper.model = analysis.gripper.model;
+    gripper.tau_max_source = analysis.gripper.tau_max_source;
+    gripper.max_opening_m = analysis.gripper.max_opening_m;
+    gripper.grip_force_N = analysis.gripper.grip_force_N;
+    SceneOptions options =
+        args.scene.empty() ? SceneOptions{} : SceneOptionsFromJson(ReadJsonFile(args.scene), args.scene);
+    if (args.scene.empty()) options.table_friction = analysis.options.table_friction;
+    if (!args.pad_model.empty()) options.pad.model = PadModelFromName(args.pad_model, "--pad-model", "");
+    scene = BuildScene(*object, gripper, options);
+  }
+
+  ReportInput input;
+  input.analysis = &analysis;
+  input.analysis_source = args.analysis;
+  if (rollouts) {
+    input.rollouts = &*rollouts;
+    input.rollouts_source = args.rollouts;
+  }
+  if (limits) {
+    input.limits = &*limits;
+    input.limits_source = args.limits;
+  }
+  input.scene = scene ? &*scene : nullptr;
+  input.object = object ? &*object : nullptr;
+  input.validator = &params;
+  input.seed = args.seed;
+  return WriteReport(input, args.report, args.out_dir);
+}
+
+}  // namespace graspscore
