@@ -15,6 +15,7 @@
 #include "cli/command.h"
 #include "cli/common.h"
 #include "mjcf/scene.h"
+#include "validator/mpi_batch.h"
 #include "validator/probe.h"
 
 namespace graspscore::cli {
@@ -98,7 +99,7 @@ int RunProbe(const ProbeArgs& args) {
   int total = 0, done = 0;
   for (const auto& t : targets) total += static_cast<int>(t.grasps.size());
   for (const Target& t : targets) {
-    ProbeGrasps(t.scene, vp, params, t.grasps, threads, args.seed, {}, [&](const GraspProbe& p) {
+    ProbeGraspsOnRanks(t.scene, vp, params, t.grasps, threads, args.seed, [&](const GraspProbe& p) {
       probes.push_back(p);
       ++done;
       if (terminal)
@@ -106,6 +107,7 @@ int RunProbe(const ProbeArgs& args) {
     });
   }
   if (terminal) std::cerr << '\n';
+  if (MpiSession::Rank() != 0) return 0;  // rank 0 writes and reports for all
 
   nlohmann::json report = ProbeReportToJson(probes, gripper, scene_options, vp, params);
   report["seed"] = args.seed;

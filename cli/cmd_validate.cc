@@ -11,6 +11,7 @@
 #include "cli/common.h"
 #include "mjcf/scene.h"
 #include "validator/batch.h"
+#include "validator/mpi_batch.h"
 
 namespace graspscore::cli {
 namespace {
@@ -64,10 +65,17 @@ int RunValidate(const ValidateArgs& args) {
   std::array<std::array<int, kNumOutcomes>, kNumTestKinds> counts{};
   int critical = 0;
   const BatchSummary summary =
-      RunBatchToFile(scene, params, grasps, options, args.out, args.resume, [&](const RolloutResult& r) {
-        if (r.test.critical) ++critical;
-        else ++counts[static_cast<size_t>(r.test.kind)][static_cast<size_t>(r.outcome)];
+      RunBatchToFileOnRanks(scene, params, grasps, options, args.out, args.resume, [&](const nlohmann::json& r) {
+        const std::string test = r.at("test").get<std::string>();
+        if (test == "critical") {
+          ++critical;
+          return;
+        }
+        const std::optional<TestKind> kind = ParseTestKind(test);
+        const std::optional<Outcome> outcome = ParseOutcome(r.at("outcome").get<std::string>());
+        if (kind && outcome) ++counts[static_cast<size_t>(*kind)][static_cast<size_t>(*outcome)];
       });
+  if (MpiSession::Rank() != 0) return 0;  // rank 0 reports for all
   if (terminal) std::cerr << '\n';
 
   std::cout << "validated " << grasps.size() << " grasps on " << object.name << " ("

@@ -11,6 +11,7 @@
 
 #include "analyzer/error.h"
 #include "cli/command.h"
+#include "validator/mpi_batch.h"
 
 namespace graspscore::cli {
 namespace {
@@ -31,8 +32,34 @@ bool StderrIsTerminal() { return isatty(STDERR_FILENO) != 0; }
 
 }  // namespace graspscore::cli
 
+namespace {
+
+// Runs the parsed command; every error is reported and becomes the exit code (on every rank of
+// an MPI run: one failing rank ends them all, so none waits forever for it).
+int RunCommand(const graspscore::cli::Runner& run) {
+  using namespace graspscore;
+  int code = 0;
+  try {
+    code = run ? run() : 2;
+  } catch (const InputError& e) {
+    std::cerr << "graspscore: error: " << e.what() << '\n';
+    code = 2;
+  } catch (const nlohmann::json::exception& e) {
+    std::cerr << "graspscore: error: bad JSON value: " << e.what() << '\n';
+    code = 2;
+  } catch (const std::exception& e) {
+    std::cerr << "graspscore: internal error: " << e.what() << '\n';
+    code = 1;
+  }
+  if (code != 0) MpiSession::AbortAll(code);
+  return code;
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   using namespace graspscore;
+  MpiSession mpi(&argc, &argv);  // MPI only when started by mpirun
   // A write beyond the file-size limit fails (and is reported) instead of killing the process.
   std::signal(SIGXFSZ, SIG_IGN);
   CLI::App app{
@@ -47,16 +74,5 @@ int main(int argc, char** argv) {
     const int code = app.exit(e);
     return code == 0 ? 0 : 2;
   }
-  try {
-    return run ? run() : 2;
-  } catch (const InputError& e) {
-    std::cerr << "graspscore: error: " << e.what() << '\n';
-    return 2;
-  } catch (const nlohmann::json::exception& e) {
-    std::cerr << "graspscore: error: bad JSON value: " << e.what() << '\n';
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "graspscore: internal error: " << e.what() << '\n';
-    return 1;
-  }
+  return RunCommand(run);
 }

@@ -21,3 +21,9 @@ add_test(NAME PythonTest.TheModule
          COMMAND ${GRASPSCORE_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
 set_tests_properties(PythonTest.TheModule PROPERTIES TIMEOUT 600
                      ENVIRONMENT "PYTHONPATH=${GRASPSCORE_PYTHON_DIR}")
+
+# MPI: 2 ranks write the single-process records, and --resume completes a run whose rank died.
+add_test(NAME MpiTest.TwoRanksWriteTheSingleProcessRecordsAndResumeAfterARankDies
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/validator/mpi_validate.sh $<TARGET_FILE:graspscore>
+                 ${PROJECT_BINARY_DIR}/mpi_test)
+set_tests_properties(MpiTest.TwoRanksWriteTheSingleProcessRecordsAndResumeAfterARankDies PROPERTIES TIMEOUT 900)

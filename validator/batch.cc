@@ -230,6 +230,13 @@ BatchSummary RunBatch(const Scene& scene, const ValidatorParams& params,
   return summary;
 }
 
+nlohmann::json RolloutsHeader(const Scene& scene) {
+  return {{"schema", "graspscore.rollout/1"},
+          {"object", scene.object.name},
+          {"pad_model", PadModelName(scene.options.pad.model)},
+          {"settle", SettleToJson(scene.settle)}};
+}
+
 BatchSummary RunBatchToFile(const Scene& scene, const ValidatorParams& params,
                             const std::vector<Grasp>& grasps, BatchOptions options,
                             const std::string& path, bool resume,
@@ -237,11 +244,7 @@ BatchSummary RunBatchToFile(const Scene& scene, const ValidatorParams& params,
   const bool append = resume && std::filesystem::exists(path);
   if (append) options.skip = ReadDoneKeys(path);
   JsonLinesWriter writer(path, append);
-  if (!append || std::filesystem::file_size(path) == 0)
-    writer.Write({{"schema", "graspscore.rollout/1"},
-                  {"object", scene.object.name},
-                  {"pad_model", PadModelName(scene.options.pad.model)},
-                  {"settle", SettleToJson(scene.settle)}});
+  if (!append || std::filesystem::file_size(path) == 0) writer.Write(RolloutsHeader(scene));
   const RecordContext context{scene.object.name, PadModelName(scene.options.pad.model), options.seed};
   return RunBatch(scene, params, grasps, options, [&](const RolloutResult& r) {
     writer.Write(RolloutToJson(r, context));

@@ -87,6 +87,9 @@ std::vector<RolloutRecord> RolloutRecords(const std::vector<RolloutResult>& resu
 std::set<std::string> ReadDoneKeys(const std::string& path);
 
 
+// The header line of a rollouts file: schema, object, pad model, how the object settled.
+nlohmann::json RolloutsHeader(const Scene& scene);
+
 // Runs the batch into a rollouts file: a header line (schema, object, pad model, how the
 // object settled) when the file is new or empty, then every record as it finishes. With
 // `resume` the records already in the file are kept and only the missing ones run (a last
