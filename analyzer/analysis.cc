@@ -172,6 +172,7 @@ Analysis AnalyzeGrasps(const ObjectModel& object, const GripperSpec& gripper,
   a.object_name = object.name;
   a.mass_kg = object.props_O.mass_kg;
   a.com_O = object.props_O.com_m;
+  a.mass_properties = MassSourceName(object.mass_source);
   a.X_WO = object.X_WO;
   a.pad_friction = object.friction;
   a.support = SupportOf(object, object.X_WO);
@@ -299,6 +300,7 @@ nlohmann::json AnalysisToJson(const Analysis& a) {
        {{"name", a.object_name},
         {"mass", a.mass_kg},
         {"com_O", Vec3ToJson(a.com_O)},
+        {"mass_properties", a.mass_properties},
         {"X_WO", PoseToJson(a.X_WO)},
         {"pad_friction", a.pad_friction},
         {"support", SupportToJson(a.support)}}},
@@ -406,6 +408,7 @@ Analysis ReadAnalysis(const std::string& path) {
   a.mass_kg = CheckRange(RequiredNumber(obj, "mass", path + ": object"), ranges::kMassKg, path,
                          "object.mass");
   a.com_O = Vec3FromJson(Require(obj, "com_O", path, "object"), path, "object.com_O");
+  a.mass_properties = String(obj, "mass_properties", path + ": object", "geometry");
   for (int i = 0; i < 3; ++i)
     CheckRange(a.com_O[i], ranges::kPositionM, path, "object.com_O[" + std::to_string(i) + "]");
   a.X_WO = PoseFromJson(Require(obj, "X_WO", path, "object"), path, "object.X_WO");

@@ -55,6 +55,7 @@ struct Analysis {
   std::string object_name;
   double mass_kg = 0.0;
   Eigen::Vector3d com_O = Eigen::Vector3d::Zero();
+  std::string mass_properties = "geometry";  // where the CoM and inertia came from (MassSourceName)
   Pose X_WO = Pose::Identity();
   double pad_friction = 0.8;       // the object's surface friction (pads) [-]
   SupportRegion support;           // the object's support on the table at X_WO

@@ -45,12 +45,31 @@ struct Part {
   MassProperties props_O;                     // computed: this part's mass properties in O
 };
 
+// Where an object's mass properties (CoM, inertia) come from.
+enum class MassSource {
+  kGeometry,     // the collision geometry at uniform density, scaled to the mass
+  kUrdfInertial, // a URDF's <inertial> (mass, origin, inertia)
+  kObjectFile,   // a graspscore.object/1 file's com_m and inertia_kgm2
+};
+
+// "geometry", "urdf_inertial", "object_file".
+const char* MassSourceName(MassSource s);
+
+// Mass properties an object file states, with where they come from.
+struct GivenMassProperties {
+  MassProperties props_O;             // as the file gives them (before any --mass)
+  MassSource source = MassSource::kUrdfInertial;
+  std::string field;                  // the file's field, for errors ("inertial", "inertia_kgm2")
+};
+
 struct ObjectModel {
   std::string name;
   std::string source;                 // file it came from, or "builtin:<name>"
   double friction = 0.8;              // object surface sliding friction (gripper pads) [-]
   std::vector<Part> parts;
   MassProperties props_O;             // total, in O
+  MassSource mass_source = MassSource::kGeometry;   // what props_O came from
+  std::optional<GivenMassProperties> given;          // what the file states (used unless geometry is asked for)
   Pose X_WO = Pose::Identity();       // resting pose on the table (lowest point on z = 0)
 };
 

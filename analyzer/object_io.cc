@@ -3,6 +3,7 @@
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <array>
 #include <assimp/Importer.hpp>
@@ -312,9 +313,34 @@ std::vector<std::string> BuiltinObjectNames() {
           "tissue_box", "cereal", "can",       "caliper",    "dispenser", "remote"};
 }
 
+// An object file's stated mass properties: com_m [m] and inertia_kgm2 (about the CoM, axes of O:
+// a 3 × 3 array) together, with mass_kg.
+std::optional<GivenMassProperties> GivenInJson(const json& j, std::optional<double> mass_kg, const std::string& where) {
+  const bool com = j.contains("com_m"), inertia = j.contains("inertia_kgm2");
+  if (!com && !inertia) return std::nullopt;
+  if (!com || !inertia) ThrowInput(where, com ? "inertia_kgm2" : "com_m", "missing: com_m and inertia_kgm2 go together");
+  if (!mass_kg) ThrowInput(where, "mass_kg", "required with com_m and inertia_kgm2");
+  GivenMassProperties g;
+  g.source = MassSource::kObjectFile;
+  g.field = "inertia_kgm2";
+  g.props_O.mass_kg = *mass_kg;
+  g.props_O.com_m = Vec3FromJson(j["com_m"], where, "com_m");
+  const json& I = j["inertia_kgm2"];
+  if (!I.is_array() || I.size() != 3) ThrowInput(where, "inertia_kgm2", "expected a 3 × 3 array, got " + Shown(I));
+  for (int r = 0; r < 3; ++r) {
+    const json& row = I[static_cast<size_t>(r)];
+    if (!row.is_array() || row.size() != 3)
+      ThrowInput(where, "inertia_kgm2[" + std::to_string(r) + "]", "expected 3 numbers, got " + Shown(row));
+    for (int c = 0; c < 3; ++c)
+      g.props_O.inertia_kgm2(r, c) =
+          NumberValue(row[static_cast<size_t>(c)], where, "inertia_kgm2[" + std::to_string(r) + "][" + std::to_string(c) + "]");
+  }
+  return g;
+}
+
 ObjectModel ObjectFromJson(const json& j, const std::string& where, const std::string& base_dir) {
   CheckSchema(j, kObjectSchema, where);
-  CheckKeys(j, {"schema", "name", "description", "friction", "mass_kg", "parts"}, where, "");
+  CheckKeys(j, {"schema", "name", "description", "friction", "mass_kg", "com_m", "inertia_kgm2", "parts"}, where, "");
   ObjectModel object;
   object.name =
       j.contains("name") ? StringValue(j["name"], where, "name") : fs::path(where).stem().string();
@@ -328,6 +354,7 @@ ObjectModel ObjectFromJson(const json& j, const std::string& where, const std::s
     ThrowInput(where, "parts", "expected a non-empty array of parts, got " + Shown(parts));
   for (size_t i = 0; i < parts.size(); ++i)
     object.parts.push_back(PartFromJson(parts[i], where, i, base_dir));
+  object.given = GivenInJson(j, total_mass_kg, where);
   FinishObject(object, total_mass_kg, where);
   return object;
 }
@@ -338,11 +365,56 @@ std::vector<TriangleMesh> ReadMeshFile(const std::string& path) {
   return meshes;
 }
 
+const char* MassSourceName(MassSource s) {
+  switch (s) {
+    case MassSource::kGeometry: return "geometry";
+    case MassSource::kUrdfInertial: return "urdf_inertial";
+    case MassSource::kObjectFile: return "object_file";
+  }
+  return "?";
+}
+
+void CheckInertia(const Eigen::Matrix3d& I, const std::string& where, const std::string& field) {
+  if (!I.allFinite()) ThrowInput(where, field, "is not finite");
+  if ((I - I.transpose()).cwiseAbs().maxCoeff() > 1e-12 + 1e-9 * I.cwiseAbs().maxCoeff())
+    ThrowInput(where, field, "is not symmetric");
+  const Eigen::Vector3d e = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(I).eigenvalues();
+  if (!(e.minCoeff() > 0))
+    ThrowInput(where, field, "is not positive definite (smallest principal moment " + FormatNumber(e.minCoeff()) + " kg·m²)");
+  // Principal moments of a real body: each at most the sum of the other two.
+  if (e[2] > (e[0] + e[1]) * (1 + 1e-9))
+    ThrowInput(where, field,
+               "violates the triangle inequality (principal moments " + FormatNumber(e[0]) + ", " + FormatNumber(e[1]) +
+                   ", " + FormatNumber(e[2]) + " kg·m²): no rigid body has it");
+  CheckRange(e[2], ranges::kInertiaKgm2, where, field);
+}
+
 void FinishObject(ObjectModel& object, std::optional<double> mass_kg, const std::string& where) {
   CheckObjectRanges(object, where);
   ComputeMassProperties(object, mass_kg);
   CheckMassRanges(object.props_O, where);
+  object.mass_source = MassSource::kGeometry;
+  if (object.given) {
+    const GivenMassProperties& g = *object.given;
+    MassProperties p = g.props_O;
+    if (mass_kg) {  // another mass: the same distribution, scaled
+      p.inertia_kgm2 *= *mass_kg / p.mass_kg;
+      p.mass_kg = *mass_kg;
+    }
+    CheckRange(p.mass_kg, ranges::kMassKg, where, g.field + ".mass");
+    for (int k = 0; k < 3; ++k) CheckRange(p.com_m[k], ranges::kPositionM, where, g.field + ".com");
+    CheckInertia(p.inertia_kgm2, where, g.field + ".inertia");
+    object.props_O = p;
+    object.mass_source = g.source;
+  }
   object.X_WO = DefaultRestingPose(object);
+}
+
+void UseGeometryMassProperties(ObjectModel& object) {
+  if (!object.given) return;
+  const double mass = object.props_O.mass_kg;
+  object.given.reset();
+  FinishObject(object, mass, object.source);
 }
 
 ObjectModel LoadObject(const std::string& spec, std::optional<double> mass_kg) {

@@ -15,7 +15,17 @@ std::vector<std::string> BuiltinObjectNames();
 
 // The last step of every loader: checks the model's numbers (ranges.h), computes its mass
 // properties (scaled to mass_kg when given) and checks them, and rests it on the table.
+// Mass properties the file gave (object.given: a URDF's <inertial>, an object file's com_m and
+// inertia_kgm2) replace the computed ones, scaled to mass_kg when it is given; the inertia
+// must be symmetric, positive definite and satisfy the triangle inequality.
 void FinishObject(ObjectModel& object, std::optional<double> mass_kg, const std::string& where);
+
+// Recomputes the CoM and inertia from the collision geometry at uniform density, keeping the
+// mass (`--mass-properties geometry`). Nothing changes for an object without given properties.
+void UseGeometryMassProperties(ObjectModel& object);
+
+// Checks an inertia tensor [kg·m²] about the CoM; InputError naming where/field otherwise.
+void CheckInertia(const Eigen::Matrix3d& I, const std::string& where, const std::string& field);
 
 // Loads an object from a built-in name, a graspscore.object/1 file, or a mesh file
 // (OBJ, STL, PLY, glTF, ... through assimp; each mesh in the file becomes a part) with

@@ -27,6 +27,7 @@ inline constexpr Range kTorqueNm{0, 1e4, true, "N·m"};
 inline constexpr Range kAngleDeg{-3600, 3600, false, "°"};
 inline constexpr Range kDurationS{0, 3600, true, "s"};
 inline constexpr Range kUnit{0, 1, false, ""};               // shares, probabilities
+inline constexpr Range kInertiaKgm2{0, 1e4, true, "kg·m²"};   // principal moments
 // Protocol parameters (validator, scene): beyond these a rollout would not end or mean nothing.
 inline constexpr Range kTimeS{0, 600, false, "s"};            // durations, time constants
 inline constexpr Range kRatePerS{0, 100, false, "/s"};        // speeds [m/s], rates [rad/s]

@@ -17,6 +17,7 @@ namespace graspscore::cli {
 namespace {
 
 struct ValidateArgs {
+  std::string mass_properties = "file";
   std::string object;
   std::optional<double> mass_kg;
   std::string grasps;
@@ -36,7 +37,7 @@ struct ValidateArgs {
 int RunValidate(const ValidateArgs& args) {
   CheckOutNotAnInput(args.out, {args.object, args.grasps, args.gripper, args.params, args.scene});
   const GripperSpec gripper = LoadGripperArg(args.gripper, "");
-  const ObjectModel object = LoadObjectArg(args.object, args.mass_kg);
+  const ObjectModel object = LoadObjectArg(args.object, args.mass_kg, args.mass_properties);
   const std::vector<Grasp> grasps = ReadGrasps(args.grasps, &gripper);
   const std::vector<TestSpec> tests = MakeTests(ParseTests(args.tests, args.slide_directions, "--tests"));
   if (tests.empty()) ThrowInput("--tests", "", "names no test");
@@ -106,6 +107,7 @@ void AddValidate(CLI::App& app, Runner& run) {
   cmd->add_option("--object", args->object, ObjectHelp())->required();
   cmd->add_option("--mass", args->mass_kg, "object mass [kg] (required for a bare mesh)")
       ->check(RangeCheck(ranges::kMassKg));
+  AddMassPropertiesOption(cmd, args->mass_properties);
   cmd->add_option("--grasps", args->grasps, "graspscore.grasps/1 file (poses in the object frame)")
       ->required();
   cmd->add_option("--gripper", args->gripper, "graspscore.gripper/1 spec (default: shipped Fetch)");

@@ -10,9 +10,19 @@
 
 namespace graspscore::cli {
 
-ObjectModel LoadObjectArg(const std::string& spec, std::optional<double> mass_kg) {
+ObjectModel LoadObjectArg(const std::string& spec, std::optional<double> mass_kg, const std::string& mass_properties) {
   if (mass_kg) CheckRange(*mass_kg, ranges::kMassKg, "--mass", "");
-  return LoadAnyObject(spec, mass_kg);
+  ObjectModel object = LoadAnyObject(spec, mass_kg);
+  if (mass_properties == "geometry") UseGeometryMassProperties(object);
+  return object;
+}
+
+void AddMassPropertiesOption(CLI::App* cmd, std::string& value) {
+  cmd->add_option("--mass-properties", value,
+                  "the object's CoM and inertia: file (a URDF's <inertial>, an object file's com_m and "
+                  "inertia_kgm2, else the geometry; the default) or geometry (the collision geometry at "
+                  "uniform density)")
+      ->check(CLI::IsMember({"file", "geometry"}));
 }
 
 GripperSpec LoadGripperArg(const std::string& gripper_path, const std::string& limits_path) {

@@ -13,7 +13,13 @@
 namespace graspscore::cli {
 
 // Loads --object: a built-in name, object JSON, mesh file (with --mass) or URDF.
-ObjectModel LoadObjectArg(const std::string& spec, std::optional<double> mass_kg);
+// `mass_properties`: "file" (what the file states: a URDF's <inertial>, an object file's com_m
+// and inertia_kgm2; else the geometry) or "geometry" (the collision geometry at uniform density).
+ObjectModel LoadObjectArg(const std::string& spec, std::optional<double> mass_kg,
+                          const std::string& mass_properties = "file");
+
+// Adds --mass-properties file|geometry.
+void AddMassPropertiesOption(CLI::App* cmd, std::string& value);
 
 // Loads --gripper (default: the shipped Fetch spec) and applies --limits when given.
 GripperSpec LoadGripperArg(const std::string& gripper_path, const std::string& limits_path);

@@ -98,6 +98,21 @@ std::string Shown(const std::string& s) { return s.size() > 60 ? s.substr(0, 57)
 
 }  // namespace
 
+// The mass properties a URDF's <inertial> states, in the link frame O: the inertia is given in
+// the frame of <origin> (rotated by its rpy), about the CoM at its xyz.
+GivenMassProperties GivenOf(const urdf::Inertial& in, const std::string& where) {
+  GivenMassProperties g;
+  g.source = MassSource::kUrdfInertial;
+  g.field = "inertial";
+  const Pose X_OI = ToPose(in.origin);
+  g.props_O.mass_kg = CheckRange(in.mass, ranges::kMassKg, where, "inertial.mass");
+  g.props_O.com_m = X_OI.translation();
+  Eigen::Matrix3d I;
+  I << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
+  g.props_O.inertia_kgm2 = X_OI.linear() * I * X_OI.linear().transpose();
+  return g;
+}
+
 ObjectModel LoadUrdfObject(const std::string& path, std::optional<double> mass_kg) {
   CheckRegularFile(path);
   const std::string xml = ReadTextFile(path);
@@ -192,6 +207,7 @@ ObjectModel LoadUrdfObject(const std::string& path, std::optional<double> mass_k
     if (!link->inertial) ThrowInput(where, "inertial.mass", "missing (give --mass)");
     mass = CheckRange(link->inertial->mass, ranges::kMassKg, where, "inertial.mass");
   }
+  if (link->inertial) object.given = GivenOf(*link->inertial, where);
   FinishObject(object, mass, where);
   return object;
 }

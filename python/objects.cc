@@ -66,13 +66,26 @@ void AddObjects(py::module_& m) {
                              "centre of mass in the object frame O [m]")
       .def_property_readonly("X_WO", [](const ObjectModel& o) { return Matrix(o.X_WO); },
                              "resting pose on the table, 4 x 4 (table top z = 0) [m]")
+      .def_property_readonly("mass_properties", [](const ObjectModel& o) { return std::string(MassSourceName(o.mass_source)); },
+                             "where the CoM and inertia come from: geometry, urdf_inertial or object_file")
       .def_property_readonly("part_count", [](const ObjectModel& o) { return o.parts.size(); })
       .def("__repr__", [](const ObjectModel& o) {
         return "<graspscore.Object " + o.name + ", " + std::to_string(o.parts.size()) + " parts>";
       });
-  m.def("load_object", &LoadAnyObject, py::arg("spec"), py::arg("mass_kg") = py::none(),
-        "Loads an object: a built-in name (hammer, pan, ...), a graspscore.object/1 JSON file, a mesh "
-        "file (mass_kg required) or a URDF. Raises InputError naming the file, the field and the value.");
+  m.def(
+      "load_object",
+      [](const std::string& spec, std::optional<double> mass_kg, const std::string& mass_properties) {
+        if (mass_properties != "file" && mass_properties != "geometry")
+          ThrowInput("mass_properties", "", "expected \"file\" or \"geometry\", got \"" + mass_properties + "\"");
+        ObjectModel o = LoadAnyObject(spec, mass_kg);
+        if (mass_properties == "geometry") UseGeometryMassProperties(o);
+        return o;
+      },
+      py::arg("spec"), py::arg("mass_kg") = py::none(), py::arg("mass_properties") = "file",
+      "Loads an object: a built-in name (hammer, pan, ...), a graspscore.object/1 JSON file, a mesh file "
+      "(mass_kg required) or a URDF. mass_properties: \"file\" (a URDF's <inertial>, an object file's com_m "
+      "and inertia_kgm2, else the geometry) or \"geometry\" (the collision geometry at uniform density). "
+      "Raises InputError naming the file, the field and the value.");
   m.def("builtin_objects", &BuiltinObjectNames, "Names of the built-in objects.");
 
   py::class_<GripperSpec>(m, "Gripper", "A parallel gripper spec (graspscore.gripper/1) with its torque limits.")

@@ -234,6 +234,7 @@ nlohmann::json RolloutsHeader(const Scene& scene) {
   return {{"schema", "graspscore.rollout/1"},
           {"object", scene.object.name},
           {"pad_model", PadModelName(scene.options.pad.model)},
+          {"mass_properties", MassSourceName(scene.object.mass_source)},
           {"settle", SettleToJson(scene.settle)}};
 }
 

@@ -160,7 +160,10 @@ std::vector<ObjectRun> RunObjects(const CalibrationExperimentOptions& o, const G
   for (size_t k = 0; k < names.size(); ++k) {
     const auto t0 = Clock::now();
     const std::string prefix = "[" + std::to_string(k + 1) + "/" + std::to_string(names.size()) + "] ";
-    const ObjectModel object = LoadAnyObject(names[k], std::nullopt);
+    // The mass properties from the geometry: the shared YCB URDFs' <inertial> CoMs and inertias
+    // are placeholders (1e-3 kg·m² for every object), and the figures are measured this way.
+    ObjectModel object = LoadAnyObject(names[k], std::nullopt);
+    UseGeometryMassProperties(object);
     const fs::path odir = dir / "objects" / object.name;
     PipelineOptions po;
     po.gripper = gripper;

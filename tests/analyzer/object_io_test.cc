@@ -13,6 +13,8 @@
 #include <numbers>
 #include <sstream>
 
+#include "tests/analyzer/test_util.h"
+
 #include "analyzer/error.h"
 #include "analyzer/mass_properties.h"
 
@@ -519,6 +521,49 @@ TEST(BuiltinObjectsTest, EveryBuiltinIsAPlausibleGraspableTableTopSolid) {
     const Eigen::Vector3d far = (hi - mp.com_m).cwiseMax(mp.com_m - lo);
     EXPECT_LE(moments.maxCoeff(), mp.mass_kg * far.squaredNorm());
   }
+}
+
+}  // namespace
+}  // namespace graspscore
+
+namespace graspscore {
+namespace {
+
+class GivenMassPropertiesTest : public ObjectIoTest {};
+
+// An object file may state its CoM and inertia; they are used (scaled by --mass), reported as
+// such, and replaced by the geometry's on request.
+TEST_F(GivenMassPropertiesTest, AnObjectFilesComAndInertiaAreUsedUnlessGeometryIsAsked) {
+  const std::string path = Write("heavy_end.json", R"({"schema": "graspscore.object/1", "name": "heavy_end",
+    "mass_kg": 0.4, "com_m": [0.05, 0, 0], "inertia_kgm2": [[1e-4, 0, 0], [0, 2e-3, 0], [0, 0, 2e-3]],
+    "parts": [{"type": "box", "size": [0.15, 0.015, 0.03], "density": 1000}]})");
+  ObjectModel o = LoadObject(path, std::nullopt);
+  EXPECT_EQ(o.mass_source, MassSource::kObjectFile);
+  EXPECT_STREQ(MassSourceName(o.mass_source), "object_file");
+  EXPECT_NEAR(o.props_O.com_m.x(), 0.05, 1e-12);
+  EXPECT_NEAR(o.props_O.inertia_kgm2(1, 1), 2e-3, 1e-15);
+  const ObjectModel doubled = LoadObject(path, 0.8);  // the same distribution, twice the mass
+  EXPECT_NEAR(doubled.props_O.inertia_kgm2(1, 1), 4e-3, 1e-15);
+  EXPECT_NEAR(doubled.props_O.com_m.x(), 0.05, 1e-12);
+  UseGeometryMassProperties(o);
+  EXPECT_EQ(o.mass_source, MassSource::kGeometry);
+  EXPECT_NEAR(o.props_O.com_m.x(), 0.0, 1e-9);
+  EXPECT_NEAR(o.props_O.mass_kg, 0.4, 1e-12);
+}
+
+TEST_F(GivenMassPropertiesTest, AnInertiaNoBodyCanHaveIsAnInputErrorNamingTheField) {
+  const auto with_inertia = [&](const std::string& inertia, const std::string& extra = "") {
+    return Write("o.json", R"({"schema": "graspscore.object/1", "name": "o", "mass_kg": 0.4, "com_m": [0, 0, 0],
+      "inertia_kgm2": )" + inertia + extra + R"(, "parts": [{"type": "box", "size": [0.05, 0.05, 0.05], "density": 1000}]})");
+  };
+  const auto error = [&](const std::string& path) { return testing::ErrorOf([&] { LoadObject(path, std::nullopt); }); };
+  EXPECT_NE(error(with_inertia("[[1e-3, 0, 0], [0, -1e-3, 0], [0, 0, 1e-3]]")).find("positive definite"), std::string::npos);
+  EXPECT_NE(error(with_inertia("[[1e-3, 0, 0], [0, 1e-3, 0], [0, 0, 5e-3]]")).find("triangle"), std::string::npos);
+  EXPECT_NE(error(with_inertia("[[1e-3, 2e-4, 0], [0, 1e-3, 0], [0, 0, 1e-3]]")).find("symmetric"), std::string::npos);
+  EXPECT_NE(error(with_inertia("[[1e-3, 0], [0, 1e-3, 0], [0, 0, 1e-3]]")).find("inertia_kgm2[0]"), std::string::npos);
+  const std::string no_com = Write("n.json", R"({"schema": "graspscore.object/1", "name": "n", "mass_kg": 0.4,
+    "inertia_kgm2": [[1e-3, 0, 0], [0, 1e-3, 0], [0, 0, 1e-3]], "parts": [{"type": "box", "size": [0.05, 0.05, 0.05], "density": 1000}]})");
+  EXPECT_NE(error(no_com).find("com_m"), std::string::npos);
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include <fstream>
 
 #include "analyzer/error.h"
+#include "analyzer/object_io.h"
 #include "analyzer/mass_properties.h"
 #include "mjcf/scene.h"
 #include "tests/analyzer/test_util.h"
@@ -54,11 +55,16 @@ TEST_F(UrdfTest, OneLinkWithConvexPartsMassFromUrdfComFromMeshes) {
   const fs::path dir = testing::TempDir("urdf_two_cubes");
   testing::WriteText(dir / "cubes.obj", TwoCubesObj());
   const std::string path = testing::WriteText(dir / "model.urdf", Urdf("cubes.obj"));
-  const ObjectModel o = LoadUrdfObject(path, std::nullopt);
+  ObjectModel o = LoadUrdfObject(path, std::nullopt);
   ASSERT_EQ(o.parts.size(), 2u);
   EXPECT_EQ(o.parts[0].shape, Shape::kMesh);
   EXPECT_NEAR(o.props_O.mass_kg, 0.25, 1e-12);
-  // Two equal cubes: the CoM lies midway between them, not at the URDF's (0.5, 0.5, 0.5).
+  // By default the URDF's <inertial> CoM (0.5, 0.5, 0.5); from the two equal cubes, midway
+  // between them.
+  EXPECT_EQ(o.mass_source, MassSource::kUrdfInertial);
+  EXPECT_NEAR(o.props_O.com_m.x(), 0.5, 1e-12);
+  UseGeometryMassProperties(o);
+  EXPECT_NEAR(o.props_O.mass_kg, 0.25, 1e-12);
   EXPECT_NEAR(o.props_O.com_m.x(), 0.02, 1e-9);
   EXPECT_NEAR(o.props_O.com_m.y(), 0.0, 1e-9);
   EXPECT_DOUBLE_EQ(o.friction, 0.6);
@@ -107,11 +113,15 @@ std::pair<Eigen::Vector3d, Eigen::Vector3d> MeshBounds(const ObjectModel& o) {
   return {lo, hi};
 }
 
-// A box collision turned 90° about z: a uniform box of the <inertial> mass, its CoM at the
-// box centre (not at the <inertial> origin), resting on its bottom face.
+// A box collision turned 90° about z. By default its mass properties are the <inertial>'s;
+// from the geometry, a uniform box of the <inertial> mass, its CoM at the box centre (not at
+// the <inertial> origin), resting on its bottom face.
 TEST_F(UrdfTest, BoxUrdfIsAUniformBoxRestingOnItsFace) {
   const std::string path = (UrdfData("box_block") / "model.urdf").string();
-  const ObjectModel o = LoadUrdfObject(path, std::nullopt);
+  ObjectModel o = LoadUrdfObject(path, std::nullopt);
+  EXPECT_EQ(o.mass_source, MassSource::kUrdfInertial);
+  UseGeometryMassProperties(o);
+  EXPECT_EQ(o.mass_source, MassSource::kGeometry);
   EXPECT_EQ(o.name, "box_block");
   EXPECT_DOUBLE_EQ(o.friction, 0.7);
   ASSERT_EQ(o.parts.size(), 1u);
@@ -142,7 +152,8 @@ TEST_F(UrdfTest, BoxUrdfIsAUniformBoxRestingOnItsFace) {
 // bounds, and the mallet comes to rest on its flat bottom.
 TEST_F(UrdfTest, TwoHullUrdfHasOnePartPerHullAndTheUniformSolidsCom) {
   const std::string path = (UrdfData("two_hull_mallet") / "model.urdf").string();
-  const ObjectModel o = LoadUrdfObject(path, std::nullopt);
+  ObjectModel o = LoadUrdfObject(path, std::nullopt);
+  UseGeometryMassProperties(o);  // the uniform solid (its <inertial> is the file's)
   EXPECT_EQ(o.name, "two_hull_mallet");
   EXPECT_DOUBLE_EQ(o.friction, 0.5);
   ASSERT_EQ(o.parts.size(), 2u);  // the OBJ's two `o` groups
@@ -179,8 +190,8 @@ TEST_F(UrdfTest, TwoHullUrdfHasOnePartPerHullAndTheUniformSolidsCom) {
   EXPECT_LT(RotationAngle(Eigen::Matrix3d::Identity(), s.X_WO_settled.linear()), 0.01);
 
   // The same mesh as package://<folder>/collision_vhacd.obj loads the same object.
-  const ObjectModel q =
-      LoadUrdfObject((UrdfData("two_hull_mallet") / "model_package.urdf").string(), std::nullopt);
+  ObjectModel q = LoadUrdfObject((UrdfData("two_hull_mallet") / "model_package.urdf").string(), std::nullopt);
+  UseGeometryMassProperties(q);
   ASSERT_EQ(q.parts.size(), o.parts.size());
   EXPECT_EQ(q.props_O.mass_kg, o.props_O.mass_kg);
   EXPECT_EQ(q.props_O.com_m, o.props_O.com_m);
@@ -246,7 +257,11 @@ TEST_F(UrdfTest, YcbObjectsLoadAndSettle) {
   for (const auto& entry : fs::directory_iterator(ycb)) {
     const fs::path urdf = entry.path() / "model.urdf";
     if (!fs::exists(urdf)) continue;
-    const ObjectModel o = LoadUrdfObject(urdf.string(), std::nullopt);
+    // Their <inertial> CoMs and inertias are placeholders (1e-3 kg·m² whatever the object): the
+    // geometry's are used to settle them, as the calibration experiment does.
+    ObjectModel o = LoadUrdfObject(urdf.string(), std::nullopt);
+    EXPECT_EQ(o.mass_source, MassSource::kUrdfInertial) << urdf;
+    UseGeometryMassProperties(o);
     EXPECT_GT(o.props_O.mass_kg, 0) << urdf;
     EXPECT_FALSE(o.parts.empty()) << urdf;
     const Scene s = BuildScene(o, DefaultGripperSpec(), SceneOptions{});

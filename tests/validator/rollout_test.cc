@@ -4,11 +4,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 
 #include "analyzer/analysis.h"
 #include "analyzer/object_io.h"
 #include "analyzer/proposer.h"
 #include "analyzer/torque.h"
+#include "mjcf/urdf.h"
 #include "tests/mjcf/sim_test_util.h"
 
 namespace graspscore {
@@ -411,6 +414,72 @@ TEST_F(RolloutTest, ClutterInTheHandsWayMakesAGraspInfeasible) {
   EXPECT_FALSE(blocked.feasible);
   EXPECT_NE(blocked.reason.find("gripper_hits_obstacle"), std::string::npos) << blocked.reason;
   EXPECT_NE(blocked.reason.find("wall"), std::string::npos) << blocked.reason;
+}
+
+}  // namespace
+}  // namespace graspscore
+
+namespace graspscore {
+namespace {
+
+// A bar 30 cm long, 3 cm wide and 6 cm high whose URDF puts its CoM 10 cm from its geometric
+// centre (a heavy end).
+std::string OffCentreBarUrdf() {
+  return R"(<robot name="bar"><link name="bar">
+  <inertial><origin xyz="0.1 0 0" rpy="0 0 0"/><mass value="0.3"/>
+    <inertia ixx="1.125e-4" ixy="0" ixz="0" iyy="2.34e-3" iyz="0" izz="2.27e-3"/></inertial>
+  <collision><geometry><box size="0.30 0.03 0.06"/></geometry></collision>
+</link></robot>)";
+}
+
+// The object's own inertia is used by default: the analysis with the URDF's CoM calls a grasp at
+// the geometric centre unstable and one at the CoM stable, and the rollouts (whose object
+// carries the same inertial) turn the first and hold the second. Recomputed from the geometry,
+// the centre grasp is stable in both.
+TEST_F(RolloutTest, AUrdfCentreOfMassOffTheGeometryTurnsTheObjectAsTheAnalysisPredicts) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "graspscore_test_urdf_com";
+  std::filesystem::create_directories(dir);
+  const std::string path = (dir / "bar.urdf").string();
+  { std::ofstream(path) << OffCentreBarUrdf(); }
+  const ObjectModel bar = LoadAnyObject(path, std::nullopt);
+  EXPECT_EQ(bar.mass_source, MassSource::kUrdfInertial);
+  EXPECT_NEAR(bar.props_O.com_m.x(), 0.1, 1e-12);
+  ObjectModel uniform = bar;
+  UseGeometryMassProperties(uniform);
+  EXPECT_EQ(uniform.mass_source, MassSource::kGeometry);
+  EXPECT_NEAR(uniform.props_O.com_m.x(), 0.0, 1e-9);
+  EXPECT_DOUBLE_EQ(uniform.props_O.mass_kg, 0.3);
+
+  // From above across the bar's 3 cm, 2 mm above its centre line (the fingertips clear the table).
+  const Grasp centre = MakeGrasp("centre", TopDownGrasp({0, 0, 0.002}), 0.03);
+  const Grasp at_com = MakeGrasp("com", TopDownGrasp({0.1, 0, 0.002}), 0.03);
+  const GripperSpec fetch = DefaultGripperSpec();
+  AnalysisOptions ao;
+  ao.model = TorqueModel::kContact;
+  const Analysis a = AnalyzeGrasps(bar, fetch, {centre, at_com}, ao);
+  const Analysis u = AnalyzeGrasps(uniform, fetch, {centre}, ao);
+  EXPECT_EQ(a.mass_properties, "urdf_inertial");
+  EXPECT_FALSE(a.grasps[0].lift.stable);
+  EXPECT_TRUE(a.grasps[1].lift.stable);
+  EXPECT_TRUE(u.grasps[0].lift.stable);
+
+  const ValidatorParams p = FullLength();
+  const Scene heavy_end = BuildScene(bar, fetch, SceneOptions{});
+  const Scene even = BuildScene(uniform, fetch, SceneOptions{});
+  RolloutRunner runner(heavy_end, p);
+  const PreparedGrasp prepared = runner.Prepare(centre, 0);
+  ASSERT_TRUE(prepared.feasible) << prepared.reason;
+  const RolloutResult turned = runner.Run(prepared, kLift);
+  EXPECT_TRUE(turned.outcome == Outcome::kRotated || turned.outcome == Outcome::kDropped) << OutcomeName(turned.outcome);
+  // ... and it is the heavy (+x) end that went down.
+  const Eigen::Vector3d x_W = BodyPose(runner.data(), heavy_end.ids.object_body).linear().col(0);
+  EXPECT_LT(x_W.z(), -std::sin(p.rotated_rad));
+  const RolloutResult held = ValidateGrasp(heavy_end, p, at_com, {kLift})[0];
+  EXPECT_EQ(held.outcome, Outcome::kStable) << held.reason;
+  EXPECT_LT(held.max_rotation_rad, 5 * kDeg);
+  const RolloutResult still = ValidateGrasp(even, p, centre, {kLift})[0];
+  EXPECT_EQ(still.outcome, Outcome::kStable) << still.reason;
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace
