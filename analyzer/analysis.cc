@@ -290,6 +290,7 @@ nlohmann::json AnalysisToJson(const Analysis& a) {
                       {"rank", {{"lift", g.rank_lift}, {"slide", g.rank_slide}}},
                       {"recommended_lift", g.recommended_lift},
                       {"recommended_slide", g.recommended_slide}});
+    if (g.grasp.label) grasps.back()["label"] = *g.grasp.label;
   }
   const GripperSpec& gs = a.gripper;
   nlohmann::json doc = {
@@ -442,6 +443,7 @@ Analysis ReadAnalysis(const std::string& path) {
     g.grasp.X_OG = PoseFromJson(Require(e, "X_OG", path, prefix), path, prefix + ".X_OG");
     g.grasp.width_m = Number(e, "width", path + ": " + prefix, 0.0);
     g.grasp.score = Number(e, "score", path + ": " + prefix, 0.0);
+    if (e.contains("label")) g.grasp.label = BoolValue(e["label"], path, prefix + ".label");
     CheckGrasp(g.grasp, &a.gripper, path, prefix);
     g.contacts = ContactsFromJson(e, path, prefix);
     g.features = FeaturesOf(g.contacts, a.gripper, a.pad_friction);

@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
+#include "analyzer/acronym.h"
 #include "analyzer/error.h"
 #include "analyzer/gripper.h"
 #include "analyzer/json_util.h"
@@ -26,6 +27,11 @@ void CheckGrasp(const Grasp& g, const GripperSpec* gripper, const std::string& w
 }
 
 std::vector<Grasp> ReadGrasps(const std::string& path, const GripperSpec* gripper) {
+  if (IsAcronymFile(path)) {
+    std::vector<Grasp> grasps = ReadAcronymGrasps(path);
+    for (size_t i = 0; i < grasps.size(); ++i) CheckGrasp(grasps[i], gripper, path, "grasps/transforms[" + std::to_string(i) + "]");
+    return grasps;
+  }
   const nlohmann::json j = ReadJsonFile(path);
   CheckSchema(j, "graspscore.grasps/1", path);
   if (j.contains("frame") && j["frame"] != "object")

@@ -1,6 +1,7 @@
 // A parallel-jaw grasp and grasp sets (graspscore.grasps/1).
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -16,6 +17,7 @@ struct Grasp {
   Pose X_OG = Pose::Identity();   // gripper frame G in object frame O
   double width_m = 0.0;           // finger opening at the grasp [m]
   double score = 0.0;             // the proposer's quality (higher is better), unitless
+  std::optional<bool> label;      // an external success label (ACRONYM's FleX object_in_gripper), carried through
 };
 
 // Reads a graspscore.grasps/1 file; checks every pose and width (against the gripper's

@@ -12,7 +12,7 @@ namespace graspscore::cli {
 namespace {
 
 struct AnalyzeArgs {
-  std::string mass_properties = "file";
+  ObjectFileArgs object_file;
   std::string object;
   std::optional<double> mass_kg;
   std::string grasps;
@@ -28,7 +28,7 @@ struct AnalyzeArgs {
 int RunAnalyze(const AnalyzeArgs& args) {
   CheckOutNotAnInput(args.out, {args.object, args.grasps, args.gripper, args.limits});
   const GripperSpec gripper = LoadGripperArg(args.gripper, args.limits);
-  const ObjectModel object = LoadObjectArg(args.object, args.mass_kg, args.mass_properties);
+  const ObjectModel object = LoadObjectArg(args.object, args.mass_kg, args.object_file.mass_properties, args.object_file.mesh_root);
   const std::vector<Grasp> grasps = ReadGrasps(args.grasps, &gripper);
   AnalysisOptions options;
   options.table_friction = args.table_friction;
@@ -57,7 +57,7 @@ void AddAnalyze(CLI::App& app, Runner& run) {
   cmd->add_option("--object", args->object, ObjectHelp())->required();
   cmd->add_option("--mass", args->mass_kg, "object mass [kg] (required for a bare mesh)")
       ->check(RangeCheck(ranges::kMassKg));
-  AddMassPropertiesOption(cmd, args->mass_properties);
+  AddObjectFileOptions(cmd, args->object_file);
   cmd->add_option("--grasps", args->grasps, "graspscore.grasps/1 file (poses in the object frame)")
       ->required();
   cmd->add_option("--gripper", args->gripper, "graspscore.gripper/1 spec (default: shipped Fetch)");

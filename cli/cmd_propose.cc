@@ -15,7 +15,7 @@ namespace graspscore::cli {
 namespace {
 
 struct ProposeArgs {
-  std::string mass_properties = "file";
+  ObjectFileArgs object_file;
   std::string object;
   std::optional<double> mass_kg;
   std::string gripper;
@@ -26,7 +26,7 @@ struct ProposeArgs {
 int RunPropose(const ProposeArgs& args) {
   CheckOutNotAnInput(args.out, {args.object, args.gripper});
   const GripperSpec gripper = LoadGripperArg(args.gripper, "");
-  const ObjectModel object = LoadObjectArg(args.object, args.mass_kg, args.mass_properties);
+  const ObjectModel object = LoadObjectArg(args.object, args.mass_kg, args.object_file.mass_properties, args.object_file.mesh_root);
   const Proposal proposal = ProposeGrasps(object, gripper, args.params);
   WriteGrasps(args.out, ProposalGrasps(proposal), object.name);
   std::cout << "proposed " << proposal.candidates.size() << " grasps on " << object.name
@@ -53,7 +53,7 @@ void AddPropose(CLI::App& app, Runner& run) {
   cmd->add_option("--object", args->object, ObjectHelp())->required();
   cmd->add_option("--mass", args->mass_kg, "object mass [kg] (required for a bare mesh)")
       ->check(RangeCheck(ranges::kMassKg));
-  AddMassPropertiesOption(cmd, args->mass_properties);
+  AddObjectFileOptions(cmd, args->object_file);
   cmd->add_option("--count", args->params.count, "number of grasps wanted (default 100)")
       ->check(CLI::Range(1, 1000000));
   cmd->add_option("--seed", args->params.seed, "random seed (default 1)")

@@ -15,7 +15,7 @@ namespace graspscore::cli {
 namespace {
 
 struct RunArgs {
-  std::string mass_properties = "file";
+  ObjectFileArgs object_file;
   std::string object = "hammer";
   std::optional<double> mass_kg;
   std::string gripper;
@@ -43,7 +43,7 @@ int RunRun(const RunArgs& args) {
   o.tests = ParseTests(args.tests, args.slide_directions, "--tests");
   o.resume = args.resume;
   o.threads = args.threads > 0 ? args.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  const ObjectModel object = LoadObjectArg(args.object, args.mass_kg, args.mass_properties);
+  const ObjectModel object = LoadObjectArg(args.object, args.mass_kg, args.object_file.mass_properties, args.object_file.mesh_root);
   int step = 0;
   o.log = [&](const std::string& s) {
     const bool sub = s.rfind("  ", 0) == 0 || s.rfind("warning", 0) == 0;
@@ -89,7 +89,7 @@ void AddRun(CLI::App& app, Runner& run) {
   cmd->add_option("--object", args->object, ObjectHelp() + " (default hammer)");
   cmd->add_option("--mass", args->mass_kg, "object mass [kg] (required for a bare mesh)")
       ->check(RangeCheck(ranges::kMassKg));
-  AddMassPropertiesOption(cmd, args->mass_properties);
+  AddObjectFileOptions(cmd, args->object_file);
   cmd->add_option("--gripper", args->gripper, "graspscore.gripper/1 spec (default: shipped Fetch)");
   cmd->add_option("--limits", args->limits, "graspscore.limits/1 file to analyse with");
   cmd->add_option("--model", args->model, ModelHelp());

@@ -17,7 +17,7 @@ namespace graspscore::cli {
 namespace {
 
 struct ValidateArgs {
-  std::string mass_properties = "file";
+  ObjectFileArgs object_file;
   std::string object;
   std::optional<double> mass_kg;
   std::string grasps;
@@ -37,7 +37,7 @@ struct ValidateArgs {
 int RunValidate(const ValidateArgs& args) {
   CheckOutNotAnInput(args.out, {args.object, args.grasps, args.gripper, args.params, args.scene});
   const GripperSpec gripper = LoadGripperArg(args.gripper, "");
-  const ObjectModel object = LoadObjectArg(args.object, args.mass_kg, args.mass_properties);
+  const ObjectModel object = LoadObjectArg(args.object, args.mass_kg, args.object_file.mass_properties, args.object_file.mesh_root);
   const std::vector<Grasp> grasps = ReadGrasps(args.grasps, &gripper);
   const std::vector<TestSpec> tests = MakeTests(ParseTests(args.tests, args.slide_directions, "--tests"));
   if (tests.empty()) ThrowInput("--tests", "", "names no test");
@@ -64,6 +64,8 @@ int RunValidate(const ValidateArgs& args) {
 
   const Scene scene = BuildScene(object, gripper, scene_options);
   std::array<std::array<int, kNumOutcomes>, kNumTestKinds> counts{};
+  // The grasps' external labels against our lift and hold outcomes: [test][label][stable].
+  std::array<std::array<std::array<int, 2>, 2>, kNumTestKinds> vs_label{};
   int critical = 0;
   const BatchSummary summary =
       RunBatchToFileOnRanks(scene, params, grasps, options, args.out, args.resume, [&](const nlohmann::json& r) {
@@ -75,6 +77,8 @@ int RunValidate(const ValidateArgs& args) {
         const std::optional<TestKind> kind = ParseTestKind(test);
         const std::optional<Outcome> outcome = ParseOutcome(r.at("outcome").get<std::string>());
         if (kind && outcome) ++counts[static_cast<size_t>(*kind)][static_cast<size_t>(*outcome)];
+        if (kind && outcome && r.contains("label") && *outcome != Outcome::kInfeasible && *outcome != Outcome::kSimError)
+          ++vs_label[static_cast<size_t>(*kind)][r["label"].get<bool>()][*outcome == Outcome::kStable];
       });
   if (MpiSession::Rank() != 0) return 0;  // rank 0 reports for all
   if (terminal) std::cerr << '\n';
@@ -95,6 +99,14 @@ int RunValidate(const ValidateArgs& args) {
     std::cout << '\n';
   }
   if (critical > 0) std::cout << "  critical: " << critical << " load ramps\n";
+  for (TestKind t : {TestKind::kLift, TestKind::kHold}) {
+    const auto& c = vs_label[static_cast<size_t>(t)];
+    const int n = c[0][0] + c[0][1] + c[1][0] + c[1][1];
+    if (n == 0) continue;
+    std::cout << "  " << TestKindName(t) << " against the grasps' labels (label success/failure × ours stable/not): "
+              << "success-stable " << c[1][1] << ", success-not " << c[1][0] << ", failure-stable " << c[0][1]
+              << ", failure-not " << c[0][0] << "; agreement " << FormatFixed(double(c[1][1] + c[0][0]) / n, 3) << '\n';
+  }
   return 0;
 }
 
@@ -107,7 +119,7 @@ void AddValidate(CLI::App& app, Runner& run) {
   cmd->add_option("--object", args->object, ObjectHelp())->required();
   cmd->add_option("--mass", args->mass_kg, "object mass [kg] (required for a bare mesh)")
       ->check(RangeCheck(ranges::kMassKg));
-  AddMassPropertiesOption(cmd, args->mass_properties);
+  AddObjectFileOptions(cmd, args->object_file);
   cmd->add_option("--grasps", args->grasps, "graspscore.grasps/1 file (poses in the object frame)")
       ->required();
   cmd->add_option("--gripper", args->gripper, "graspscore.gripper/1 spec (default: shipped Fetch)");

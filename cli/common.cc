@@ -10,15 +10,18 @@
 
 namespace graspscore::cli {
 
-ObjectModel LoadObjectArg(const std::string& spec, std::optional<double> mass_kg, const std::string& mass_properties) {
+ObjectModel LoadObjectArg(const std::string& spec, std::optional<double> mass_kg, const std::string& mass_properties,
+                          const std::string& mesh_root) {
   if (mass_kg) CheckRange(*mass_kg, ranges::kMassKg, "--mass", "");
-  ObjectModel object = LoadAnyObject(spec, mass_kg);
+  ObjectModel object = LoadAnyObject(spec, mass_kg, mesh_root);
   if (mass_properties == "geometry") UseGeometryMassProperties(object);
   return object;
 }
 
-void AddMassPropertiesOption(CLI::App* cmd, std::string& value) {
-  cmd->add_option("--mass-properties", value,
+void AddObjectFileOptions(CLI::App* cmd, ObjectFileArgs& args) {
+  cmd->add_option("--mesh-root", args.mesh_root,
+                  "folder an ACRONYM file's object/file mesh is relative to (default: the file's folder)");
+  cmd->add_option("--mass-properties", args.mass_properties,
                   "the object's CoM and inertia: file (a URDF's <inertial>, an object file's com_m and "
                   "inertia_kgm2, else the geometry; the default) or geometry (the collision geometry at "
                   "uniform density)")

@@ -15,11 +15,16 @@ namespace graspscore::cli {
 // Loads --object: a built-in name, object JSON, mesh file (with --mass) or URDF.
 // `mass_properties`: "file" (what the file states: a URDF's <inertial>, an object file's com_m
 // and inertia_kgm2; else the geometry) or "geometry" (the collision geometry at uniform density).
+// `mesh_root`: where an ACRONYM file's mesh is found ("": the file's folder).
 ObjectModel LoadObjectArg(const std::string& spec, std::optional<double> mass_kg,
-                          const std::string& mass_properties = "file");
+                          const std::string& mass_properties = "file", const std::string& mesh_root = "");
 
-// Adds --mass-properties file|geometry.
-void AddMassPropertiesOption(CLI::App* cmd, std::string& value);
+// The object options besides --object and --mass: --mass-properties file|geometry, --mesh-root DIR.
+struct ObjectFileArgs {
+  std::string mass_properties = "file";
+  std::string mesh_root;
+};
+void AddObjectFileOptions(CLI::App* cmd, ObjectFileArgs& args);
 
 // Loads --gripper (default: the shipped Fetch spec) and applies --limits when given.
 GripperSpec LoadGripperArg(const std::string& gripper_path, const std::string& limits_path);

@@ -8,6 +8,7 @@
 #include <mutex>
 #include <optional>
 
+#include "analyzer/acronym.h"
 #include "analyzer/error.h"
 #include "analyzer/json_util.h"
 #include "analyzer/mass_properties.h"
@@ -212,7 +213,12 @@ ObjectModel LoadUrdfObject(const std::string& path, std::optional<double> mass_k
   return object;
 }
 
-ObjectModel LoadAnyObject(const std::string& spec, std::optional<double> mass_kg) {
+ObjectModel LoadAnyObject(const std::string& spec, std::optional<double> mass_kg, const std::string& mesh_root) {
+  if (IsAcronymFile(spec)) {
+    ObjectModel o = ReadAcronymObject(spec, mesh_root.empty() ? std::filesystem::path(spec).parent_path().string() : mesh_root);
+    if (mass_kg) FinishObject(o, mass_kg, spec);
+    return o;
+  }
   const std::string ext = std::filesystem::path(spec).extension().string();
   if (ext == ".urdf" || ext == ".URDF") return LoadUrdfObject(spec, mass_kg);
   return LoadObject(spec, mass_kg);

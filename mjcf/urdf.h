@@ -19,6 +19,8 @@ ObjectModel LoadUrdfObject(const std::string& path, std::optional<double> mass_k
 
 // Any object input: a URDF (by its .urdf extension) through LoadUrdfObject, else LoadObject
 // (built-in name, graspscore.object/1 JSON, mesh file).
-ObjectModel LoadAnyObject(const std::string& spec, std::optional<double> mass_kg);
+// An ACRONYM grasp file (.h5) gives its object (ReadAcronymObject), its mesh found under
+// mesh_root (default: the file's folder).
+ObjectModel LoadAnyObject(const std::string& spec, std::optional<double> mass_kg, const std::string& mesh_root = "");
 
 }  // namespace graspscore

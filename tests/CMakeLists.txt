@@ -27,3 +27,8 @@ add_test(NAME MpiTest.TwoRanksWriteTheSingleProcessRecordsAndResumeAfterARankDie
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/validator/mpi_validate.sh $<TARGET_FILE:graspscore>
                  ${PROJECT_BINARY_DIR}/mpi_test)
 set_tests_properties(MpiTest.TwoRanksWriteTheSingleProcessRecordsAndResumeAfterARankDies PROPERTIES TIMEOUT 900)
+
+# The ACRONYM tests write their own HDF5 files.
+find_package(HDF5 REQUIRED COMPONENTS C)
+target_link_libraries(analyzer_tests PRIVATE HDF5::HDF5)
+target_link_libraries(cli_tests PRIVATE HDF5::HDF5)

@@ -78,6 +78,7 @@ nlohmann::json CriticalToJson(const RolloutResult& r, const RecordContext& conte
   j["object"] = context.object;
   j["pad_model"] = context.pad_model;
   j["seed"] = context.seed;
+  if (r.label) j["label"] = *r.label;
   j["wall_ms"] = r.wall_ms;
   return j;
 }
@@ -114,6 +115,7 @@ nlohmann::json RolloutToJson(const RolloutResult& r, const RecordContext& contex
   j["object"] = context.object;
   j["pad_model"] = context.pad_model;
   j["seed"] = context.seed;
+  if (r.label) j["label"] = *r.label;
   j["wall_ms"] = r.wall_ms;
   return j;
 }

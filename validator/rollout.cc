@@ -301,6 +301,7 @@ PreparedGrasp RolloutRunner::PrepareAt(const Grasp& grasp, const Pose& X_WO, std
   const auto start = std::chrono::steady_clock::now();
   PreparedGrasp out;
   out.grasp_id = grasp.id;
+  out.label = grasp.label;
   snapshot_grasp_.clear();
   out.X_WG = WithPoseNoise(X_WO * grasp.X_OG, grasp.id, seed, p_);
   try {
@@ -434,6 +435,7 @@ RolloutResult RolloutRunner::Run(const PreparedGrasp& prepared, const TestSpec& 
     r.outcome = prepared.outcome;
     r.reason = prepared.reason;
     r.grasped = false;
+    r.label = prepared.label;
     if (test.critical) r.critical = CriticalResult{};
     return r;
   }
@@ -451,6 +453,7 @@ RolloutResult RolloutRunner::Stamped(RolloutResult r, const PreparedGrasp& prepa
   r.pre_steps = prepared.pre_steps;
   r.opening_m = prepared.opening_m;
   r.pivot_G = prepared.pivot_G;
+  r.label = prepared.label;
   r.wall_ms = Millis(start);
   return r;
 }

@@ -92,6 +92,7 @@ struct RolloutResult {
   ContactFlags contacts;
   Eigen::Vector3d pivot_G = Eigen::Vector3d::Zero();  // the pads' contact midpoint after closing [m]
   std::optional<CriticalResult> critical;  // the critical ramps
+  std::optional<bool> label;     // the grasp's external label (Grasp::label), carried through
   double wall_ms = 0;            // wall time of the test phase [ms] (not deterministic)
 };
 
@@ -106,6 +107,7 @@ struct PreparedGrasp {
   Eigen::Vector3d pivot_G = Eigen::Vector3d::Zero();  // midpoint of the two pads' contacts [m]
   double opening_m = 0;
   int pre_steps = 0;
+  std::optional<bool> label;           // the grasp's external label (Grasp::label)
   double wall_ms = 0;
 };
 

@@ -372,3 +372,40 @@ TEST(Cli, OutputsNeverReplaceInputsDirectoriesOrSpecialFiles) {
 }
 
 }  // namespace
+
+#include "tests/analyzer/acronym_test_util.h"
+
+namespace graspscore {
+namespace {
+
+// An ACRONYM file round-trips: its object (mesh under --mesh-root) and grasps through analyze
+// and validate, every record carrying the grasp's FleX label, and validate comparing its lift and
+// hold outcomes with them.
+TEST(Cli, AnAcronymFileRoundTripsThroughAnalyzeAndValidateWithItsLabels) {
+  const std::filesystem::path dir = testing::TempDir("cli_acronym");
+  const std::string h5 = testing::WriteAcronymFile(dir / "data");
+  const std::string common = " --object " + h5 + " --mesh-root " + (dir / "data").string() + " --grasps " + h5;
+  const Result a = RunCli("analyze" + common + " --out " + (dir / "analysis.json").string());
+  ASSERT_EQ(a.code, 0) << a.output;
+  const Result v = RunCli("validate" + common + " --tests lift,hold --threads 1 --out " + (dir / "rollouts.jsonl").string());
+  ASSERT_EQ(v.code, 0) << v.output;
+  EXPECT_NE(v.output.find("lift against the grasps' labels"), std::string::npos) << v.output;
+  EXPECT_NE(v.output.find("hold against the grasps' labels"), std::string::npos) << v.output;
+  std::ifstream in(dir / "rollouts.jsonl");
+  int labelled = 0;
+  for (std::string line; std::getline(in, line);) {
+    const nlohmann::json j = nlohmann::json::parse(line);
+    if (!j.contains("grasp_id")) continue;
+    ASSERT_TRUE(j.contains("label")) << line;
+    EXPECT_EQ(j["label"].get<bool>(), j["grasp_id"] == "a00001");
+    ++labelled;
+  }
+  EXPECT_EQ(labelled, 4);
+  const nlohmann::json analysis = nlohmann::json::parse(std::ifstream(dir / "analysis.json"));
+  EXPECT_EQ(analysis["object"]["mass_properties"], "object_file");
+  EXPECT_EQ(analysis["grasps"][1]["label"], false);
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace graspscore
