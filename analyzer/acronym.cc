@@ -129,9 +129,8 @@ std::vector<Grasp> ReadAcronymGrasps(const std::string& path) {
     for (int r = 0; r < 4; ++r)
       for (int c = 0; c < 4; ++c) M(r, c) = T[16 * i + 4 * static_cast<size_t>(r) + static_cast<size_t>(c)];
     const Pose X_OP = CheckedPose(M, path, "grasps/transforms[" + std::to_string(i) + "]");
-    char id[16];
-    std::snprintf(id, sizeof id, "a%05zu", i + 1);
-    grasps[i].id = id;
+    const std::string n = std::to_string(i + 1);
+    grasps[i].id = "a" + std::string(n.size() < 5 ? 5 - n.size() : 0, '0') + n;
     grasps[i].X_OG = X_OP * X_PG;
     grasps[i].label = labels[i] != 0.0;
   }

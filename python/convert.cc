@@ -65,9 +65,8 @@ std::vector<Grasp> GraspsFrom(const py::array& poses_OG, const std::vector<doubl
     ThrowInput("ids", "", "expected " + std::to_string(poses.size()) + " ids, got " + std::to_string(ids.size()));
   std::vector<Grasp> grasps(poses.size());
   for (size_t i = 0; i < poses.size(); ++i) {
-    char id[16];
-    std::snprintf(id, sizeof id, "g%04zu", i + 1);
-    grasps[i].id = ids.empty() ? std::string(id) : ids[i];
+    const std::string n = std::to_string(i + 1);
+    grasps[i].id = ids.empty() ? "g" + std::string(n.size() < 4 ? 4 - n.size() : 0, '0') + n : ids[i];
     grasps[i].X_OG = poses[i];
     grasps[i].width_m = widths.empty() ? 0.0 : widths[i];
     if (!std::isfinite(grasps[i].width_m) || grasps[i].width_m < 0 || grasps[i].width_m > 10)
