@@ -38,7 +38,7 @@ GripperSpec Spec() {
   return s;
 }
 
-Grasp At(const std::string& id, const Pose& X_OG) { return Grasp{id, X_OG, 0.04, 0.0}; }
+Grasp At(const std::string& id, const Pose& X_OG) { return Grasp{id, X_OG, 0.04, 0.0, std::nullopt}; }
 
 TEST(GraspAngleDistance, TreatsFingerSwapAsTheSameGrasp) {
   const Eigen::Matrix3d R = MakePose({1, 2, 3}, 0.7, {0, 0, 0}).linear();
