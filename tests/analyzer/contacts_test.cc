@@ -66,8 +66,8 @@ TEST(FindContacts, GraspBackedOffAlongApproachHoldsTheSameContactsAndLoads) {
   // about it are those of the centred grasp.
   const ObjectModel can = OnePart("can", Shape::kCylinder, {0.033, 0.06, 0}, 0.35);
   const GripperSpec gripper = DefaultGripperSpec();
-  Grasp centred{"centred", SideGrasp(0.0, 0.02), 0.075, 1.0};
-  Grasp backed{"backed", SideGrasp(-0.02, 0.02), 0.075, 1.0};
+  Grasp centred{"centred", SideGrasp(0.0, 0.02), 0.075, 1.0, std::nullopt};
+  Grasp backed{"backed", SideGrasp(-0.02, 0.02), 0.075, 1.0, std::nullopt};
   AnalysisOptions options;
   options.model = TorqueModel::kThesis;
   const Analysis a = AnalyzeGrasps(can, gripper, {centred, backed}, options);

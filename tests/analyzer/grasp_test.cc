@@ -44,7 +44,7 @@ TEST(ReadGrasps, RoundTripsWhatWriteGraspsWrote) {
   std::mt19937_64 rng(4);
   std::vector<Grasp> grasps;
   for (int i = 0; i < 10; ++i)
-    grasps.push_back({"g" + std::to_string(i), testing::RandomPose(rng, 0.2), 0.01 * i, 0.5 * i});
+    grasps.push_back({"g" + std::to_string(i), testing::RandomPose(rng, 0.2), 0.01 * i, 0.5 * i, std::nullopt});
   const std::string path = (dir / "g.json").string();
   WriteGrasps(path, grasps, "thing");
   const auto back = ReadGrasps(path);
