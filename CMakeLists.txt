@@ -27,7 +27,7 @@ find_package(Threads REQUIRED)
 # <build>/share/graspscore, installed as <prefix>/share/graspscore.
 set(GRASPSCORE_SOURCE_DIR "${CMAKE_CURRENT_SOURCE_DIR}")
 file(GLOB graspscore_data CONFIGURE_DEPENDS RELATIVE ${PROJECT_SOURCE_DIR}
-     mjcf/*.xml mjcf/*.json mjcf/objects/*.json)
+     mjcf/*.xml mjcf/*.json mjcf/*.urdf mjcf/objects/*.json)
 foreach(file IN LISTS graspscore_data)
   configure_file(${file} ${PROJECT_BINARY_DIR}/share/graspscore/${file} COPYONLY)
 endforeach()

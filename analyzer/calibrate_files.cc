@@ -38,17 +38,22 @@ CalibratedFiles CalibrateFiles(const CalibrateFilesOptions& o) {
   std::vector<std::string> warnings;
   Limits prior;
   std::string prior_source;
+  if (!o.prior.empty() && o.prior_limits) ThrowInput("--prior", "", "give a prior file or a gripper, not both");
   if (!o.prior.empty()) {
     prior = ReadPriorLimits(o.prior);
     prior_source = o.prior;
+  } else if (o.prior_limits) {
+    prior = *o.prior_limits;
+    prior_source = o.prior_limits_source;
   }
+  const bool given = !o.prior.empty() || o.prior_limits;
   for (size_t i = 0; i < o.analyses.size(); ++i) {
     Analysis analysis = ReadAnalysis(o.analyses[i]);
     const Limits from_analysis = LimitsOfAnalysis(analysis);
-    if (i == 0 && o.prior.empty()) {
+    if (i == 0 && !given) {
       prior = from_analysis;
       prior_source = "the limits of " + o.analyses[0] + " (" + analysis.gripper.tau_max_source + ")";
-    } else if (o.prior.empty() && (from_analysis.params.tau_max_Nm != prior.params.tau_max_Nm ||
+    } else if (!given && (from_analysis.params.tau_max_Nm != prior.params.tau_max_Nm ||
                                    from_analysis.model != prior.model)) {
       warnings.push_back(o.analyses[i] + " was analysed with other limits than " + o.analyses[0] +
                          "; the prior is the latter's");

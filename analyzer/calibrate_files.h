@@ -16,6 +16,8 @@ struct CalibrateFilesOptions {
   std::vector<std::string> analyses;  // graspscore.analysis/1 files
   std::vector<std::string> rollouts;  // one graspscore.rollout/1 file per analysis
   std::string prior;                  // limits or gripper file ("": the first analysis' limits)
+  std::optional<Limits> prior_limits; // a loaded gripper's limits (instead of `prior`)
+  std::string prior_limits_source;    // ... and where they come from
   std::optional<TorqueModel> model;   // the model to fit (default: the prior's)
   bool exclude_slipped = false;       // leave slipped rollouts out instead of labelling them unstable
   CalibrationParams params;

@@ -30,7 +30,49 @@ GripperBox BoxFromJson(const nlohmann::json& j, const std::string& where,
   return b;
 }
 
+nlohmann::json BoxToJson(const GripperBox& b) {
+  return {{"name", b.name}, {"center_m", Vec3ToJson(b.X_GB.translation())}, {"half_extents_m", Vec3ToJson(b.half_extents_m)}};
+}
+
+GripperFrame FrameFromJson(const nlohmann::json& j, const std::string& where) {
+  if (!j.is_object()) ThrowInput(where, "frame", "expected a JSON object, got " + j.dump());
+  GripperFrame f;
+  f.link = String(j, "link", where + ": frame", "");
+  if (j.contains("X_LG")) f.X_LG = PoseFromJson(j["X_LG"], where, "frame.X_LG");
+  f.note = String(j, "note", where + ": frame", "");
+  return f;
+}
+
 }  // namespace
+
+nlohmann::json GripperSpecToJson(const GripperSpec& s) {
+  nlohmann::json j = {{"schema", "graspscore.gripper/1"},
+                      {"name", s.name},
+                      {"mjcf", s.mjcf},
+                      {"frame", {{"link", s.frame.link}, {"X_LG", PoseToJson(s.frame.X_LG)}, {"note", s.frame.note}}},
+                      {"max_opening_m", s.max_opening_m},
+                      {"grip_force_N", s.grip_force_N},
+                      {"grip_force_source", s.grip_force_source},
+                      {"model", TorqueModelName(s.model)},
+                      {"tau_max_Nm", Vec3ToJson(s.params.tau_max_Nm)},
+                      {"contact_lever_m", Vec3ToJson(s.params.contact_lever_m)},
+                      {"wedge_factor", s.params.wedge_factor},
+                      {"jam_amplification", s.params.jam_amplification},
+                      {"tau_max_source", s.tau_max_source},
+                      {"clustering",
+                       {{"position_threshold_m", s.clustering.position_threshold_m},
+                        {"angle_threshold_rad", s.clustering.angle_threshold_rad}}},
+                      {"ranking",
+                       {{"margin_threshold", s.ranking.margin_threshold},
+                        {"slide_margin_threshold", s.ranking.slide_margin_threshold},
+                        {"recommended_count", s.ranking.recommended_count}}},
+                      {"pad", {{"length_m", s.pad_length_m}, {"height_m", s.pad_height_m}, {"center_x_m", s.pad_center_x_m}}},
+                      {"finger_box", BoxToJson(s.finger_box)}};
+  nlohmann::json palm = nlohmann::json::array();
+  for (const GripperBox& b : s.palm_boxes) palm.push_back(BoxToJson(b));
+  j["palm_boxes"] = std::move(palm);
+  return j;
+}
 
 std::vector<GripperBox> GripperBoxesAt(const GripperSpec& spec, double width_m) {
   std::vector<GripperBox> boxes = spec.palm_boxes;
@@ -55,6 +97,8 @@ GripperSpec GripperSpecFromJson(const nlohmann::json& j, const std::string& wher
                                where, "max_opening_m");
   s.grip_force_N = CheckRange(Number(j, "grip_force_N", where, s.grip_force_N), ranges::kForceN,
                               where, "grip_force_N");
+  s.grip_force_source = String(j, "grip_force_source", where, s.grip_force_source);
+  if (j.contains("frame")) s.frame = FrameFromJson(j["frame"], where);
   if (!j.contains("tau_max_Nm")) ThrowInput(where, "tau_max_Nm", "missing");
   ReadModelParams(j, where, s);
   s.tau_max_source = String(j, "tau_max_source", where, s.tau_max_source);
@@ -97,7 +141,13 @@ GripperSpec GripperSpecFromJson(const nlohmann::json& j, const std::string& wher
 }
 
 GripperSpec ReadGripperSpec(const std::string& path) {
-  return GripperSpecFromJson(ReadJsonFile(path), path);
+  GripperSpec spec = GripperSpecFromJson(ReadJsonFile(path), path);
+  std::error_code ec;
+  const std::filesystem::path beside = std::filesystem::path(path).parent_path() / spec.mjcf;
+  if (!spec.mjcf.empty() && std::filesystem::path(spec.mjcf).is_relative() &&
+      std::filesystem::is_regular_file(beside, ec))
+    spec.mjcf = std::filesystem::absolute(beside).string();
+  return spec;
 }
 
 namespace {

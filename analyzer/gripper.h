@@ -3,6 +3,8 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <map>
+#include <nlohmann/json_fwd.hpp>
 #include <string>
 #include <vector>
 
@@ -31,16 +33,28 @@ struct RankingParams {
   int recommended_count = 5;            // at most this many recommended per test
 };
 
+// Where G sits on the gripper's own model: G in the frame of `link` (its URDF link), and how
+// the axes were chosen, in words.
+struct GripperFrame {
+  std::string link;
+  Pose X_LG = Pose::Identity();
+  std::string note;
+};
+
 struct GripperSpec {
   std::string name = "fetch";
   double max_opening_m = 0.10;              // widest finger opening [m]
   double grip_force_N = 100.0;              // squeeze force on the object [N]
+  std::string grip_force_source;            // where the grip force comes from
   TorqueModel model = TorqueModel::kThesis; // the torque model analyses use by default
   ModelParams params;                       // its limits: τmax, contact levers, wedge factor
   std::string tau_max_source = "default";   // how the limits were obtained
   ClusteringParams clustering;
   RankingParams ranking;
-  std::string mjcf;                         // MJCF file of this gripper (relative to the spec)
+  std::string mjcf;                         // MJCF file of this gripper: beside the spec, else in <data>/mjcf
+  std::map<std::string, std::string> mjcf_files;  // an imported gripper's MJCF in memory (name → text);
+                                                  // when set, mjcf names its main file here
+  GripperFrame frame;                       // G on the gripper's model
   std::vector<GripperBox> palm_boxes;       // fixed in G
   GripperBox finger_box;                    // +y finger at zero opening (inner face on y = 0)
   double pad_length_m = 0.060;              // pad extent along x [m]
@@ -52,7 +66,12 @@ struct GripperSpec {
 // fingers, each moved out by width/2).
 std::vector<GripperBox> GripperBoxesAt(const GripperSpec& spec, double width_m);
 
-// Reads a graspscore.gripper/1 file. Errors name the file and field.
+// The graspscore.gripper/1 document of a spec (what GripperSpecFromJson reads back; the
+// in-memory MJCF files are not part of it).
+nlohmann::json GripperSpecToJson(const GripperSpec& spec);
+
+// Reads a graspscore.gripper/1 file. Errors name the file and field. A relative `mjcf` is
+// resolved beside the file when it is there.
 GripperSpec ReadGripperSpec(const std::string& path);
 
 // Parses a graspscore.gripper/1 document (`where` names it in errors).

@@ -60,7 +60,7 @@ void AddAnalyze(CLI::App& app, Runner& run) {
   AddObjectFileOptions(cmd, args->object_file);
   cmd->add_option("--grasps", args->grasps, "graspscore.grasps/1 file (poses in the object frame)")
       ->required();
-  cmd->add_option("--gripper", args->gripper, "graspscore.gripper/1 spec (default: shipped Fetch)");
+  cmd->add_option("--gripper", args->gripper, GripperHelp());
   cmd->add_option("--limits", args->limits, "graspscore.limits/1 file from `graspscore calibrate`");
   cmd->add_option("--table-friction", args->table_friction,
                   "friction coefficient between object and table (default 0.5)")

@@ -21,6 +21,7 @@ struct CalibrateArgs {
   std::vector<std::string> rollouts;
   int folds = 5;
   std::string prior;
+  std::string gripper;
   std::string model;
   double recall_floor = 0.5;
   int bootstrap = 100;
@@ -52,6 +53,10 @@ int RunCalibrate(const CalibrateArgs& args) {
   o.analyses = args.analyses;
   o.rollouts = args.rollouts;
   o.prior = args.prior;
+  if (!args.gripper.empty()) {
+    o.prior_limits = LimitsOf(LoadGripperArg(args.gripper, ""));
+    o.prior_limits_source = "the gripper " + args.gripper;
+  }
   o.model = ParseModelArg(args.model);
   o.exclude_slipped = args.exclude_slipped;
   o.params.folds = args.folds;
@@ -103,6 +108,7 @@ void AddCalibrate(CLI::App& app, Runner& run) {
   cmd->add_option("--prior", args->prior,
                   "starting limits: a graspscore.limits/1 or graspscore.gripper/1 file "
                   "(default: the limits of the first analysis)");
+  cmd->add_option("--gripper", args->gripper, GripperHelp() + "; its limits are the prior (instead of --prior)");
   cmd->add_option("--recall-floor", args->recall_floor,
                   "margin threshold: least recall of stable examples among recommended "
                   "(default 0.5)")

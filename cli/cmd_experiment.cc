@@ -152,7 +152,7 @@ void AddThesisTable(CLI::App* cmd, Runner& run) {
   t->add_option("--count", args->count, "grasps the planner proposes per object (default " + std::to_string(args->count) + ")")
       ->check(CLI::Range(1, 100000));
   t->add_flag("--no-render", args->no_render, "skip the filmstrips and index.html");
-  t->add_option("--gripper", args->gripper, "graspscore.gripper/1 spec (default: shipped Fetch)");
+  t->add_option("--gripper", args->gripper, GripperHelp());
   t->add_option("--scene", args->scene, "scene options JSON (see mjcf/README.md)");
   t->add_option("--params", args->params, "validator parameters JSON (see validator/README.md)");
   t->callback([args, &run, t] {
@@ -193,8 +193,7 @@ void AddExperiment(CLI::App& app, Runner& run) {
   cal->add_option("--bootstrap", args->bootstrap, "bootstrap resamples of the fitted parameters (default 100)")
       ->check(CLI::Range(0, 100000));
   cal->add_option("--gripper", args->gripper,
-                  "graspscore.gripper/1 spec (default: shipped Fetch); its model is the default and its "
-                  "parameters are every model's prior");
+                  GripperHelp() + "; its model is the default and its parameters are every model's prior");
   cal->add_option("--model", args->model,
                   "the model whose fit is written to DIR/limits.json and named the default in the summary; every "
                   "model is evaluated (" + ModelHelp() + ")");

@@ -156,7 +156,7 @@ void AddProbe(CLI::App& app, Runner& run) {
       ->check(CLI::Range(1, 10000));
   cmd->add_option("--box-friction", args->box_friction, "pad friction of the --widths boxes (default 0.8)")
       ->check(RangeCheck(ranges::kFriction));
-  cmd->add_option("--gripper", args->gripper, "graspscore.gripper/1 spec (default: shipped Fetch)");
+  cmd->add_option("--gripper", args->gripper, GripperHelp());
   cmd->add_option("--grip-force", args->grip_force_N, "squeeze force [N] (default: the gripper spec's)")
       ->check(RangeCheck(ranges::kForceN));
   cmd->add_option("--pad-model", args->pad_model, "pad contact model: dome, box or grid (default: the scene's)")

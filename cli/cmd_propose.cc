@@ -65,7 +65,7 @@ void AddPropose(CLI::App& app, Runner& run) {
   cmd->add_option("--max-samples", args->params.max_surface_samples,
                   "surface points drawn at most (default 20000)")
       ->check(CLI::Range(1, 100000000));
-  cmd->add_option("--gripper", args->gripper, "graspscore.gripper/1 spec (default: shipped Fetch)");
+  cmd->add_option("--gripper", args->gripper, GripperHelp());
   cmd->add_option("--out", args->out, "grasp set to write (graspscore.grasps/1)")->required();
   cmd->callback([args, &run] { run = [args] { return RunPropose(*args); }; });
 }

@@ -80,7 +80,7 @@ void AddReport(CLI::App& app, Runner& run) {
   cmd->add_option("--mass", args->mass_kg, "object mass [kg] (for a bare mesh)")
       ->check(RangeCheck(ranges::kMassKg));
   cmd->add_option("--gripper", args->gripper,
-                  "graspscore.gripper/1 spec whose geometry is drawn (default: shipped Fetch)");
+                  GripperHelp() + "; the gripper drawn");
   cmd->add_option("--params", args->params, "validator parameters JSON of the rollouts (filmstrips)");
   cmd->add_option("--scene", args->scene, "scene options JSON of the rollouts (filmstrips)");
   cmd->add_option("--pad-model", args->pad_model, "pad contact model of the rollouts: dome, box or grid")

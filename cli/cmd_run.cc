@@ -90,7 +90,7 @@ void AddRun(CLI::App& app, Runner& run) {
   cmd->add_option("--mass", args->mass_kg, "object mass [kg] (required for a bare mesh)")
       ->check(RangeCheck(ranges::kMassKg));
   AddObjectFileOptions(cmd, args->object_file);
-  cmd->add_option("--gripper", args->gripper, "graspscore.gripper/1 spec (default: shipped Fetch)");
+  cmd->add_option("--gripper", args->gripper, GripperHelp());
   cmd->add_option("--limits", args->limits, "graspscore.limits/1 file to analyse with");
   cmd->add_option("--model", args->model, ModelHelp());
   cmd->add_option("--pad-model", args->pad_model, "pad contact model: dome (default), box or grid");

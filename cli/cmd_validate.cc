@@ -122,7 +122,7 @@ void AddValidate(CLI::App& app, Runner& run) {
   AddObjectFileOptions(cmd, args->object_file);
   cmd->add_option("--grasps", args->grasps, "graspscore.grasps/1 file (poses in the object frame)")
       ->required();
-  cmd->add_option("--gripper", args->gripper, "graspscore.gripper/1 spec (default: shipped Fetch)");
+  cmd->add_option("--gripper", args->gripper, GripperHelp());
   cmd->add_option("--tests", args->tests, "comma-separated tests: lift, hold, slide, critical (the critical loads), diagonals (critical with the 12 diagonal couples); default lift,hold,slide");
   cmd->add_option("--slide-directions", args->slide_directions,
                   "number K of slide directions θ_k = 2πk/K in the world frame (default 8)")

@@ -6,6 +6,7 @@
 #include "analyzer/error.h"
 #include "analyzer/json_util.h"
 #include "analyzer/object_io.h"
+#include "mjcf/gripper_urdf.h"
 #include "mjcf/urdf.h"
 
 namespace graspscore::cli {
@@ -29,7 +30,7 @@ void AddObjectFileOptions(CLI::App* cmd, ObjectFileArgs& args) {
 }
 
 GripperSpec LoadGripperArg(const std::string& gripper_path, const std::string& limits_path) {
-  GripperSpec spec = gripper_path.empty() ? DefaultGripperSpec() : ReadGripperSpec(gripper_path);
+  GripperSpec spec = LoadGripper(gripper_path);
   if (!limits_path.empty()) ApplyLimits(limits_path, spec);
   return spec;
 }
@@ -92,6 +93,11 @@ std::string ObjectHelp() {
   return "object: a built-in name (" + names +
          "), a graspscore.object/1 JSON file, a mesh file (OBJ, STL, PLY, glTF; needs --mass) "
          "or a URDF";
+}
+
+std::string GripperHelp() {
+  return "gripper: fetch (the default), panda (the Franka Panda hand), a graspscore.gripper/1 spec or a "
+         "parallel gripper's URDF (imported; mjcf/README.md, 'Grippers from URDF')";
 }
 
 }  // namespace graspscore::cli

@@ -26,11 +26,15 @@ struct ObjectFileArgs {
 };
 void AddObjectFileOptions(CLI::App* cmd, ObjectFileArgs& args);
 
-// Loads --gripper (default: the shipped Fetch spec) and applies --limits when given.
+// Loads --gripper (LoadGripper: fetch by default, panda, a spec, a URDF) and applies --limits
+// when given.
 GripperSpec LoadGripperArg(const std::string& gripper_path, const std::string& limits_path);
 
 // Help text listing the built-in objects.
 std::string ObjectHelp();
+
+// Help text of --gripper: the built-in grippers, a spec file or a gripper URDF.
+std::string GripperHelp();
 
 // --model: "thesis", "table" or "contact"; nullopt for "" (the gripper spec's model).
 std::optional<TorqueModel> ParseModelArg(const std::string& name);

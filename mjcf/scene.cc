@@ -14,6 +14,7 @@
 #include "analyzer/error.h"
 #include "analyzer/fields.h"
 #include "analyzer/json_util.h"
+#include "mjcf/internal/mjcf_text.h"
 
 namespace graspscore {
 namespace {
@@ -21,35 +22,6 @@ namespace {
 constexpr int kGridCells = 15;  // pad_<side>_grid00 .. 14 in pad_grid_<side>.xml
 constexpr double kMinMeshThickness_m = 1e-6;  // thinner vertex sets are flat [m]
 constexpr double kMinMeshVolume_m3 = 1e-12;   // 1 mm³
-
-std::string Num(double v) {
-  std::ostringstream s;
-  s.imbue(std::locale::classic());
-  s.precision(17);
-  s << v;
-  return s.str();
-}
-
-std::string Nums(std::initializer_list<double> vs) {
-  std::string s;
-  for (double v : vs) s += (s.empty() ? "" : " ") + Num(v);
-  return s;
-}
-
-// Letters, digits and '_' only, so that names need no XML escaping.
-std::string SafeName(const std::string& s) {
-  std::string out;
-  for (char c : s) out += std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
-  return out.substr(0, 40);
-}
-
-std::string ReadTextFile(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) ThrowInput(path.string(), "", "cannot open file");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 // Binary STL of a triangle mesh (faces flipped when the mesh is inside out, so that MuJoCo
 // sees a positive volume).
@@ -390,11 +362,18 @@ std::map<std::string, std::string> ComposeSceneFiles(const ObjectModel& object,
     ThrowInput(where, "friction", "must be ≥ 0, got " + FormatNumber(object.friction));
 
   std::map<std::string, std::string> files;
-  const std::filesystem::path gripper_path = GripperMjcfPath(gripper);
+  // An imported gripper's files are in memory; the others beside its MJCF file.
+  const bool in_memory = !gripper.mjcf_files.empty();
+  const std::filesystem::path gripper_path = in_memory ? std::filesystem::path(gripper.mjcf) : GripperMjcfPath(gripper);
   const std::string gripper_file = gripper_path.filename().string();
-  const std::filesystem::path dir = gripper_path.parent_path();
+  const auto gripper_text = [&](const std::string& name) {
+    if (!in_memory) return ReadTextFile(gripper_path.parent_path() / name);
+    const auto it = gripper.mjcf_files.find(name);
+    if (it == gripper.mjcf_files.end()) ThrowInput("gripper '" + gripper.name + "'", "mjcf", "lacks " + name);
+    return it->second;
+  };
   // The gripper file includes the dome pads; other pad models include their own files.
-  std::string gripper_xml = ReadTextFile(gripper_path);
+  std::string gripper_xml = gripper_text(gripper_file);
   const std::string model = PadModelName(options.pad.model);
   for (const std::string side : {"plus", "minus"}) {
     const std::string dome = "pad_dome_" + side + ".xml", chosen = "pad_" + model + "_" + side + ".xml";
@@ -402,7 +381,7 @@ std::map<std::string, std::string> ComposeSceneFiles(const ObjectModel& object,
     if (at == std::string::npos)
       ThrowInput(gripper_path.string(), "", "does not include " + dome + " (the pads)");
     gripper_xml.replace(at + 1, dome.size(), chosen);
-    files[chosen] = ReadTextFile(dir / chosen);
+    files[chosen] = gripper_text(chosen);
   }
   files[gripper_file] = gripper_xml;
   files["table.xml"] = WithObstacles(ReadTextFile(std::filesystem::path(DataDir()) / "mjcf" / "table.xml"),

@@ -14,11 +14,11 @@
 #include "analyzer/mass_properties.h"
 #include "analyzer/object_io.h"
 #include "analyzer/ranges.h"
+#include "mjcf/internal/urdf_parse.h"
 
 namespace graspscore {
-namespace {
 
-Pose ToPose(const urdf::Pose& p) {
+Pose UrdfPose(const urdf::Pose& p) {
   Pose X = Pose::Identity();
   X.linear() = Eigen::Quaterniond(p.rotation.w, p.rotation.x, p.rotation.y, p.rotation.z)
                    .normalized()
@@ -27,9 +27,7 @@ Pose ToPose(const urdf::Pose& p) {
   return X;
 }
 
-// Resolves a URDF mesh reference relative to the URDF's folder; package://<pkg>/rest is looked
-// up as rest, then <pkg>/rest, next to the URDF.
-std::filesystem::path ResolveMesh(const std::string& ref, const std::filesystem::path& dir) {
+std::filesystem::path ResolveUrdfMesh(const std::string& ref, const std::filesystem::path& dir) {
   std::string s = ref;
   if (s.rfind("file://", 0) == 0) return s.substr(7);
   if (s.rfind("package://", 0) == 0) {
@@ -42,6 +40,8 @@ std::filesystem::path ResolveMesh(const std::string& ref, const std::filesystem:
   const std::filesystem::path p(s);
   return p.is_absolute() ? p : dir / p;
 }
+
+namespace {
 
 // Keeps urdfdom's messages (console_bridge) instead of printing them.
 class KeptMessages : public console_bridge::OutputHandler {
@@ -105,7 +105,7 @@ GivenMassProperties GivenOf(const urdf::Inertial& in, const std::string& where) 
   GivenMassProperties g;
   g.source = MassSource::kUrdfInertial;
   g.field = "inertial";
-  const Pose X_OI = ToPose(in.origin);
+  const Pose X_OI = UrdfPose(in.origin);
   g.props_O.mass_kg = CheckRange(in.mass, ranges::kMassKg, where, "inertial.mass");
   g.props_O.com_m = X_OI.translation();
   Eigen::Matrix3d I;
@@ -114,17 +114,24 @@ GivenMassProperties GivenOf(const urdf::Inertial& in, const std::string& where) 
   return g;
 }
 
-ObjectModel LoadUrdfObject(const std::string& path, std::optional<double> mass_kg) {
+urdf::ModelInterfaceSharedPtr ReadUrdfModel(const std::string& path, std::string* text) {
   CheckRegularFile(path);
-  const std::string xml = ReadTextFile(path);
+  std::string xml = ReadTextFile(path);
   // TinyXML (under urdfdom) reads past the end of its buffer on some invalid UTF-8 in names
   // (found by experiments/fuzz); URDF is XML, which must be valid UTF-8 anyway.
   if (const size_t bad = FirstInvalidUtf8(xml); bad != std::string_view::npos)
     ThrowInput(path, "", "not valid UTF-8 (byte " + std::to_string(bad) + "); URDF files are UTF-8 XML");
   std::string error;
-  const urdf::ModelInterfaceSharedPtr model = ParseQuietly(xml, error);
+  urdf::ModelInterfaceSharedPtr model = ParseQuietly(xml, error);
   if (!model || !error.empty())
     ThrowInput(path, "", "not a valid URDF: " + (error.empty() ? "urdfdom could not parse it" : error));
+  if (text != nullptr) *text = std::move(xml);
+  return model;
+}
+
+ObjectModel LoadUrdfObject(const std::string& path, std::optional<double> mass_kg) {
+  std::string xml;
+  const urdf::ModelInterfaceSharedPtr model = ReadUrdfModel(path, &xml);
   if (model->links_.size() != 1)
     ThrowInput(path, "robot", "expected exactly one link, got " + std::to_string(model->links_.size()));
   const urdf::LinkConstSharedPtr link = model->getRoot();
@@ -152,7 +159,7 @@ ObjectModel LoadUrdfObject(const std::string& path, std::optional<double> mass_k
     const urdf::CollisionSharedPtr& col = link->collision_array[c];
     const std::string field = "collision[" + std::to_string(c) + "]";
     if (!col->geometry) ThrowInput(where, field + ".geometry", "missing");
-    const Pose X_OC = ToPose(col->origin);
+    const Pose X_OC = UrdfPose(col->origin);
     Part part;
     part.X_OP = X_OC;
     part.density_kgm3 = 1000.0;  // uniform; scaled to the total mass below
@@ -181,7 +188,7 @@ ObjectModel LoadUrdfObject(const std::string& path, std::optional<double> mass_k
       }
       case urdf::Geometry::MESH: {
         const auto& mesh = static_cast<const urdf::Mesh&>(*col->geometry);
-        const std::filesystem::path file = ResolveMesh(mesh.filename, dir);
+        const std::filesystem::path file = ResolveUrdfMesh(mesh.filename, dir);
         std::error_code ec;
         if (!std::filesystem::is_regular_file(file, ec))
           ThrowInput(where, field + ".geometry.mesh.filename",

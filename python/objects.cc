@@ -8,6 +8,7 @@
 #include "analyzer/object_io.h"
 #include "analyzer/proposer.h"
 #include "analyzer/torque.h"
+#include "mjcf/gripper_urdf.h"
 #include "mjcf/urdf.h"
 #include "python/convert.h"
 
@@ -18,8 +19,8 @@ py::array_t<double> Matrix(const Pose& X) { return PosesToArray({X}).squeeze(); 
 
 py::array_t<double> Vector(const Eigen::Vector3d& v) { return RowsToArray({v}).squeeze(); }
 
-GripperSpec LoadGripper(const std::optional<std::string>& spec, const std::optional<std::string>& limits) {
-  GripperSpec g = spec && !spec->empty() && *spec != "fetch" ? ReadGripperSpec(*spec) : DefaultGripperSpec();
+GripperSpec LoadGripperWithLimits(const std::optional<std::string>& spec, const std::optional<std::string>& limits) {
+  GripperSpec g = LoadGripper(spec ? *spec : "");
   if (limits) ApplyLimits(*limits, g);
   return g;
 }
@@ -95,9 +96,9 @@ void AddObjects(py::module_& m) {
       .def_property_readonly("model", [](const GripperSpec& g) { return std::string(TorqueModelName(g.model)); })
       .def_property_readonly("tau_max_Nm", [](const GripperSpec& g) { return Vector(g.params.tau_max_Nm); })
       .def_readonly("tau_max_source", &GripperSpec::tau_max_source);
-  m.def("load_gripper", &LoadGripper, py::arg("spec") = py::none(), py::arg("limits") = py::none(),
-        "The shipped Fetch spec (spec None or \"fetch\") or a graspscore.gripper/1 file, with a "
-        "graspscore.limits/1 file applied when given.");
+  m.def("load_gripper", &LoadGripperWithLimits, py::arg("spec") = py::none(), py::arg("limits") = py::none(),
+        "A built-in gripper (None or \"fetch\", \"panda\"), a graspscore.gripper/1 file or a gripper URDF, "
+        "with a graspscore.limits/1 file applied when given.");
   m.def("propose", &Propose, py::arg("obj"), py::arg("gripper") = py::none(), py::arg("count") = 100,
         py::arg("seed") = 1, py::arg("friction") = 0.5,
         "Antipodal grasp candidates on the object at rest, collision-checked as the validator executes "

@@ -10,6 +10,7 @@
 #include "analyzer/object_io.h"
 #include "analyzer/ranges.h"
 #include "mjcf/scene.h"
+#include "mjcf/gripper_urdf.h"
 #include "mjcf/urdf.h"
 #include "validator/params.h"
 
@@ -50,12 +51,15 @@ ReportSummary WriteReportFromFiles(const ReportFilesOptions& args) {
     object = LoadObject(analysis.object_name, std::nullopt);
   }
 
-  // The scene, with the analysis' limits on the shipped (or given) gripper geometry.
+  // The scene, with the analysis' limits on the given gripper's geometry (default: the built-in
+  // gripper the analysis names, else the Fetch).
   std::optional<Scene> scene;
   ValidatorParams params;
   if (!args.params.empty()) params = ValidatorParamsFromJson(ReadJsonFile(args.params), args.params);
   if (object && args.report.images) {
-    GripperSpec gripper = args.gripper.empty() ? DefaultGripperSpec() : ReadGripperSpec(args.gripper);
+    const std::vector<std::string> builtins = BuiltinGripperNames();
+    const bool builtin = std::find(builtins.begin(), builtins.end(), analysis.gripper.name) != builtins.end();
+    GripperSpec gripper = LoadGripper(args.gripper.empty() && builtin ? analysis.gripper.name : args.gripper);
     gripper.params = analysis.gripper.params;
     gripper.model = analysis.gripper.model;
     gripper.tau_max_source = analysis.gripper.tau_max_source;

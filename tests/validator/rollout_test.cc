@@ -11,6 +11,7 @@
 #include "analyzer/object_io.h"
 #include "analyzer/proposer.h"
 #include "analyzer/torque.h"
+#include "mjcf/gripper_urdf.h"
 #include "mjcf/urdf.h"
 #include "tests/mjcf/sim_test_util.h"
 
@@ -113,6 +114,38 @@ TEST_F(RolloutTest, HammerHeldAtTheHandleEndRotatesWhenLifted) {
   for (const RolloutResult& r : ValidateGrasp(s, p, near_com, {kLift, kHold})) {
     EXPECT_EQ(r.outcome, Outcome::kStable) << TestKindName(r.test.kind) << ": " << r.reason;
     EXPECT_LT(r.max_rotation_rad, 5 * kDeg);
+  }
+}
+
+// The Franka Panda hand (--gripper panda) holds like a parallel gripper must: through the CoM
+// of a box it lifts and holds it without turning, squeezing with its own 70 N; at the free end
+// of the hammer's handle the hammer turns or drops, as with the Fetch.
+TEST_F(RolloutTest, ThePandaHandHoldsABoxAtItsComAndNotTheHammerAtItsHandleEnd) {
+  const GripperSpec panda = LoadGripper("panda");
+  const Scene box = BuildScene(SmallBox(), panda, SceneOptions{});
+  RolloutRunner runner(box, ValidatorParams{});
+  const PreparedGrasp p = runner.Prepare(MakeGrasp("com", kBoxCentreGrasp, 0.04), 0);
+  ASSERT_TRUE(p.feasible) << p.reason;
+  double squeeze = 0;
+  for (int i = 0; i < runner.data()->ncon; ++i) {
+    const int b1 = box.model->geom_bodyid[runner.data()->contact[i].geom1];
+    const int b2 = box.model->geom_bodyid[runner.data()->contact[i].geom2];
+    mjtNum f[6];
+    mj_contactForce(box.model.get(), runner.data(), i, f);
+    if (b1 == box.ids.finger_plus_body || b2 == box.ids.finger_plus_body) squeeze += f[0];
+  }
+  EXPECT_NEAR(squeeze, 70, 2);
+  for (const RolloutResult& r : ValidateGrasp(box, FullLength(), MakeGrasp("com", kBoxCentreGrasp, 0.04), {kLift, kHold})) {
+    EXPECT_EQ(r.outcome, Outcome::kStable) << TestKindName(r.test.kind) << ": " << r.reason;
+    EXPECT_LT(r.max_rotation_rad, 1 * kDeg) << TestKindName(r.test.kind);
+  }
+  const Scene hammer = BuildScene(LoadObject("hammer", std::nullopt), panda, SceneOptions{});
+  // The Panda's pads reach 9.4 mm ahead of G: 0.02 m above the table clears it.
+  const RolloutResult end = ValidateGrasp(hammer, FullLength(), MakeGrasp("end", TopDownGrasp({0.03, 0, 0.02}), 0.032), {kLift})[0];
+  EXPECT_TRUE(end.outcome == Outcome::kRotated || end.outcome == Outcome::kDropped)
+      << OutcomeName(end.outcome) << " " << end.reason;
+  if (end.outcome == Outcome::kRotated) {
+    EXPECT_GT(end.max_rotation_rad, 10 * kDeg);
   }
 }
 
