@@ -8,6 +8,7 @@
 #include "analyzer/error.h"
 #include "analyzer/gripper.h"
 #include "analyzer/json_util.h"
+#include "analyzer/numpy_io.h"
 #include "analyzer/ranges.h"
 
 namespace graspscore {
@@ -26,7 +27,14 @@ void CheckGrasp(const Grasp& g, const GripperSpec* gripper, const std::string& w
                    " m of " + gripper->name + "), got " + FormatNumber(g.width_m));
 }
 
-std::vector<Grasp> ReadGrasps(const std::string& path, const GripperSpec* gripper) {
+std::vector<Grasp> ReadGrasps(const std::string& path, const GripperSpec* gripper, const std::string& frame) {
+  if (IsNumpyFile(path)) {
+    std::vector<Grasp> grasps = ReadNumpyGrasps(path, frame);
+    for (size_t i = 0; i < grasps.size(); ++i) CheckGrasp(grasps[i], gripper, path, "[" + std::to_string(i) + "]");
+    return grasps;
+  }
+  if (!frame.empty())
+    ThrowInput(path, "--frame", "applies to .npy / .npz pose arrays only (this file states its own frame)");
   if (IsAcronymFile(path)) {
     std::vector<Grasp> grasps = ReadAcronymGrasps(path);
     for (size_t i = 0; i < grasps.size(); ++i) CheckGrasp(grasps[i], gripper, path, "grasps/transforms[" + std::to_string(i) + "]");

@@ -20,9 +20,12 @@ struct Grasp {
   std::optional<bool> label;      // an external success label (ACRONYM's FleX object_in_gripper), carried through
 };
 
-// Reads a graspscore.grasps/1 file; checks every pose and width (against the gripper's
-// opening when a spec is given). Errors name the file, the grasp index and the field.
-std::vector<Grasp> ReadGrasps(const std::string& path, const GripperSpec* gripper = nullptr);
+// Reads a grasp file: graspscore.grasps/1 JSON, an ACRONYM .h5 (analyzer/acronym.h) or a .npy /
+// .npz pose array in the gripper convention `frame` (analyzer/numpy_io.h; required there, and
+// only there); checks every pose and width (against the gripper's opening when a spec is
+// given). Errors name the file, the grasp index and the field.
+std::vector<Grasp> ReadGrasps(const std::string& path, const GripperSpec* gripper = nullptr,
+                              const std::string& frame = "");
 
 // Checks one grasp (pose already checked on construction): width ≥ 0, finite, within opening.
 void CheckGrasp(const Grasp& g, const GripperSpec* gripper, const std::string& where,

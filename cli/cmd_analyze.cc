@@ -15,7 +15,7 @@ struct AnalyzeArgs {
   ObjectFileArgs object_file;
   std::string object;
   std::optional<double> mass_kg;
-  std::string grasps;
+  GraspFileArgs grasps;
   std::string gripper;
   std::string limits;
   double table_friction = 0.5;
@@ -26,10 +26,10 @@ struct AnalyzeArgs {
 };
 
 int RunAnalyze(const AnalyzeArgs& args) {
-  CheckOutNotAnInput(args.out, {args.object, args.grasps, args.gripper, args.limits});
+  CheckOutNotAnInput(args.out, {args.object, args.grasps.path, args.gripper, args.limits});
   const GripperSpec gripper = LoadGripperArg(args.gripper, args.limits);
   const ObjectModel object = LoadObjectArg(args.object, args.mass_kg, args.object_file.mass_properties, args.object_file.mesh_root);
-  const std::vector<Grasp> grasps = ReadGrasps(args.grasps, &gripper);
+  const std::vector<Grasp> grasps = LoadGraspArg(args.grasps, gripper);
   AnalysisOptions options;
   options.table_friction = args.table_friction;
   options.slide_directions = args.slide_directions;
@@ -58,8 +58,7 @@ void AddAnalyze(CLI::App& app, Runner& run) {
   cmd->add_option("--mass", args->mass_kg, "object mass [kg] (required for a bare mesh)")
       ->check(RangeCheck(ranges::kMassKg));
   AddObjectFileOptions(cmd, args->object_file);
-  cmd->add_option("--grasps", args->grasps, "graspscore.grasps/1 file (poses in the object frame)")
-      ->required();
+  AddGraspFileOptions(cmd, args->grasps);
   cmd->add_option("--gripper", args->gripper, GripperHelp());
   cmd->add_option("--limits", args->limits, "graspscore.limits/1 file from `graspscore calibrate`");
   cmd->add_option("--table-friction", args->table_friction,

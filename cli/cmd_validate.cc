@@ -20,7 +20,7 @@ struct ValidateArgs {
   ObjectFileArgs object_file;
   std::string object;
   std::optional<double> mass_kg;
-  std::string grasps;
+  GraspFileArgs grasps;
   std::string gripper;
   std::string tests = "lift,hold,slide";  // critical and diagonals on request
   int slide_directions = 8;
@@ -35,10 +35,10 @@ struct ValidateArgs {
 };
 
 int RunValidate(const ValidateArgs& args) {
-  CheckOutNotAnInput(args.out, {args.object, args.grasps, args.gripper, args.params, args.scene});
+  CheckOutNotAnInput(args.out, {args.object, args.grasps.path, args.gripper, args.params, args.scene});
   const GripperSpec gripper = LoadGripperArg(args.gripper, "");
   const ObjectModel object = LoadObjectArg(args.object, args.mass_kg, args.object_file.mass_properties, args.object_file.mesh_root);
-  const std::vector<Grasp> grasps = ReadGrasps(args.grasps, &gripper);
+  const std::vector<Grasp> grasps = LoadGraspArg(args.grasps, gripper);
   const std::vector<TestSpec> tests = MakeTests(ParseTests(args.tests, args.slide_directions, "--tests"));
   if (tests.empty()) ThrowInput("--tests", "", "names no test");
   const ValidatorParams params =
@@ -120,8 +120,7 @@ void AddValidate(CLI::App& app, Runner& run) {
   cmd->add_option("--mass", args->mass_kg, "object mass [kg] (required for a bare mesh)")
       ->check(RangeCheck(ranges::kMassKg));
   AddObjectFileOptions(cmd, args->object_file);
-  cmd->add_option("--grasps", args->grasps, "graspscore.grasps/1 file (poses in the object frame)")
-      ->required();
+  AddGraspFileOptions(cmd, args->grasps);
   cmd->add_option("--gripper", args->gripper, GripperHelp());
   cmd->add_option("--tests", args->tests, "comma-separated tests: lift, hold, slide, critical (the critical loads), diagonals (critical with the 12 diagonal couples); default lift,hold,slide");
   cmd->add_option("--slide-directions", args->slide_directions,

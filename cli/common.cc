@@ -5,6 +5,7 @@
 
 #include "analyzer/error.h"
 #include "analyzer/json_util.h"
+#include "analyzer/numpy_io.h"
 #include "analyzer/object_io.h"
 #include "mjcf/gripper_urdf.h"
 #include "mjcf/urdf.h"
@@ -93,6 +94,22 @@ std::string ObjectHelp() {
   return "object: a built-in name (" + names +
          "), a graspscore.object/1 JSON file, a mesh file (OBJ, STL, PLY, glTF; needs --mass) "
          "or a URDF";
+}
+
+void AddGraspFileOptions(CLI::App* cmd, GraspFileArgs& args) {
+  cmd->add_option("--grasps", args.path,
+                  "grasp file, poses in the object frame: graspscore.grasps/1 JSON, an ACRONYM .h5 (with its "
+                  "labels) or a .npy / .npz N x 4 x 4 pose array (with --frame)")
+      ->required();
+  std::string names;
+  for (const std::string& n : GripperFrameNames()) names += (names.empty() ? "" : ", ") + n;
+  cmd->add_option("--frame", args.frame,
+                  "gripper convention of a .npy / .npz pose array: " + names +
+                      " (analyzer/README.md, 'Grasp files'); required for those, refused for others");
+}
+
+std::vector<Grasp> LoadGraspArg(const GraspFileArgs& args, const GripperSpec& gripper) {
+  return ReadGrasps(args.path, &gripper, args.frame);
 }
 
 std::string GripperHelp() {

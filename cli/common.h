@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "analyzer/grasp.h"
 #include "analyzer/gripper.h"
 #include "analyzer/object.h"
 #include "analyzer/ranges.h"
@@ -32,6 +33,16 @@ GripperSpec LoadGripperArg(const std::string& gripper_path, const std::string& l
 
 // Help text listing the built-in objects.
 std::string ObjectHelp();
+
+// --grasps and --frame: a grasp file and, for a .npy / .npz pose array, its gripper convention.
+struct GraspFileArgs {
+  std::string path;
+  std::string frame;
+};
+void AddGraspFileOptions(CLI::App* cmd, GraspFileArgs& args);
+
+// The grasps of --grasps (ReadGrasps), widths checked against the gripper.
+std::vector<Grasp> LoadGraspArg(const GraspFileArgs& args, const GripperSpec& gripper);
 
 // Help text of --gripper: the built-in grippers, a spec file or a gripper URDF.
 std::string GripperHelp();

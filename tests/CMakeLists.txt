@@ -28,7 +28,8 @@ add_test(NAME MpiTest.TwoRanksWriteTheSingleProcessRecordsAndResumeAfterARankDie
                  ${PROJECT_BINARY_DIR}/mpi_test)
 set_tests_properties(MpiTest.TwoRanksWriteTheSingleProcessRecordsAndResumeAfterARankDies PROPERTIES TIMEOUT 900)
 
-# The ACRONYM tests write their own HDF5 files.
+# The ACRONYM and numpy tests write their own HDF5 and .npz (zlib) files.
 find_package(HDF5 REQUIRED COMPONENTS C)
-target_link_libraries(analyzer_tests PRIVATE HDF5::HDF5)
-target_link_libraries(cli_tests PRIVATE HDF5::HDF5)
+find_package(ZLIB REQUIRED)
+target_link_libraries(analyzer_tests PRIVATE HDF5::HDF5 ZLIB::ZLIB)
+target_link_libraries(cli_tests PRIVATE HDF5::HDF5 ZLIB::ZLIB)

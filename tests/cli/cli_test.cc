@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 
+#include <Eigen/Geometry>
 #include <array>
 #include <cstdio>
 #include <filesystem>
@@ -374,6 +375,7 @@ TEST(Cli, OutputsNeverReplaceInputsDirectoriesOrSpecialFiles) {
 }  // namespace
 
 #include "tests/analyzer/acronym_test_util.h"
+#include "tests/analyzer/numpy_test_util.h"
 
 namespace graspscore {
 namespace {
@@ -404,6 +406,31 @@ TEST(Cli, AnAcronymFileRoundTripsThroughAnalyzeAndValidateWithItsLabels) {
   const nlohmann::json analysis = nlohmann::json::parse(std::ifstream(dir / "analysis.json"));
   EXPECT_EQ(analysis["object"]["mass_properties"], "object_file");
   EXPECT_EQ(analysis["grasps"][1]["label"], false);
+  std::filesystem::remove_all(dir);
+}
+
+// A .npz of Panda hand poses (franka_description's frame) analyses and validates with the Panda
+// hand: --frame is required for a pose array, and with it the grasp through the box's middle
+// is read between the pads and held.
+TEST(Cli, ANumpyPoseArrayIsReadInTheFrameItNames) {
+  const std::filesystem::path dir = testing::TempDir("cli_numpy");
+  // The hand from above the 6 cm can (its top 12 cm up), pads 2 cm below its top.
+  Eigen::Matrix4d X = Eigen::Matrix4d::Identity();
+  X.block<3, 3>(0, 0) = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  X.block<3, 1>(0, 3) = Eigen::Vector3d(0, 0, 0.10 + 0.1034);
+  const std::vector<double> T = testing::PoseValues(std::vector<Eigen::Affine3d>{Eigen::Affine3d(X)});
+  const std::string npz = (dir / "poses.npz").string();
+  testing::WriteBytes(npz, testing::ZipBytes({{"poses.npy", testing::NpyBytes({1, 4, 4}, T)},
+                                              {"widths.npy", testing::NpyBytes({1}, {0.066})}}, true));
+  const std::string common = " --object can --gripper panda --grasps " + npz;
+  const Result no_frame = RunCli("analyze" + common + " --out " + (dir / "a.json").string());
+  EXPECT_EQ(no_frame.code, 2);
+  EXPECT_NE(no_frame.output.find("--frame"), std::string::npos) << no_frame.output;
+  const Result a = RunCli("analyze" + common + " --frame panda --out " + (dir / "a.json").string());
+  ASSERT_EQ(a.code, 0) << a.output;
+  const nlohmann::json analysis = nlohmann::json::parse(std::ifstream(dir / "a.json"));
+  EXPECT_EQ(analysis["gripper"]["name"], "panda");
+  EXPECT_TRUE(analysis["grasps"][0]["contacts"]["found"].get<bool>()) << analysis["grasps"][0].dump();
   std::filesystem::remove_all(dir);
 }
 
