@@ -28,7 +28,7 @@ struct AnalyzeArgs {
 int RunAnalyze(const AnalyzeArgs& args) {
   CheckOutNotAnInput(args.out, {args.object, args.grasps.path, args.gripper, args.limits});
   const GripperSpec gripper = LoadGripperArg(args.gripper, args.limits);
-  const ObjectModel object = LoadObjectArg(args.object, args.mass_kg, args.object_file.mass_properties, args.object_file.mesh_root);
+  const ObjectModel object = LoadObjectArg(args.object, args.mass_kg, args.object_file, OutputFolder(args.out));
   const std::vector<Grasp> grasps = LoadGraspArg(args.grasps, gripper);
   AnalysisOptions options;
   options.table_friction = args.table_friction;

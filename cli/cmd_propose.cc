@@ -26,7 +26,7 @@ struct ProposeArgs {
 int RunPropose(const ProposeArgs& args) {
   CheckOutNotAnInput(args.out, {args.object, args.gripper});
   const GripperSpec gripper = LoadGripperArg(args.gripper, "");
-  const ObjectModel object = LoadObjectArg(args.object, args.mass_kg, args.object_file.mass_properties, args.object_file.mesh_root);
+  const ObjectModel object = LoadObjectArg(args.object, args.mass_kg, args.object_file, OutputFolder(args.out));
   const Proposal proposal = ProposeGrasps(object, gripper, args.params);
   WriteGrasps(args.out, ProposalGrasps(proposal), object.name);
   std::cout << "proposed " << proposal.candidates.size() << " grasps on " << object.name

@@ -43,7 +43,7 @@ int RunRun(const RunArgs& args) {
   o.tests = ParseTests(args.tests, args.slide_directions, "--tests");
   o.resume = args.resume;
   o.threads = args.threads > 0 ? args.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  const ObjectModel object = LoadObjectArg(args.object, args.mass_kg, args.object_file.mass_properties, args.object_file.mesh_root);
+  const ObjectModel object = LoadObjectArg(args.object, args.mass_kg, args.object_file, args.out);
   int step = 0;
   o.log = [&](const std::string& s) {
     const bool sub = s.rfind("  ", 0) == 0 || s.rfind("warning", 0) == 0;

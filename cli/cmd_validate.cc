@@ -37,7 +37,7 @@ struct ValidateArgs {
 int RunValidate(const ValidateArgs& args) {
   CheckOutNotAnInput(args.out, {args.object, args.grasps.path, args.gripper, args.params, args.scene});
   const GripperSpec gripper = LoadGripperArg(args.gripper, "");
-  const ObjectModel object = LoadObjectArg(args.object, args.mass_kg, args.object_file.mass_properties, args.object_file.mesh_root);
+  const ObjectModel object = LoadObjectArg(args.object, args.mass_kg, args.object_file, OutputFolder(args.out));
   const std::vector<Grasp> grasps = LoadGraspArg(args.grasps, gripper);
   const std::vector<TestSpec> tests = MakeTests(ParseTests(args.tests, args.slide_directions, "--tests"));
   if (tests.empty()) ThrowInput("--tests", "", "names no test");

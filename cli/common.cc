@@ -2,6 +2,7 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <iostream>
 
 #include "analyzer/error.h"
 #include "analyzer/json_util.h"
@@ -12,12 +13,24 @@
 
 namespace graspscore::cli {
 
-ObjectModel LoadObjectArg(const std::string& spec, std::optional<double> mass_kg, const std::string& mass_properties,
-                          const std::string& mesh_root) {
+ObjectModel LoadObjectArg(const std::string& spec, std::optional<double> mass_kg, const ObjectFileArgs& file,
+                          const std::string& cache_dir) {
   if (mass_kg) CheckRange(*mass_kg, ranges::kMassKg, "--mass", "");
-  ObjectModel object = LoadAnyObject(spec, mass_kg, mesh_root);
-  if (mass_properties == "geometry") UseGeometryMassProperties(object);
+  ObjectModel object = LoadAnyObject(spec, mass_kg, file.mesh_root);
+  if (file.mass_properties == "geometry") UseGeometryMassProperties(object);
+  if (file.decompose) {
+    const size_t before = object.parts.size();
+    const std::vector<std::string> cached = DecomposeObject(object, file.decomposition, cache_dir);
+    std::cerr << "graspscore: " << object.name << ": " << before << " parts decomposed into " << object.parts.size()
+              << " convex parts" << (cached.empty() ? "" : " (cached in " + cached.front() + (cached.size() > 1 ? ", ..." : "") + ")")
+              << '\n';
+  }
   return object;
+}
+
+std::string OutputFolder(const std::string& out_file) {
+  const std::filesystem::path parent = std::filesystem::path(out_file).parent_path();
+  return parent.empty() ? "." : parent.string();
 }
 
 void AddObjectFileOptions(CLI::App* cmd, ObjectFileArgs& args) {
@@ -28,6 +41,18 @@ void AddObjectFileOptions(CLI::App* cmd, ObjectFileArgs& args) {
                   "inertia_kgm2, else the geometry; the default) or geometry (the collision geometry at "
                   "uniform density)")
       ->check(CLI::IsMember({"file", "geometry"}));
+  cmd->add_flag("--decompose", args.decompose,
+                "split each mesh into convex parts (HACD) before simulating it: a non-convex mesh (a cup, a bowl) is "
+                "otherwise its convex hull; the parts are cached beside the output (analyzer/README.md, 'Convex "
+                "decomposition')");
+  cmd->add_option("--decompose-concavity", args.decomposition.concavity,
+                  "largest concavity a convex part may keep, as a share of the mesh's largest extent (default 0.05)")
+      ->check(CLI::Range(0.0001, 0.9999));
+  cmd->add_option("--decompose-min-parts", args.decomposition.min_parts, "fewest parts HACD merges down to (default 1)")
+      ->check(CLI::Range(1, 1000));
+  cmd->add_option("--decompose-max-vertices", args.decomposition.max_hull_vertices,
+                  "vertices of each part's hull at most (default 64)")
+      ->check(CLI::Range(4, 1000));
 }
 
 GripperSpec LoadGripperArg(const std::string& gripper_path, const std::string& limits_path) {

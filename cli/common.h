@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "analyzer/decompose.h"
 #include "analyzer/grasp.h"
 #include "analyzer/gripper.h"
 #include "analyzer/object.h"
@@ -17,15 +18,23 @@ namespace graspscore::cli {
 // `mass_properties`: "file" (what the file states: a URDF's <inertial>, an object file's com_m
 // and inertia_kgm2; else the geometry) or "geometry" (the collision geometry at uniform density).
 // `mesh_root`: where an ACRONYM file's mesh is found ("": the file's folder).
-ObjectModel LoadObjectArg(const std::string& spec, std::optional<double> mass_kg,
-                          const std::string& mass_properties = "file", const std::string& mesh_root = "");
-
-// The object options besides --object and --mass: --mass-properties file|geometry, --mesh-root DIR.
+// The object options besides --object and --mass: --mass-properties file|geometry, --mesh-root
+// DIR, --decompose (with its HACD parameters).
 struct ObjectFileArgs {
   std::string mass_properties = "file";
   std::string mesh_root;
+  bool decompose = false;
+  DecompositionParams decomposition;
 };
 void AddObjectFileOptions(CLI::App* cmd, ObjectFileArgs& args);
+
+// The object of --object: LoadAnyObject, then the mass properties asked for, then (with
+// --decompose) its meshes as convex parts, cached in `cache_dir` (the output's folder).
+ObjectModel LoadObjectArg(const std::string& spec, std::optional<double> mass_kg, const ObjectFileArgs& file = {},
+                          const std::string& cache_dir = "");
+
+// The folder an output file goes into ("." for a bare name).
+std::string OutputFolder(const std::string& out_file);
 
 // Loads --gripper (LoadGripper: fetch by default, panda, a spec, a URDF) and applies --limits
 // when given.

@@ -8,11 +8,13 @@
 #include <fstream>
 
 #include "analyzer/analysis.h"
+#include "analyzer/decompose.h"
 #include "analyzer/object_io.h"
 #include "analyzer/proposer.h"
 #include "analyzer/torque.h"
 #include "mjcf/gripper_urdf.h"
 #include "mjcf/urdf.h"
+#include "tests/analyzer/test_util.h"
 #include "tests/mjcf/sim_test_util.h"
 
 namespace graspscore {
@@ -147,6 +149,43 @@ TEST_F(RolloutTest, ThePandaHandHoldsABoxAtItsComAndNotTheHammerAtItsHandleEnd) 
   if (end.outcome == Outcome::kRotated) {
     EXPECT_GT(end.max_rotation_rad, 10 * kDeg);
   }
+}
+
+// A cup given as one mesh is simulated as its convex hull, a solid cylinder: no grasp on its
+// rim (one pad inside the cup, one outside) is proposed, and one placed there cannot close. Its
+// convex decomposition (HACD) opens the cavity: the proposer finds rim grasps and the best of
+// them lifts and holds the cup.
+TEST_F(RolloutTest, ACupsRimCanBeGraspedOnlyOnceItIsDecomposedIntoConvexParts) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "graspscore_rollout_cup";
+  std::filesystem::create_directories(dir);
+  const TriangleMesh mesh = testing::CupMesh();
+  std::string obj;
+  for (const auto& v : mesh.vertices) obj += "v " + std::to_string(v.x()) + " " + std::to_string(v.y()) + " " + std::to_string(v.z()) + "\n";
+  for (const auto& f : mesh.faces) obj += "f " + std::to_string(f[0] + 1) + " " + std::to_string(f[1] + 1) + " " + std::to_string(f[2] + 1) + "\n";
+  std::ofstream(dir / "cup.obj") << obj;
+  const ObjectModel hull = LoadObject((dir / "cup.obj").string(), 0.1);
+  ObjectModel parts = hull;
+  DecomposeObject(parts, DecompositionParams{}, "");
+  // A rim grasp: its closing axis crosses the 5 mm wall (radius 45–50 mm) near the rim.
+  const auto rim_grasps = [](const ObjectModel& cup) {
+    ProposerParams pp;
+    pp.count = 60;
+    std::vector<Grasp> rim;
+    for (const Grasp& g : ProposalGrasps(ProposeGrasps(cup, DefaultGripperSpec(), pp))) {
+      const Eigen::Vector3d c = g.X_OG.translation();
+      if (g.width_m < 0.012 && std::hypot(c.x(), c.y()) > 0.04 && c.z() > 0.05) rim.push_back(g);
+    }
+    return rim;
+  };
+  EXPECT_TRUE(rim_grasps(hull).empty());
+  const std::vector<Grasp> rim = rim_grasps(parts);
+  ASSERT_FALSE(rim.empty());
+  const RolloutResult on_parts = ValidateGrasp(BuildScene(parts, DefaultGripperSpec(), SceneOptions{}), FullLength(), rim[0], {kLift})[0];
+  EXPECT_EQ(on_parts.outcome, Outcome::kStable) << OutcomeName(on_parts.outcome) << " " << on_parts.reason;
+  EXPECT_LT(on_parts.max_rotation_rad, 5 * kDeg);
+  const RolloutResult on_hull = ValidateGrasp(BuildScene(hull, DefaultGripperSpec(), SceneOptions{}), FullLength(), rim[0], {kLift})[0];
+  EXPECT_EQ(on_hull.outcome, Outcome::kInfeasible) << OutcomeName(on_hull.outcome) << " " << on_hull.reason;
+  std::filesystem::remove_all(dir);
 }
 
 // (c) A box too heavy for the grip: 20 kg at μ 0.3 needs 196 N of friction, the pads give

@@ -1,0 +1,154 @@
+#include "analyzer/decompose.h"
+
+#include <HACD/hacdHACD.h>
+
+#include <cstdint>
+#include <filesystem>
+#include <sstream>
+
+#include "analyzer/error.h"
+#include "analyzer/json_util.h"
+#include "analyzer/mass_properties.h"
+#include "analyzer/object_io.h"
+
+namespace graspscore {
+namespace {
+
+constexpr double kHacdScale = 1000.0;  // HACD works on coordinates normalised to 0–1000
+
+void CheckParams(const DecompositionParams& p, const std::string& where) {
+  if (!(p.concavity > 0 && p.concavity < 1))
+    ThrowInput(where, "decompose.concavity", "must be in (0, 1) (a share of the mesh's extent), got " + FormatNumber(p.concavity));
+  if (p.min_parts < 1 || p.min_parts > 1000)
+    ThrowInput(where, "decompose.min_parts", "must be in [1, 1000], got " + std::to_string(p.min_parts));
+  if (p.max_hull_vertices < 4 || p.max_hull_vertices > 1000)
+    ThrowInput(where, "decompose.max_hull_vertices", "must be in [4, 1000], got " + std::to_string(p.max_hull_vertices));
+}
+
+// FNV-1a over the mesh and the parameters: the cache key.
+std::string HashOf(const TriangleMesh& mesh, const DecompositionParams& p) {
+  uint64_t h = 1469598103934665603ull;
+  const auto add = [&h](const void* data, size_t n) {
+    const auto* b = static_cast<const unsigned char*>(data);
+    for (size_t i = 0; i < n; ++i) h = (h ^ b[i]) * 1099511628211ull;
+  };
+  for (const Eigen::Vector3d& v : mesh.vertices) add(v.data(), sizeof(double) * 3);
+  for (const Eigen::Vector3i& f : mesh.faces) add(f.data(), sizeof(int) * 3);
+  add(&p.concavity, sizeof p.concavity), add(&p.min_parts, sizeof p.min_parts);
+  add(&p.max_hull_vertices, sizeof p.max_hull_vertices);
+  std::ostringstream s;
+  s << std::hex << h;
+  return s.str();
+}
+
+std::string ObjText(const std::vector<TriangleMesh>& parts, const std::string& name) {
+  std::ostringstream s;
+  s.imbue(std::locale::classic());
+  s.precision(17);
+  s << "# convex parts of " << name << " (HACD; graspscore analyzer/decompose.h)\n";
+  size_t base = 1;
+  for (size_t i = 0; i < parts.size(); ++i) {
+    s << "o part" << i << '\n';
+    for (const Eigen::Vector3d& v : parts[i].vertices) s << "v " << v.x() << ' ' << v.y() << ' ' << v.z() << '\n';
+    for (const Eigen::Vector3i& f : parts[i].faces) s << "f " << base + f[0] << ' ' << base + f[1] << ' ' << base + f[2] << '\n';
+    base += parts[i].vertices.size();
+  }
+  return s.str();
+}
+
+// A hull HACD returns for a flat cluster (a planar patch, both sides) encloses nothing: its
+// neighbours cover the surface, so it is left out.
+bool HasVolume(const TriangleMesh& hull) {
+  try {
+    return std::abs(MeshMassProperties(hull, 1.0, "hull").mass_kg) > 1e-12;  // 1 mm³
+  } catch (const InputError&) {
+    return false;  // open or non-manifold: the two sides of a flat patch
+  }
+}
+
+}  // namespace
+
+std::vector<TriangleMesh> DecomposeMesh(const TriangleMesh& mesh, const DecompositionParams& params,
+                                        const std::string& where) {
+  CheckParams(params, where);
+  if (mesh.vertices.size() < 4 || mesh.faces.empty()) ThrowInput(where, "mesh", "has no volume to decompose");
+  std::vector<HACD::Vec3<HACD::Real>> points;
+  points.reserve(mesh.vertices.size());
+  for (const Eigen::Vector3d& v : mesh.vertices) points.emplace_back(v.x(), v.y(), v.z());
+  std::vector<HACD::Vec3<long>> triangles;
+  triangles.reserve(mesh.faces.size());
+  for (const Eigen::Vector3i& f : mesh.faces) triangles.emplace_back(f[0], f[1], f[2]);
+  HACD::HACD hacd;
+  hacd.SetPoints(points.data());
+  hacd.SetNPoints(points.size());
+  hacd.SetTriangles(triangles.data());
+  hacd.SetNTriangles(triangles.size());
+  hacd.SetCompacityWeight(0.1);
+  hacd.SetVolumeWeight(0.0);
+  hacd.SetScaleFactor(kHacdScale);
+  hacd.SetNClusters(static_cast<size_t>(params.min_parts));
+  hacd.SetNVerticesPerCH(static_cast<size_t>(params.max_hull_vertices));
+  hacd.SetConcavity(params.concavity * kHacdScale);
+  hacd.SetAddExtraDistPoints(true);
+  hacd.SetAddNeighboursDistPoints(false);
+  hacd.SetAddFacesPoints(true);
+  if (!hacd.Compute()) ThrowInput(where, "mesh", "HACD could not decompose it");
+  std::vector<TriangleMesh> parts;
+  for (size_t c = 0; c < hacd.GetNClusters(); ++c) {
+    std::vector<HACD::Vec3<HACD::Real>> p(hacd.GetNPointsCH(c));
+    std::vector<HACD::Vec3<long>> t(hacd.GetNTrianglesCH(c));
+    if (p.size() < 4 || t.size() < 4 || !hacd.GetCH(c, p.data(), t.data())) continue;  // a flat cluster has no hull
+    TriangleMesh part;
+    for (const auto& v : p) part.vertices.emplace_back(v.X(), v.Y(), v.Z());
+    for (const auto& f : t) part.faces.emplace_back(static_cast<int>(f.X()), static_cast<int>(f.Y()), static_cast<int>(f.Z()));
+    if (HasVolume(part)) parts.push_back(std::move(part));
+  }
+  if (parts.empty()) ThrowInput(where, "mesh", "HACD found no part with a volume");
+  return parts;
+}
+
+std::vector<std::string> DecomposeObject(ObjectModel& object, const DecompositionParams& params,
+                                         const std::string& cache_dir) {
+  const std::string where = object.source.empty() ? "object '" + object.name + "'" : object.source;
+  CheckParams(params, where);
+  std::vector<Part> parts;
+  std::vector<std::string> files;
+  for (size_t i = 0; i < object.parts.size(); ++i) {
+    const Part& p = object.parts[i];
+    if (p.shape != Shape::kMesh) {
+      parts.push_back(p);
+      continue;
+    }
+    const std::string part_where = where + ": parts[" + std::to_string(i) + "]";
+    std::vector<TriangleMesh> hulls;
+    std::string cache;
+    if (!cache_dir.empty()) {
+      CreateOutputDir(cache_dir, "cache");
+      cache = (std::filesystem::path(cache_dir) / (object.name + "_" + std::to_string(i) + ".hacd-" + HashOf(p.mesh, params) + ".obj")).string();
+      std::error_code ec;
+      if (std::filesystem::is_regular_file(cache, ec)) hulls = ReadMeshFile(cache);
+    }
+    if (hulls.empty()) {
+      hulls = DecomposeMesh(p.mesh, params, part_where);
+      if (!cache.empty()) WriteFileAtomically(cache, ObjText(hulls, object.name + " " + part_where), "cache");
+    }
+    if (!cache.empty()) files.push_back(cache);
+    // The part's mass properties, shared out by the hulls' volumes (the object's stay the mesh's).
+    double total = 0;
+    for (const TriangleMesh& h : hulls) total += MeshMassProperties(h, 1.0, part_where).mass_kg;
+    for (size_t k = 0; k < hulls.size(); ++k) {
+      Part q = p;
+      q.name = p.name + "_c" + std::to_string(k);
+      q.mesh = std::move(hulls[k]);
+      const MassProperties h = MeshMassProperties(q.mesh, 1.0, part_where);
+      q.props_O = Transformed(h, p.X_OP);
+      q.props_O.mass_kg = total > 0 ? p.props_O.mass_kg * h.mass_kg / total : 0;
+      q.props_O.inertia_kgm2 *= total > 0 ? p.props_O.mass_kg / total : 0;
+      parts.push_back(std::move(q));
+    }
+  }
+  object.parts = std::move(parts);
+  return files;
+}
+
+}  // namespace graspscore

@@ -1,0 +1,33 @@
+// Convex decomposition of a non-convex mesh (HACD, Debian's libbullet-extras-dev): MuJoCo
+// collides with each mesh's convex hull, so a cup or a bowl given as one mesh must come as
+// convex parts for its rim or handle to be graspable.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "analyzer/object.h"
+
+namespace graspscore {
+
+struct DecompositionParams {
+  double concavity = 0.05;   // largest concavity a part may keep, a share of the mesh's largest extent
+  int min_parts = 1;         // HACD merges down to no fewer parts than this
+  int max_hull_vertices = 64;  // vertices of each part's hull at most
+};
+
+// HACD's approximate convex decomposition of a closed triangle mesh: each part is the convex
+// hull of a cluster of its triangles, in the mesh's frame. InputError (naming `where`) for an
+// empty mesh or bad parameters.
+std::vector<TriangleMesh> DecomposeMesh(const TriangleMesh& mesh, const DecompositionParams& params,
+                                        const std::string& where);
+
+// Replaces each mesh part of the object by its convex parts, keeping the mass properties and
+// the resting pose (those of the mesh as given). The parts are cached in `cache_dir` as an OBJ
+// (one `o` group per part) named after the object and a hash of the mesh and the parameters,
+// and read from there when present; "" computes them without a cache. Returns the cache files
+// used or written.
+std::vector<std::string> DecomposeObject(ObjectModel& object, const DecompositionParams& params,
+                                         const std::string& cache_dir);
+
+}  // namespace graspscore
