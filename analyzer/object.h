@@ -66,7 +66,8 @@ struct ObjectModel {
   std::string name;
   std::string source;                 // file it came from, or "builtin:<name>"
   double friction = 0.8;              // object surface sliding friction (gripper pads) [-]
-  std::vector<Part> parts;
+  std::vector<Part> parts;             // the collision geometry
+  std::vector<Part> visuals;           // what renders draw instead when given (a URDF's <visual>); no mass
   MassProperties props_O;             // total, in O
   MassSource mass_source = MassSource::kGeometry;   // what props_O came from
   std::optional<GivenMassProperties> given;          // what the file states (used unless geometry is asked for)

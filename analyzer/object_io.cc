@@ -32,7 +32,18 @@ constexpr double kPi = std::numbers::pi;
 struct NamedMesh {
   std::string name;
   TriangleMesh mesh;
+  std::optional<std::array<float, 4>> rgba;  // its material's diffuse colour
 };
+
+// A mesh's material diffuse colour (and opacity), when the file gives one.
+std::optional<std::array<float, 4>> DiffuseColour(const aiScene* scene, const aiMesh* m) {
+  if (m->mMaterialIndex >= scene->mNumMaterials) return std::nullopt;
+  aiColor4D c;
+  if (scene->mMaterials[m->mMaterialIndex]->Get(AI_MATKEY_COLOR_DIFFUSE, c) != AI_SUCCESS) return std::nullopt;
+  float opacity = 1.0f;
+  scene->mMaterials[m->mMaterialIndex]->Get(AI_MATKEY_OPACITY, opacity);
+  return std::array<float, 4>{c.r, c.g, c.b, std::clamp(opacity, 0.0f, 1.0f)};
+}
 
 std::string Indexed(const std::string& field, size_t i) {
   return field + "[" + std::to_string(i) + "]";
@@ -148,7 +159,7 @@ std::vector<NamedMesh> ReadNamedMeshes(const std::string& path) {
       auto it = std::find_if(out.begin(), out.end(),
                              [&](const NamedMesh& nm) { return nm.name == name; });
       if (it == out.end()) {
-        out.push_back({name, {}});
+        out.push_back({name, {}, DiffuseColour(scene, m)});
         welds.emplace_back();
         it = out.end() - 1;
       }
@@ -359,6 +370,12 @@ ObjectModel ObjectFromJson(const json& j, const std::string& where, const std::s
   return object;
 }
 
+std::vector<ColouredMesh> ReadColouredMeshFile(const std::string& path) {
+  std::vector<ColouredMesh> meshes;
+  for (NamedMesh& nm : ReadNamedMeshes(path)) meshes.push_back({std::move(nm.mesh), nm.rgba});
+  return meshes;
+}
+
 std::vector<TriangleMesh> ReadMeshFile(const std::string& path) {
   std::vector<TriangleMesh> meshes;
   for (NamedMesh& nm : ReadNamedMeshes(path)) meshes.push_back(std::move(nm.mesh));
@@ -402,7 +419,7 @@ void FinishObject(ObjectModel& object, std::optional<double> mass_kg, const std:
       p.mass_kg = *mass_kg;
     }
     CheckRange(p.mass_kg, ranges::kMassKg, where, g.field + ".mass");
-    for (int k = 0; k < 3; ++k) CheckRange(p.com_m[k], ranges::kPositionM, where, g.field + ".com");
+    CheckVec(p.com_m, ranges::kPositionM, where, g.field + ".com");
     CheckInertia(p.inertia_kgm2, where, g.field + ".inertia");
     object.props_O = p;
     object.mass_source = g.source;

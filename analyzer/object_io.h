@@ -43,4 +43,13 @@ ObjectModel ObjectFromJson(const nlohmann::json& j, const std::string& where,
 // merged, and vertices at equal positions are shared. Throws InputError naming the file.
 std::vector<TriangleMesh> ReadMeshFile(const std::string& path);
 
+// A mesh of a file with its material's diffuse colour (RGBA) when the file gives one.
+struct ColouredMesh {
+  TriangleMesh mesh;
+  std::optional<std::array<float, 4>> rgba;
+};
+
+// ReadMeshFile with each mesh's colour (for drawing: a URDF's visual meshes).
+std::vector<ColouredMesh> ReadColouredMeshFile(const std::string& path);
+
 }  // namespace graspscore

@@ -30,6 +30,7 @@ struct ReportArgs {
   std::string pad_model;
   std::uint64_t seed = 0;
   bool no_images = false;
+  bool collision_parts = false;
   int width = 640;
   int height = 480;
   int max_glyphs = 30;
@@ -54,6 +55,7 @@ int RunReport(const ReportArgs& args) {
   o.report.max_glyphs = args.max_glyphs;
   o.report.filmstrips = args.filmstrips;
   o.report.images = !args.no_images;
+  o.report.render.collision_parts = args.collision_parts;
   o.out_dir = args.out;
   o.warn = [](const std::string& w) { std::cerr << "graspscore: warning: " << w << '\n'; };
   const ReportSummary summary = WriteReportFromFiles(o);
@@ -88,6 +90,8 @@ void AddReport(CLI::App& app, Runner& run) {
   cmd->add_option("--seed", args->seed, "pose-noise seed of the rollouts (default 0)")
       ->check(SeedCheck());
   cmd->add_flag("--no-images", args->no_images, "write the report without rendering");
+  cmd->add_flag("--collision-parts", args->collision_parts,
+                "draw the object's collision parts (what the simulation sees) instead of its visual meshes");
   cmd->add_option("--width", args->width, "image width [px] (default 640)")->check(CLI::Range(64, 4096));
   cmd->add_option("--height", args->height, "image height [px] (default 480)")->check(CLI::Range(64, 4096));
   cmd->add_option("--max-glyphs", args->max_glyphs, "grasps drawn per image (default 30)")

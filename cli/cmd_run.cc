@@ -29,6 +29,7 @@ struct RunArgs {
   int slide_directions = 8;
   int threads = 0;
   bool resume = false;
+  bool collision_parts = false;
   std::string out = "graspscore-report";
 };
 
@@ -42,6 +43,7 @@ int RunRun(const RunArgs& args) {
   o.scene.pad.model = PadModelFromName(args.pad_model, "--pad-model", "");
   o.tests = ParseTests(args.tests, args.slide_directions, "--tests");
   o.resume = args.resume;
+  o.collision_parts = args.collision_parts;
   o.threads = args.threads > 0 ? args.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   const ObjectModel object = LoadObjectArg(args.object, args.mass_kg, args.object_file, args.out);
   int step = 0;
@@ -106,6 +108,8 @@ void AddRun(CLI::App& app, Runner& run) {
       ->check(CLI::Range(1, 360));
   cmd->add_option("--threads", args->threads, "rollout threads (default: all cores)")
       ->check(CLI::Range(1, 1024));
+  cmd->add_flag("--collision-parts", args->collision_parts,
+                "the report draws the object's collision parts (what the simulation sees) instead of its visual meshes");
   cmd->add_flag("--resume", args->resume,
                 "keep the rollouts already in the output folder (same object, grasps and tests) and run only the missing ones");
   cmd->add_option("--out", args->out, "output folder (default ./graspscore-report)");

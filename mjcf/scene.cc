@@ -98,7 +98,7 @@ void CheckMeshPart(const Part& p, const std::string& where, const std::string& f
                    " m³): not a closed surface?");
 }
 
-std::string GeomXml(const Part& p, const std::string& name, const ObjectModel& object) {
+std::string GeomXml(const Part& p, const std::string& name, const ObjectModel& object, int group, bool collides) {
   double pos[3], quat[4];
   PoseToPosQuat(p.X_OP, pos, quat);
   std::string s = "      <geom name=\"" + name + "\" pos=\"" + Nums({pos[0], pos[1], pos[2]}) +
@@ -111,8 +111,9 @@ std::string GeomXml(const Part& p, const std::string& name, const ObjectModel& o
     case Shape::kSphere: s += " type=\"sphere\" size=\"" + Num(z[0]) + "\""; break;
     case Shape::kMesh: s += " type=\"mesh\" mesh=\"" + name + "\""; break;
   }
-  s += " contype=\"4\" conaffinity=\"3\" condim=\"3\" priority=\"0\" friction=\"" +
-       Nums({object.friction, 0.005, 0.0001}) + "\" rgba=\"" +
+  s += " group=\"" + std::to_string(group) + "\"";
+  s += collides ? " contype=\"4\" conaffinity=\"3\"" : " contype=\"0\" conaffinity=\"0\"";
+  s += " condim=\"3\" priority=\"0\" friction=\"" + Nums({object.friction, 0.005, 0.0001}) + "\" rgba=\"" +
        Nums({p.rgba[0], p.rgba[1], p.rgba[2], p.rgba[3]}) + "\"/>\n";
   return s;
 }
@@ -283,11 +284,11 @@ void CheckOptions(const SceneOptions& o) {
   CheckFields(o, SceneFields(), where);
 }
 
-// Largest distance from the object's origin to any point of its geoms [m].
+// Largest distance from the object's origin to any point of its collision geoms [m].
 double ObjectRadius(const mjModel* m, const SceneIds& ids) {
   double r = 0;
   for (int g = ids.object_geom_begin; g < ids.object_geom_end; ++g)
-    r = std::max(r, mju_norm3(m->geom_pos + 3 * g) + m->geom_rbound[g]);
+    if (m->geom_contype[g] != 0) r = std::max(r, mju_norm3(m->geom_pos + 3 * g) + m->geom_rbound[g]);
   return r;
 }
 
@@ -387,14 +388,14 @@ std::map<std::string, std::string> ComposeSceneFiles(const ObjectModel& object,
   files["table.xml"] = WithObstacles(ReadTextFile(std::filesystem::path(DataDir()) / "mjcf" / "table.xml"),
                                      obstacles, where);
 
+  // Collision parts; with visuals (drawn instead, never colliding) they go to group 3, which
+  // renders hide unless asked for the collision parts.
   std::string assets, geoms;
-  for (size_t i = 0; i < object.parts.size(); ++i) {
-    const Part& p = object.parts[i];
-    const std::string field = "parts[" + std::to_string(i) + "]";
-    const std::string name = "p" + std::to_string(i) + (p.name.empty() ? "" : "_" + SafeName(p.name));
+  const int collision_group = object.visuals.empty() ? 0 : kCollisionPartsGroup;
+  const auto add = [&](const Part& p, const std::string& name, const std::string& field, bool visual) {
     if (!p.X_OP.matrix().allFinite()) ThrowInput(where, field + ".pose", "must be finite");
     if (p.shape == Shape::kMesh) {
-      CheckMeshPart(p, where, field);
+      if (!visual) CheckMeshPart(p, where, field);
       const std::string file = "object_" + name + ".stl";
       files[file] = BinaryStl(p.mesh, SignedVolume(p.mesh) < 0);
       assets += "    <mesh name=\"" + name + "\" file=\"" + file + "\"/>\n";
@@ -405,7 +406,15 @@ std::map<std::string, std::string> ComposeSceneFiles(const ObjectModel& object,
           ThrowInput(where, field + ".size[" + std::to_string(k) + "]",
                      "must be > 0 m, got " + FormatNumber(p.size_m[k]));
     }
-    geoms += GeomXml(p, name, object);
+    geoms += GeomXml(p, name, object, visual ? kVisualGroup : collision_group, !visual);
+  };
+  for (size_t i = 0; i < object.parts.size(); ++i) {
+    const Part& p = object.parts[i];
+    add(p, "p" + std::to_string(i) + (p.name.empty() ? "" : "_" + SafeName(p.name)), "parts[" + std::to_string(i) + "]", false);
+  }
+  for (size_t i = 0; i < object.visuals.size(); ++i) {
+    const Part& p = object.visuals[i];
+    add(p, "v" + std::to_string(i) + (p.name.empty() ? "" : "_" + SafeName(p.name)), "visuals[" + std::to_string(i) + "]", true);
   }
 
   double pos[3], quat[4];
@@ -490,6 +499,29 @@ void ResetToSettled(const Scene& scene, mjData* d) {
   mj_forward(m, d);
 }
 
+RestResult StepUntilAtRest(const mjModel* m, const mjData* d, int body, const SceneOptions& options, double radius_m,
+                           int min_steps, int max_steps, const std::function<void()>& step) {
+  const double dt = m->opt.timestep;
+  const int window = std::max(1, static_cast<int>(std::ceil(options.rest_duration_s / dt)));
+  const double rest_move = options.rest_speed_mps * window * dt;
+  RestResult r;
+  Pose X_start = BodyPose(d, body);
+  while (r.steps < max_steps && DataWarningCount(d) == 0) {
+    step();
+    ++r.steps;
+    if (r.steps % window != 0) continue;
+    const Pose X_now = BodyPose(d, body);
+    const double moved = (X_now.translation() - X_start.translation()).norm() +
+                         radius_m * RotationAngle(X_start.linear(), X_now.linear());
+    X_start = X_now;
+    if (r.steps >= min_steps && moved < rest_move) {
+      r.at_rest = true;
+      break;
+    }
+  }
+  return r;
+}
+
 Scene BuildScene(const ObjectModel& object, const GripperSpec& gripper,
                  const SceneOptions& options, const std::vector<Obstacle>& obstacles) {
   const std::map<std::string, std::string> files = ComposeSceneFiles(object, gripper, options, obstacles);
@@ -518,34 +550,18 @@ Scene BuildScene(const ObjectModel& object, const GripperSpec& gripper,
   SetHandPose(scene, d, X_park);
   SetFingerOpening(scene, d, gripper.max_opening_m);
   CompensateHandGravity(scene, d);
-  // At rest: over each window of rest_duration_s, no point of the object moved farther than
-  // rest_speed_mps · rest_duration_s. (Displacement, not speed: mesh parts on the plane can
-  // chatter at the step rate with a nonzero speed and no net motion.)
-  const double radius = ObjectRadius(m, scene.ids);
   const int min_steps = static_cast<int>(std::ceil(options.settle_min_time_s / options.timestep_s));
   const int max_steps = static_cast<int>(std::ceil(options.settle_max_time_s / options.timestep_s));
-  const int window = std::max(1, static_cast<int>(std::ceil(options.rest_duration_s / options.timestep_s)));
-  const double rest_move = options.rest_speed_mps * window * options.timestep_s;
   mj_forward(m, d);
-  Pose X_start = BodyPose(d, scene.ids.object_body);
-  int step = 0;
+  RestResult rest;
   try {
-    for (; step < max_steps && DataWarningCount(d) == 0; ++step) {
-      mj_step(m, d);
-      if ((step + 1) % window != 0) continue;
-      const Pose X_now = BodyPose(d, scene.ids.object_body);
-      const double moved = (X_now.translation() - X_start.translation()).norm() +
-                           radius * RotationAngle(X_start.linear(), X_now.linear());
-      X_start = X_now;
-      if (step + 1 >= min_steps && moved < rest_move) {
-        scene.settled = true;
-        ++step;
-        break;
-      }
-    }
+    rest = StepUntilAtRest(m, d, scene.ids.object_body, options, ObjectRadius(m, scene.ids), min_steps, max_steps,
+                           [&] { mj_step(m, d); });
   } catch (const MujocoError& e) {
     throw MujocoError("settling " + where + " on the table: " + e.what());
   }
+  scene.settled = rest.at_rest;
+  const int step = rest.steps;
   if (DataWarningCount(d) > 0)
     throw MujocoError("settling " + where + " on the table: MuJoCo warned: " +
                       DataWarningText(d) + " (" + LastMujocoWarning() + ")");

@@ -4,6 +4,7 @@
 
 #include <mujoco/mujoco.h>
 
+#include <functional>
 #include <map>
 #include <nlohmann/json_fwd.hpp>
 #include <string>
@@ -125,8 +126,24 @@ std::map<std::string, std::string> ComposeSceneFiles(const ObjectModel& object,
 // Name of the scene's main file in ComposeSceneFiles' map.
 inline constexpr const char* kSceneFileName = "scene.xml";
 
+// Geom groups of an object that has visuals (a URDF's <visual>): the visuals (drawn, never
+// colliding) and its collision parts (renders hide them unless asked to draw them).
+inline constexpr int kVisualGroup = 1;
+inline constexpr int kCollisionPartsGroup = 3;
+
 // Pose of body `body` in the world from d (after mj_kinematics/mj_forward/mj_step).
 Pose BodyPose(const mjData* d, int body);
+
+// Steps with `step` until body `body` is at rest: over a window of options.rest_duration_s no
+// point `radius_m` from its origin moved farther than options.rest_speed_mps times the window
+// (displacement, not speed: mesh parts on a plane chatter at the step rate with no net
+// motion); after min_steps, at most max_steps, and stopping at a MuJoCo warning.
+struct RestResult {
+  int steps = 0;
+  bool at_rest = false;
+};
+RestResult StepUntilAtRest(const mjModel* m, const mjData* d, int body, const SceneOptions& options, double radius_m,
+                           int min_steps, int max_steps, const std::function<void()>& step);
 
 // Pose as MuJoCo's (pos, quat w x y z).
 void PoseToPosQuat(const Pose& X, double pos[3], double quat[4]);

@@ -129,6 +129,65 @@ urdf::ModelInterfaceSharedPtr ReadUrdfModel(const std::string& path, std::string
   return model;
 }
 
+namespace {
+
+// The parts of one URDF geometry at X_OC: a primitive as it is, a mesh file as one part per
+// mesh of the file (each `o` group of an OBJ), scaled; density 1000 (scaled to the total mass
+// later). A visual's parts are coloured: a mesh in its file's colour, else the <material>'s.
+std::vector<Part> PartsOf(const urdf::GeometrySharedPtr& geometry, const Pose& X_OC, const std::string& name,
+                          const std::filesystem::path& dir, const std::string& where, const std::string& field,
+                          bool visual = false, const urdf::MaterialSharedPtr& material = nullptr) {
+  if (!geometry) ThrowInput(where, field + ".geometry", "missing");
+  Part part;
+  part.X_OP = X_OC;
+  part.density_kgm3 = 1000.0;  // uniform; scaled to the total mass
+  part.name = name;
+  if (visual && material) part.rgba = {material->color.r, material->color.g, material->color.b, material->color.a};
+  switch (geometry->type) {
+    case urdf::Geometry::BOX: {
+      const auto& b = static_cast<const urdf::Box&>(*geometry);
+      part.shape = Shape::kBox;
+      part.size_m = 0.5 * Eigen::Vector3d(b.dim.x, b.dim.y, b.dim.z);
+      return {part};
+    }
+    case urdf::Geometry::CYLINDER: {
+      const auto& y = static_cast<const urdf::Cylinder&>(*geometry);
+      part.shape = Shape::kCylinder;
+      part.size_m = Eigen::Vector3d(y.radius, 0.5 * y.length, 0);
+      return {part};
+    }
+    case urdf::Geometry::SPHERE: {
+      part.shape = Shape::kSphere;
+      part.size_m = Eigen::Vector3d(static_cast<const urdf::Sphere&>(*geometry).radius, 0, 0);
+      return {part};
+    }
+    case urdf::Geometry::MESH:
+      break;
+  }
+  const auto& mesh = static_cast<const urdf::Mesh&>(*geometry);
+  const std::filesystem::path file = ResolveUrdfMesh(mesh.filename, dir);
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(file, ec))
+    ThrowInput(where, field + ".geometry.mesh.filename",
+               "no such mesh file: " + file.string() + " (from \"" + mesh.filename + "\")");
+  const Eigen::Vector3d scale(mesh.scale.x, mesh.scale.y, mesh.scale.z);
+  if (!(scale.array() > 0).all()) ThrowInput(where, field + ".geometry.mesh.scale", "must be > 0 on every axis");
+  std::vector<Part> parts;
+  std::vector<ColouredMesh> meshes = ReadColouredMeshFile(file.string());
+  for (size_t k = 0; k < meshes.size(); ++k) {
+    Part p = part;
+    p.name = part.name + "_hull" + std::to_string(k);
+    p.shape = Shape::kMesh;
+    for (Eigen::Vector3d& v : meshes[k].mesh.vertices) v = v.cwiseProduct(scale);
+    p.mesh = std::move(meshes[k].mesh);
+    if (visual && meshes[k].rgba) p.rgba = *meshes[k].rgba;
+    parts.push_back(std::move(p));
+  }
+  return parts;
+}
+
+}  // namespace
+
 ObjectModel LoadUrdfObject(const std::string& path, std::optional<double> mass_kg) {
   std::string xml;
   const urdf::ModelInterfaceSharedPtr model = ReadUrdfModel(path, &xml);
@@ -156,58 +215,19 @@ ObjectModel LoadUrdfObject(const std::string& path, std::optional<double> mass_k
   }
 
   for (size_t c = 0; c < link->collision_array.size(); ++c) {
-    const urdf::CollisionSharedPtr& col = link->collision_array[c];
+    const urdf::Collision& col = *link->collision_array[c];
     const std::string field = "collision[" + std::to_string(c) + "]";
-    if (!col->geometry) ThrowInput(where, field + ".geometry", "missing");
-    const Pose X_OC = UrdfPose(col->origin);
-    Part part;
-    part.X_OP = X_OC;
-    part.density_kgm3 = 1000.0;  // uniform; scaled to the total mass below
-    part.name = col->name.empty() ? "collision" + std::to_string(c) : col->name;
-    switch (col->geometry->type) {
-      case urdf::Geometry::BOX: {
-        const auto& b = static_cast<const urdf::Box&>(*col->geometry);
-        part.shape = Shape::kBox;
-        part.size_m = 0.5 * Eigen::Vector3d(b.dim.x, b.dim.y, b.dim.z);
-        object.parts.push_back(part);
-        break;
-      }
-      case urdf::Geometry::CYLINDER: {
-        const auto& y = static_cast<const urdf::Cylinder&>(*col->geometry);
-        part.shape = Shape::kCylinder;
-        part.size_m = Eigen::Vector3d(y.radius, 0.5 * y.length, 0);
-        object.parts.push_back(part);
-        break;
-      }
-      case urdf::Geometry::SPHERE: {
-        const auto& s = static_cast<const urdf::Sphere&>(*col->geometry);
-        part.shape = Shape::kSphere;
-        part.size_m = Eigen::Vector3d(s.radius, 0, 0);
-        object.parts.push_back(part);
-        break;
-      }
-      case urdf::Geometry::MESH: {
-        const auto& mesh = static_cast<const urdf::Mesh&>(*col->geometry);
-        const std::filesystem::path file = ResolveUrdfMesh(mesh.filename, dir);
-        std::error_code ec;
-        if (!std::filesystem::is_regular_file(file, ec))
-          ThrowInput(where, field + ".geometry.mesh.filename",
-                     "no such mesh file: " + file.string() + " (from \"" + mesh.filename + "\")");
-        const Eigen::Vector3d scale(mesh.scale.x, mesh.scale.y, mesh.scale.z);
-        if (!(scale.array() > 0).all())
-          ThrowInput(where, field + ".geometry.mesh.scale", "must be > 0 on every axis");
-        std::vector<TriangleMesh> meshes = ReadMeshFile(file.string());
-        for (size_t k = 0; k < meshes.size(); ++k) {
-          Part p = part;
-          p.name = part.name + "_hull" + std::to_string(k);
-          p.shape = Shape::kMesh;
-          for (Eigen::Vector3d& v : meshes[k].vertices) v = v.cwiseProduct(scale);
-          p.mesh = std::move(meshes[k]);
-          object.parts.push_back(std::move(p));
-        }
-        break;
-      }
-    }
+    for (Part& p : PartsOf(col.geometry, UrdfPose(col.origin), col.name.empty() ? "collision" + std::to_string(c) : col.name,
+                           dir, where, field))
+      object.parts.push_back(std::move(p));
+  }
+  // What renders draw: the visual geometry, in its material's colour unless its mesh file has one.
+  for (size_t v = 0; v < link->visual_array.size(); ++v) {
+    const urdf::Visual& vis = *link->visual_array[v];
+    const std::string field = "visual[" + std::to_string(v) + "]";
+    for (Part& p : PartsOf(vis.geometry, UrdfPose(vis.origin), vis.name.empty() ? "visual" + std::to_string(v) : vis.name,
+                           dir, where, field, true, vis.material))
+      object.visuals.push_back(std::move(p));
   }
 
   std::optional<double> mass = mass_kg;

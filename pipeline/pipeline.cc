@@ -146,7 +146,9 @@ PipelineResult RunPipeline(const ObjectModel& object, const PipelineOptions& o, 
     ri.validator = &o.validator;
     ri.seed = o.seed;
     ri.notes = r.notes;
-    r.report = WriteReport(ri, ReportOptions{}, out_dir);
+    ReportOptions ro;
+    ro.render.collision_parts = o.collision_parts;
+    r.report = WriteReport(ri, ro, out_dir);
   }
   r.wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
   return r;

@@ -35,6 +35,7 @@ struct PipelineOptions {
   bool resume = false;     // keep the rollouts already in DIR/rollouts.jsonl, run the rest
   bool calibrate = true;   // fit the limits on this object's rollouts (DIR/limits.json)
   bool report = true;      // write DIR/index.html
+  bool collision_parts = false;  // ... drawing the object's collision parts instead of its visuals
   int min_examples_per_class = 5;  // calibrate only with this many stable and unstable examples
   CalibrationParams calibration;   // folds are capped at 1 for one object
   std::function<void(const std::string&)> log;          // one line per step and warning

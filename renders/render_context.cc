@@ -1,5 +1,7 @@
 #include "renders/render_context.h"
 
+#include "mjcf/scene.h"
+
 #include <GL/osmesa.h>
 #include <GL/glext.h>
 
@@ -286,6 +288,9 @@ Image RenderContext::Render(const mjModel* m, mjData* d, const FreeCamera& camer
   mjvOption opt;
   mjv_defaultOption(&opt);
   for (int g = 0; g < mjNGROUP; ++g) opt.sitegroup[g] = 0;
+  // An object's visual geometry, or its collision parts (mjcf/scene.h).
+  opt.geomgroup[kVisualGroup] = settings_.collision_parts ? 0 : 1;
+  opt.geomgroup[kCollisionPartsGroup] = settings_.collision_parts ? 1 : 0;
   mjvCamera cam = MujocoCamera(camera);
   mjv_updateScene(&view, d, &opt, nullptr, &cam, mjCAT_ALL, &scn_);
   ApplyGeomEdits(*m, edits, scn_);

@@ -34,6 +34,7 @@ struct RenderSettings {
   double fovy_deg = 45.0;        // vertical field of view of every free camera [deg]
   double shadow_clip_m = 1.0;    // shadows are computed within this distance of the target [m]
   std::array<float, 3> background{0.957f, 0.957f, 0.957f};  // colour where nothing is drawn
+  bool collision_parts = false;  // an object with visuals: draw its collision parts instead
 };
 
 // A MuJoCo free camera: it looks at `lookat` from `distance_m` away, from the direction given

@@ -5,6 +5,7 @@
 #include <Eigen/Geometry>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "analyzer/analysis.h"
@@ -12,6 +13,7 @@
 #include "analyzer/object_io.h"
 #include "mjcf/mj_util.h"
 #include "mjcf/scene.h"
+#include "mjcf/urdf.h"
 #include "renders/image.h"
 #include "renders/render_context.h"
 #include "renders/views.h"
@@ -213,6 +215,41 @@ TEST_F(RenderTest, GlyphsAreDrawnInTheirClassColoursWhereTheyProject) {
   const auto c0 = PixelAt(bare, Project(camera, context_->settings(),
                                         X_WG0 * Eigen::Vector3d(shape.finger_back_x_m - 0.5 * shape.stem_length_m, 0, 0)));
   EXPECT_LT(Similarity(c0, GraspClassColour(GraspClass::kBoth)), 0.9);
+}
+
+// A URDF object is drawn with its visual geometry in its material's colour; asked for the
+// collision parts, the renders show those instead (in the parts' grey).
+TEST(RenderVisualsTest, AUrdfObjectIsDrawnWithItsVisualUnlessTheCollisionPartsAreAsked) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "graspscore_render_visuals";
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "block.urdf")
+      << "<robot name=\"block\"><link name=\"block\"><inertial><mass value=\"0.2\"/>"
+         "<inertia ixx=\"1e-4\" iyy=\"1e-4\" izz=\"1e-4\" ixy=\"0\" ixz=\"0\" iyz=\"0\"/></inertial>"
+         "<visual><geometry><box size=\"0.06 0.06 0.06\"/></geometry><material name=\"red\"><color rgba=\"0.9 0.1 0.1 1\"/></material></visual>"
+         "<collision><geometry><box size=\"0.06 0.06 0.06\"/></geometry></collision></link></robot>";
+  const ObjectModel block = LoadUrdfObject((dir / "block.urdf").string(), std::nullopt);
+  ASSERT_EQ(block.visuals.size(), 1u);
+  const Scene scene = BuildScene(block, DefaultGripperSpec(), SceneOptions{});
+  const DataPtr data = MakeData(scene.model.get());
+  for (int i = 0; i < scene.model->nq; ++i) data->qpos[i] = scene.qpos_settled[static_cast<size_t>(i)];
+  mj_forward(scene.model.get(), data.get());
+  FreeCamera camera;
+  camera.lookat_W = scene.X_WO_settled.translation();
+  camera.distance_m = 0.5;
+  camera.elevation_deg = -89;
+  for (bool collision_parts : {false, true}) {
+    RenderSettings settings;
+    settings.collision_parts = collision_parts;
+    RenderContext context(settings);
+    const Image im = context.Render(scene.model.get(), data.get(), camera);
+    const auto c = PixelAt(im, ProjectToPixel(camera, settings, scene.X_WO_settled.translation() + Eigen::Vector3d(0, 0, 0.03)));
+    if (collision_parts) {
+      EXPECT_LT(std::abs(int(c[0]) - int(c[1])), 20) << int(c[0]) << "," << int(c[1]) << "," << int(c[2]);
+    } else {
+      EXPECT_GT(c[0], 3 * c[1]) << int(c[0]) << "," << int(c[1]) << "," << int(c[2]);
+    }
+  }
+  std::filesystem::remove_all(dir);
 }
 
 TEST(RenderContextTest, RejectsBadSizesAndCanBeMadeAgain) {
