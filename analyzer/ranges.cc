@@ -22,12 +22,12 @@ double CheckRange(double v, const Range& r, const std::string& where, const std:
   return v;
 }
 
-namespace {
-
 void CheckVec(const Eigen::Vector3d& v, const Range& r, const std::string& where,
               const std::string& field) {
   for (int i = 0; i < 3; ++i) CheckRange(v[i], r, where, field + "[" + std::to_string(i) + "]");
 }
+
+namespace {
 
 // One part's inputs, as given (before mass properties).
 void CheckPart(const Part& p, const std::string& where, const std::string& field) {

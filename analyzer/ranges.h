@@ -3,6 +3,7 @@
 // and it would reach the analysis or the simulation as a meaningless or non-finite number.
 #pragma once
 
+#include <Eigen/Core>
 #include <string>
 
 namespace graspscore {
@@ -44,6 +45,9 @@ bool InRange(double v, const Range& r);
 
 // v, or InputError "<where>: <field>: must be in <range>, got <v>".
 double CheckRange(double v, const Range& r, const std::string& where, const std::string& field);
+
+// CheckRange of each component, the field named field[i].
+void CheckVec(const Eigen::Vector3d& v, const Range& r, const std::string& where, const std::string& field);
 
 // Checks every number an object model was given against the ranges (parts' sizes, poses,
 // mesh vertices, masses, densities, friction); `where` names its source.

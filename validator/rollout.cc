@@ -517,18 +517,7 @@ Pose RolloutRunner::Release(double max_rest_s) {
                                          scene_.options.park_height_m);
   SetHandPose(scene_, d, X_park);
   mj_forward(m, d);
-  const int window = std::max(1, Steps(scene_.options.rest_duration_s, dt));
-  const double rest_move = scene_.options.rest_speed_mps * window * dt;
-  for (int i = 1; i <= Steps(max_rest_s, dt); ++i) {
-    Step();
-    if (i % window != 0) continue;
-    const Pose X_now = BodyPose(d, ids.object_body);
-    // How far a point 0.1 m from its origin moved.
-    const double moved = (X_now.translation() - X_WO.translation()).norm() +
-                         0.1 * RotationAngle(X_WO.linear(), X_now.linear());
-    X_WO = X_now;
-    if (moved < rest_move) break;
-  }
+  StepUntilAtRest(m, d, ids.object_body, scene_.options, 0.1, 0, Steps(max_rest_s, dt), [this] { Step(); });
   mj_forward(m, d);
   return BodyPose(d, ids.object_body);
 }

@@ -71,6 +71,11 @@ bool LiftClear(const PlanningSet& set, int i, const Pose& X_WO, const std::vecto
   return true;
 }
 
+bool ReachableAndLiftable(const PlanningSet& set, int i, const Pose& X_WO, const std::vector<Obstacle>& obstacles,
+                          const PlannerOptions& o, double margin_m) {
+  return Reachable(set, i, X_WO, obstacles, o, margin_m) && LiftClear(set, i, X_WO, obstacles, o, margin_m);
+}
+
 std::vector<int> StableLiftGrasps(const PlanningSet& set) {
   std::vector<int> stable;
   for (size_t i = 0; i < set.analysis.grasps.size(); ++i)
@@ -94,7 +99,7 @@ std::optional<int> BestStableLift(const PlanningSet& set, const Pose& X_WO, cons
                                   const PlannerOptions& o, std::optional<double> margin_m) {
   const double margin = margin_m.value_or(o.obstacle_margin_m);
   for (int i : StableLiftGrasps(set))
-    if (Reachable(set, i, X_WO, obstacles, o, margin) && LiftClear(set, i, X_WO, obstacles, o, margin)) return i;
+    if (ReachableAndLiftable(set, i, X_WO, obstacles, o, margin)) return i;
   return std::nullopt;
 }
 

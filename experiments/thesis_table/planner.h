@@ -56,6 +56,10 @@ std::vector<int> StableLiftGrasps(const PlanningSet& set);
 bool LiftClear(const PlanningSet& set, int i, const Pose& X_WO, const std::vector<Obstacle>& obstacles,
                const PlannerOptions& o, double margin_m);
 
+// Reachable and LiftClear: grasp i can be executed where the object is.
+bool ReachableAndLiftable(const PlanningSet& set, int i, const Pose& X_WO, const std::vector<Obstacle>& obstacles,
+                          const PlannerOptions& o, double margin_m);
+
 // The baseline's choice: the best-scored grasp reachable (and clear to lift) with the object
 // where the set has it.
 std::optional<int> BaselineGrasp(const PlanningSet& set, const std::vector<Obstacle>& obstacles,

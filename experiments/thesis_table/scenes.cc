@@ -130,7 +130,7 @@ std::vector<int> ReachableStableLifts(const PlanningSet& set, const std::vector<
                                       const std::vector<Obstacle>& obstacles, const PlannerOptions& o) {
   std::vector<int> out;
   for (int i : among)
-    if (Reachable(set, i, set.object.X_WO, obstacles, o, 0.0) && LiftClear(set, i, set.object.X_WO, obstacles, o, 0.0))
+    if (ReachableAndLiftable(set, i, set.object.X_WO, obstacles, o, 0.0))
       out.push_back(i);
   return out;
 }

@@ -20,7 +20,7 @@ std::vector<int> ReachableStableLifts(const PlanningSet& set, const Pose& X_WO, 
                                       const PlannerOptions& o) {
   std::vector<int> out;
   for (int i : StableLiftGrasps(set))
-    if (Reachable(set, i, X_WO, obstacles, o, 0) && LiftClear(set, i, X_WO, obstacles, o, 0)) out.push_back(i);
+    if (ReachableAndLiftable(set, i, X_WO, obstacles, o, 0)) out.push_back(i);
   return out;
 }
 
