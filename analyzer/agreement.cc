@@ -82,6 +82,10 @@ RolloutRecord RecordFromJson(const nlohmann::json& j, const std::string& where) 
   r.rotation_rad = OptionalNumber(j, "rotation_rad", where);
   r.max_rotation_rad = OptionalNumber(j, "max_rotation_rad", where);
   r.slip_m = OptionalNumber(j, "slip_m", where);
+  if (j.contains("label")) {
+    if (!j["label"].is_boolean()) ThrowInput(where, "label", "expected true or false, got " + j["label"].dump());
+    r.label = j["label"].get<bool>();
+  }
   return r;
 }
 
@@ -317,6 +321,26 @@ nlohmann::json OutcomeCountsToJson(const OutcomeCounts& counts) {
     j[TestKindName(static_cast<TestKind>(t))] = std::move(per);
   }
   return j;
+}
+
+void LabelConfusion::Add(bool label, Outcome outcome) {
+  if (outcome == Outcome::kInfeasible || outcome == Outcome::kSimError) return;
+  const bool stable = outcome == Outcome::kStable;
+  ++(label ? (stable ? success_stable : success_not) : (stable ? failure_stable : failure_not));
+}
+
+std::array<LabelConfusion, kNumTestKinds> LabelConfusionOf(const std::vector<RolloutRecord>& records) {
+  std::array<LabelConfusion, kNumTestKinds> c{};
+  for (const RolloutRecord& r : records)
+    if (r.label && (r.test == TestKind::kLift || r.test == TestKind::kHold))
+      c[static_cast<size_t>(r.test)].Add(*r.label, r.outcome);
+  return c;
+}
+
+std::string LabelConfusionText(const LabelConfusion& c) {
+  return "success-stable " + std::to_string(c.success_stable) + ", success-not " + std::to_string(c.success_not) +
+         ", failure-stable " + std::to_string(c.failure_stable) + ", failure-not " + std::to_string(c.failure_not) +
+         "; agreement " + FormatFixed(c.Agreement(), 3);
 }
 
 }  // namespace graspscore

@@ -10,6 +10,7 @@
 #pragma once
 
 #include <array>
+#include <cmath>
 #include <map>
 #include <nlohmann/json_fwd.hpp>
 #include <optional>
@@ -52,6 +53,24 @@ struct ConfusionMatrix {
   ConfusionMatrix& operator+=(const ConfusionMatrix& o);
   int Total() const { return tp + fp + tn + fn; }
 };
+
+// A grasp set's external labels (ACRONYM's FleX success) against our rollout outcomes:
+// label success/failure × the rollout stable/not (infeasible and sim_error left out).
+struct LabelConfusion {
+  int success_stable = 0, success_not = 0, failure_stable = 0, failure_not = 0;
+  void Add(bool label, Outcome outcome);
+  int Total() const { return success_stable + success_not + failure_stable + failure_not; }
+  // Share of rollouts whose outcome agrees with the label; NaN when there are none.
+  double Agreement() const {
+    return Total() == 0 ? std::nan("") : double(success_stable + failure_not) / Total();
+  }
+};
+
+// The lift and hold records that carry a label, per test (the others stay empty).
+std::array<LabelConfusion, kNumTestKinds> LabelConfusionOf(const std::vector<RolloutRecord>& records);
+
+// "success-stable a, success-not b, failure-stable c, failure-not d; agreement x".
+std::string LabelConfusionText(const LabelConfusion& c);
 
 // ½ (TP/(TP+FN) + TN/(TN+FP)); NaN when either class is absent.
 double BalancedAccuracy(const ConfusionMatrix& c);

@@ -105,6 +105,7 @@ struct RolloutRecord {
   double max_rotation_rad = 0.0;  // max ΔR over the test [rad]; NaN if absent or null
   double slip_m = 0.0;            // translational slip in G [m]; NaN if absent or null
   std::string object;             // the record's "object" ("" when absent)
+  std::optional<bool> label;      // the grasp's external label (ACRONYM's FleX) when it has one
   int line = 0;                   // 1-based line number in its file
 };
 

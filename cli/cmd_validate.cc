@@ -5,6 +5,7 @@
 #include <optional>
 #include <thread>
 
+#include "analyzer/agreement.h"
 #include "analyzer/error.h"
 #include "analyzer/json_util.h"
 #include "cli/command.h"
@@ -64,8 +65,8 @@ int RunValidate(const ValidateArgs& args) {
 
   const Scene scene = BuildScene(object, gripper, scene_options);
   std::array<std::array<int, kNumOutcomes>, kNumTestKinds> counts{};
-  // The grasps' external labels against our lift and hold outcomes: [test][label][stable].
-  std::array<std::array<std::array<int, 2>, 2>, kNumTestKinds> vs_label{};
+  // The grasps' external labels against our lift and hold outcomes.
+  std::array<LabelConfusion, kNumTestKinds> vs_label{};
   int critical = 0;
   const BatchSummary summary =
       RunBatchToFileOnRanks(scene, params, grasps, options, args.out, args.resume, [&](const nlohmann::json& r) {
@@ -77,8 +78,8 @@ int RunValidate(const ValidateArgs& args) {
         const std::optional<TestKind> kind = ParseTestKind(test);
         const std::optional<Outcome> outcome = ParseOutcome(r.at("outcome").get<std::string>());
         if (kind && outcome) ++counts[static_cast<size_t>(*kind)][static_cast<size_t>(*outcome)];
-        if (kind && outcome && r.contains("label") && *outcome != Outcome::kInfeasible && *outcome != Outcome::kSimError)
-          ++vs_label[static_cast<size_t>(*kind)][r["label"].get<bool>()][*outcome == Outcome::kStable];
+        if (kind && outcome && r.contains("label") && (*kind == TestKind::kLift || *kind == TestKind::kHold))
+          vs_label[static_cast<size_t>(*kind)].Add(r["label"].get<bool>(), *outcome);
       });
   if (MpiSession::Rank() != 0) return 0;  // rank 0 reports for all
   if (terminal) std::cerr << '\n';
@@ -100,12 +101,10 @@ int RunValidate(const ValidateArgs& args) {
   }
   if (critical > 0) std::cout << "  critical: " << critical << " load ramps\n";
   for (TestKind t : {TestKind::kLift, TestKind::kHold}) {
-    const auto& c = vs_label[static_cast<size_t>(t)];
-    const int n = c[0][0] + c[0][1] + c[1][0] + c[1][1];
-    if (n == 0) continue;
+    const LabelConfusion& c = vs_label[static_cast<size_t>(t)];
+    if (c.Total() == 0) continue;
     std::cout << "  " << TestKindName(t) << " against the grasps' labels (label success/failure × ours stable/not): "
-              << "success-stable " << c[1][1] << ", success-not " << c[1][0] << ", failure-stable " << c[0][1]
-              << ", failure-not " << c[0][0] << "; agreement " << FormatFixed(double(c[1][1] + c[0][0]) / n, 3) << '\n';
+              << LabelConfusionText(c) << '\n';
   }
   return 0;
 }

@@ -1,6 +1,7 @@
 #include "renders/report.h"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -767,6 +768,26 @@ std::string MarginPlotsHtml(const ReportData& data) {
 
 // Outcome counts, the agreement of the analysis (and of calibrated limits) with the rollouts,
 // and the margin plots.
+// The grasps' external labels (ACRONYM's FleX) against the lift and hold outcomes, when the
+// rollouts carry labels.
+std::string LabelsHtml(const std::vector<RolloutRecord>& records) {
+  const std::array<LabelConfusion, kNumTestKinds> c = LabelConfusionOf(records);
+  std::string rows;
+  for (TestKind t : {TestKind::kLift, TestKind::kHold}) {
+    const LabelConfusion& x = c[static_cast<size_t>(t)];
+    if (x.Total() == 0) continue;
+    rows += "<tr><td>" + std::string(TestKindName(t)) + "</td><td>" + std::to_string(x.success_stable) + "</td><td>" +
+            std::to_string(x.success_not) + "</td><td>" + std::to_string(x.failure_stable) + "</td><td>" +
+            std::to_string(x.failure_not) + "</td><td>" + FormatFixed(x.Agreement(), 3) + "</td></tr>\n";
+  }
+  if (rows.empty()) return "";
+  return "<h3>Against the grasps' labels</h3>\n<p class=\"muted\">Each grasp's external success label (an ACRONYM "
+         "file's FleX <code>object_in_gripper</code>) against our rollout: stable, or not (infeasible and sim_error "
+         "left out).</p>\n<table><tr><th>test</th><th>label success, stable</th><th>success, not stable</th>"
+         "<th>label failure, stable</th><th>failure, not stable</th><th>agreement</th></tr>\n" +
+         rows + "</table>\n";
+}
+
 std::string RolloutsHtml(const ReportData& data) {
   const Pairing& pairing = data.rollouts->pairing;
   std::string h = "<h2>Rollouts and agreement</h2>\n" + OutcomeTableHtml(pairing.outcomes);
@@ -779,6 +800,7 @@ std::string RolloutsHtml(const ReportData& data) {
   h += AgreementHtml(AgreementToJson(Agreement(pairing.data.examples, data.limits)),
                      std::string("the analysis' ") + TorqueModelName(data.limits.model) + " model");
   if (data.input.limits) h += CalibratedAgreementHtml(data);
+  h += LabelsHtml(*data.input.rollouts);
   h += MarginPlotsHtml(data);
   return h;
 }

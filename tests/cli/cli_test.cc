@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -406,6 +407,13 @@ TEST(Cli, AnAcronymFileRoundTripsThroughAnalyzeAndValidateWithItsLabels) {
   const nlohmann::json analysis = nlohmann::json::parse(std::ifstream(dir / "analysis.json"));
   EXPECT_EQ(analysis["object"]["mass_properties"], "object_file");
   EXPECT_EQ(analysis["grasps"][1]["label"], false);
+  // The report states the same agreement.
+  const Result r = RunCli("report --analysis " + (dir / "analysis.json").string() + " --rollouts " +
+                          (dir / "rollouts.jsonl").string() + " --no-images --out " + (dir / "report").string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  std::ifstream html(dir / "report" / "index.html");
+  const std::string page((std::istreambuf_iterator<char>(html)), std::istreambuf_iterator<char>());
+  EXPECT_NE(page.find("Against the grasps' labels"), std::string::npos);
   std::filesystem::remove_all(dir);
 }
 
