@@ -36,4 +36,8 @@ graspscore_fuzzer(fuzz_mesh_obj SOURCE fuzz_mesh.cc DEPS graspscore::analyzer
                   DEFINES GRASPSCORE_FUZZ_MESH_EXT=".obj")
 graspscore_fuzzer(fuzz_mesh_stl SOURCE fuzz_mesh.cc DEPS graspscore::analyzer
                   DEFINES GRASPSCORE_FUZZ_MESH_EXT=".stl")
+graspscore_fuzzer(fuzz_npy SOURCE fuzz_numpy.cc DEPS graspscore::analyzer
+                  DEFINES GRASPSCORE_FUZZ_NUMPY_EXT=".npy")
+graspscore_fuzzer(fuzz_npz SOURCE fuzz_numpy.cc DEPS graspscore::analyzer
+                  DEFINES GRASPSCORE_FUZZ_NUMPY_EXT=".npz")
 graspscore_fuzzer(fuzz_urdf SOURCE fuzz_urdf.cc DEPS graspscore::mjcf console_bridge::console_bridge)
