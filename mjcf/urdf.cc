@@ -34,7 +34,8 @@ std::filesystem::path ResolveUrdfMesh(const std::string& ref, const std::filesys
     s = s.substr(10);
     const auto slash = s.find('/');
     const std::filesystem::path rest = slash == std::string::npos ? s : s.substr(slash + 1);
-    if (std::filesystem::exists(dir / rest)) return dir / rest;
+    std::error_code ec;  // a path the system refuses (too long) is looked up no further
+    if (std::filesystem::exists(dir / rest, ec)) return dir / rest;
     return dir / s;
   }
   const std::filesystem::path p(s);

@@ -94,6 +94,20 @@ TEST_F(UrdfTest, ErrorsNameTheFile) {
   EXPECT_THROW(LoadUrdfObject(two_links, std::nullopt), InputError);
   const std::string garbage = testing::WriteText(dir / "garbage.urdf", "<robot><link");
   EXPECT_THROW(LoadUrdfObject(garbage, std::nullopt), InputError);
+  // Regression (experiments/fuzz): a file name the system refuses (a component over 255 bytes)
+  // escaped as a filesystem_error.
+  const std::string long_name(300, 'm');
+  for (const std::string& name : {long_name + ".stl", "package://p/" + long_name}) {
+    const std::string path = testing::WriteText(dir / "long.urdf", Urdf(name));
+    try {
+      LoadUrdfObject(path, std::nullopt);
+      ADD_FAILURE() << name;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(path + ": link 'baseLink': collision[0].geometry.mesh.filename: "),
+                std::string::npos)
+          << e.what();
+    }
+  }
 }
 
 // The project's own URDF test data, laid out as the shared YCB objects are (one folder per
