@@ -42,6 +42,8 @@ struct Part {
   std::optional<double> density_kgm3;         // one of density or mass is given
   std::optional<double> mass_kg;
   std::array<float, 4> rgba{0.7f, 0.7f, 0.7f, 1.0f};
+  std::vector<Eigen::Vector2f> texcoords;     // a drawn mesh's texture coordinate per vertex, or empty
+  std::string texture_file;                   // ... and its texture (PNG), or ""
   MassProperties props_O;                     // computed: this part's mass properties in O
 };
 

@@ -32,7 +32,6 @@ constexpr double kPi = std::numbers::pi;
 struct NamedMesh {
   std::string name;
   TriangleMesh mesh;
-  std::optional<std::array<float, 4>> rgba;  // its material's diffuse colour
 };
 
 // A mesh's material diffuse colour (and opacity), when the file gives one.
@@ -159,7 +158,7 @@ std::vector<NamedMesh> ReadNamedMeshes(const std::string& path) {
       auto it = std::find_if(out.begin(), out.end(),
                              [&](const NamedMesh& nm) { return nm.name == name; });
       if (it == out.end()) {
-        out.push_back({name, {}, DiffuseColour(scene, m)});
+        out.push_back({name, {}});
         welds.emplace_back();
         it = out.end() - 1;
       }
@@ -370,10 +369,43 @@ ObjectModel ObjectFromJson(const json& j, const std::string& where, const std::s
   return object;
 }
 
-std::vector<ColouredMesh> ReadColouredMeshFile(const std::string& path) {
-  std::vector<ColouredMesh> meshes;
-  for (NamedMesh& nm : ReadNamedMeshes(path)) meshes.push_back({std::move(nm.mesh), nm.rgba});
-  return meshes;
+std::vector<VisualMesh> ReadVisualMeshFile(const std::string& path) {
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec)) ThrowInput(path, "", "cannot open file");
+  Assimp::Importer importer;
+  const aiScene* scene = importer.ReadFile(path, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices);
+  if (scene == nullptr || (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE) != 0 || scene->mRootNode == nullptr)
+    ThrowInput(path, "", std::string("cannot read mesh file: ") + importer.GetErrorString());
+  std::vector<VisualMesh> out;
+  auto visit = [&](auto&& self, const aiNode* node, const aiMatrix4x4& parent) -> void {
+    const aiMatrix4x4 X = parent * node->mTransformation;
+    for (unsigned k = 0; k < node->mNumMeshes; ++k) {
+      const aiMesh* m = scene->mMeshes[node->mMeshes[k]];
+      VisualMesh v;
+      for (unsigned i = 0; i < m->mNumVertices; ++i) {
+        const aiVector3D p = X * m->mVertices[i];
+        v.mesh.vertices.emplace_back(p.x, p.y, p.z);
+        if (m->HasTextureCoords(0)) v.texcoords.emplace_back(m->mTextureCoords[0][i].x, m->mTextureCoords[0][i].y);
+      }
+      for (unsigned f = 0; f < m->mNumFaces; ++f)
+        if (m->mFaces[f].mNumIndices == 3)
+          v.mesh.faces.emplace_back(static_cast<int>(m->mFaces[f].mIndices[0]), static_cast<int>(m->mFaces[f].mIndices[1]),
+                                    static_cast<int>(m->mFaces[f].mIndices[2]));
+      if (v.mesh.faces.empty()) continue;
+      v.rgba = DiffuseColour(scene, m);
+      aiString texture;
+      if (!v.texcoords.empty() && m->mMaterialIndex < scene->mNumMaterials &&
+          scene->mMaterials[m->mMaterialIndex]->GetTexture(aiTextureType_DIFFUSE, 0, &texture) == AI_SUCCESS) {
+        const fs::path file = fs::path(path).parent_path() / texture.C_Str();
+        if (fs::is_regular_file(file, ec)) v.texture_file = file.string();
+      }
+      out.push_back(std::move(v));
+    }
+    for (unsigned c = 0; c < node->mNumChildren; ++c) self(self, node->mChildren[c], X);
+  };
+  visit(visit, scene->mRootNode, aiMatrix4x4());
+  if (out.empty()) ThrowInput(path, "", "no triangle meshes in file");
+  return out;
 }
 
 std::vector<TriangleMesh> ReadMeshFile(const std::string& path) {

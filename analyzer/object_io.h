@@ -43,13 +43,17 @@ ObjectModel ObjectFromJson(const nlohmann::json& j, const std::string& where,
 // merged, and vertices at equal positions are shared. Throws InputError naming the file.
 std::vector<TriangleMesh> ReadMeshFile(const std::string& path);
 
-// A mesh of a file with its material's diffuse colour (RGBA) when the file gives one.
-struct ColouredMesh {
+// A mesh of a file as drawn: its material's diffuse colour (RGBA) and texture when the file
+// gives them, with a texture coordinate per vertex.
+struct VisualMesh {
   TriangleMesh mesh;
   std::optional<std::array<float, 4>> rgba;
+  std::vector<Eigen::Vector2f> texcoords;  // per vertex (u, v), or empty
+  std::string texture_file;                // the diffuse texture, when the file is there
 };
 
-// ReadMeshFile with each mesh's colour (for drawing: a URDF's visual meshes).
-std::vector<ColouredMesh> ReadColouredMeshFile(const std::string& path);
+// Every mesh of a file for drawing (a URDF's visual meshes): placed by the file's node
+// transforms, vertices split where their texture coordinates differ.
+std::vector<VisualMesh> ReadVisualMeshFile(const std::string& path);
 
 }  // namespace graspscore

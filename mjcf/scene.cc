@@ -118,6 +118,24 @@ std::string GeomXml(const Part& p, const std::string& name, const ObjectModel& o
   return s;
 }
 
+// A textured visual mesh: the mesh inline with its texture coordinates, its texture (a PNG,
+// through the VFS) and a white material carrying it. Faces flipped when the mesh is inside out.
+// MuJoCo 2.2.2 reads v = 0 as the image's top row, mesh files (OBJ, glTF through assimp) as its
+// bottom row: v is written as 1 − v (measured: RenderVisualsTest.AVisualMeshIsDrawnWithItsTexture...).
+std::string TexturedMeshXml(const Part& p, const std::string& name, std::map<std::string, std::string>& files) {
+  const bool flip = SignedVolume(p.mesh) < 0;
+  std::string vertex, texcoord, face;
+  for (const Eigen::Vector3d& v : p.mesh.vertices) vertex += Nums({v.x(), v.y(), v.z()}) + " ";
+  for (const Eigen::Vector2f& t : p.texcoords) texcoord += Nums({t.x(), 1.0 - t.y()}) + " ";
+  for (const Eigen::Vector3i& f : p.mesh.faces)
+    face += Nums({double(f[0]), double(flip ? f[2] : f[1]), double(flip ? f[1] : f[2])}) + " ";
+  const std::string texture = "texture_" + name + ".png";
+  files[texture] = ReadTextFile(p.texture_file);
+  return "    <texture name=\"" + name + "\" type=\"2d\" file=\"" + texture + "\"/>\n    <material name=\"" + name +
+         "\" texture=\"" + name + "\" rgba=\"1 1 1 " + Num(p.rgba[3]) + "\"/>\n    <mesh name=\"" + name + "\" vertex=\"" +
+         vertex + "\" texcoord=\"" + texcoord + "\" face=\"" + face + "\"/>\n";
+}
+
 // The table file with the obstacles composed into its marked place: one body of boxes, a child
 // of the (mocap) table, colliding like the table.
 std::string WithObstacles(std::string table_xml, const std::vector<Obstacle>& obstacles,
@@ -394,7 +412,9 @@ std::map<std::string, std::string> ComposeSceneFiles(const ObjectModel& object,
   const int collision_group = object.visuals.empty() ? 0 : kCollisionPartsGroup;
   const auto add = [&](const Part& p, const std::string& name, const std::string& field, bool visual) {
     if (!p.X_OP.matrix().allFinite()) ThrowInput(where, field + ".pose", "must be finite");
-    if (p.shape == Shape::kMesh) {
+    if (p.shape == Shape::kMesh && visual && !p.texture_file.empty()) {
+      assets += TexturedMeshXml(p, name, files);
+    } else if (p.shape == Shape::kMesh) {
       if (!visual) CheckMeshPart(p, where, field);
       const std::string file = "object_" + name + ".stl";
       files[file] = BinaryStl(p.mesh, SignedVolume(p.mesh) < 0);
@@ -406,7 +426,9 @@ std::map<std::string, std::string> ComposeSceneFiles(const ObjectModel& object,
           ThrowInput(where, field + ".size[" + std::to_string(k) + "]",
                      "must be > 0 m, got " + FormatNumber(p.size_m[k]));
     }
-    geoms += GeomXml(p, name, object, visual ? kVisualGroup : collision_group, !visual);
+    std::string geom = GeomXml(p, name, object, visual ? kVisualGroup : collision_group, !visual);
+    if (visual && !p.texture_file.empty()) geom.insert(geom.size() - 3, " material=\"" + name + "\"");
+    geoms += geom;
   };
   for (size_t i = 0; i < object.parts.size(); ++i) {
     const Part& p = object.parts[i];

@@ -174,15 +174,30 @@ std::vector<Part> PartsOf(const urdf::GeometrySharedPtr& geometry, const Pose& X
   const Eigen::Vector3d scale(mesh.scale.x, mesh.scale.y, mesh.scale.z);
   if (!(scale.array() > 0).all()) ThrowInput(where, field + ".geometry.mesh.scale", "must be > 0 on every axis");
   std::vector<Part> parts;
-  std::vector<ColouredMesh> meshes = ReadColouredMeshFile(file.string());
-  for (size_t k = 0; k < meshes.size(); ++k) {
+  const auto add = [&](TriangleMesh m, const std::string& suffix) {
     Part p = part;
-    p.name = part.name + "_hull" + std::to_string(k);
+    p.name = part.name + suffix;
     p.shape = Shape::kMesh;
-    for (Eigen::Vector3d& v : meshes[k].mesh.vertices) v = v.cwiseProduct(scale);
-    p.mesh = std::move(meshes[k].mesh);
-    if (visual && meshes[k].rgba) p.rgba = *meshes[k].rgba;
+    for (Eigen::Vector3d& v : m.vertices) v = v.cwiseProduct(scale);
+    p.mesh = std::move(m);
     parts.push_back(std::move(p));
+    return &parts.back();
+  };
+  if (!visual) {
+    std::vector<TriangleMesh> meshes = ReadMeshFile(file.string());
+    for (size_t k = 0; k < meshes.size(); ++k) add(std::move(meshes[k]), "_hull" + std::to_string(k));
+    return parts;
+  }
+  std::vector<VisualMesh> meshes = ReadVisualMeshFile(file.string());
+  for (size_t k = 0; k < meshes.size(); ++k) {
+    Part* p = add(std::move(meshes[k].mesh), "_mesh" + std::to_string(k));
+    if (meshes[k].rgba) p->rgba = *meshes[k].rgba;
+    const std::string ext = std::filesystem::path(meshes[k].texture_file).extension().string();
+    if (!meshes[k].texture_file.empty() && (ext == ".png" || ext == ".PNG")) {
+      p->texcoords = std::move(meshes[k].texcoords);
+      p->texture_file = meshes[k].texture_file;
+      p->rgba = {1, 1, 1, p->rgba[3]};  // the texture carries the colour
+    }
   }
   return parts;
 }

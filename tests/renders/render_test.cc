@@ -252,6 +252,62 @@ TEST(RenderVisualsTest, AUrdfObjectIsDrawnWithItsVisualUnlessTheCollisionPartsAr
   std::filesystem::remove_all(dir);
 }
 
+// A visual mesh with a texture (an OBJ with texture coordinates, its MTL naming a PNG) is drawn
+// with it, the OBJ's convention kept: v = 0 is the image's bottom row. The texture's quadrants
+// are red (bottom left), blue (bottom right), green (top left) and yellow (top right); the
+// block's top face maps to the bottom-left quadrant, so seen from above it is red.
+TEST(RenderVisualsTest, AVisualMeshIsDrawnWithItsTextureWhereTheObjSaysSo) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "graspscore_render_texture";
+  std::filesystem::create_directories(dir);
+  Image texture = Image::Filled(64, 64, {0, 0, 0});
+  for (int y = 0; y < 64; ++y)
+    for (int x = 0; x < 64; ++x) {
+      const bool top = y < 32, left = x < 32;  // rows from the top of the image
+      const std::array<std::uint8_t, 3> c = top ? (left ? std::array<std::uint8_t, 3>{0, 200, 0} : std::array<std::uint8_t, 3>{220, 220, 0})
+                                                : (left ? std::array<std::uint8_t, 3>{220, 0, 0} : std::array<std::uint8_t, 3>{0, 0, 220});
+      for (int k = 0; k < 3; ++k) texture.rgb[static_cast<size_t>(3 * (64 * y + x) + k)] = c[static_cast<size_t>(k)];
+    }
+  WritePng((dir / "quadrants.png").string(), texture);
+  std::ofstream(dir / "block.mtl") << "newmtl m\nKd 1 1 1\nmap_Kd quadrants.png\n";
+  // A 6 cm cube: the top face (z = +0.03) at u, v in [0.1, 0.4], the other faces in the right half.
+  std::string obj = "mtllib block.mtl\nusemtl m\n";
+  const double h = 0.03;
+  const int faces[6][4] = {{4, 5, 7, 6}, {0, 2, 3, 1}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+  for (int i = 0; i < 8; ++i)
+    obj += "v " + std::to_string(i & 1 ? h : -h) + " " + std::to_string(i & 2 ? h : -h) + " " + std::to_string(i & 4 ? h : -h) + "\n";
+  obj += "vt 0.1 0.1\nvt 0.4 0.1\nvt 0.4 0.4\nvt 0.1 0.4\nvt 0.6 0.6\nvt 0.9 0.6\nvt 0.9 0.9\nvt 0.6 0.9\n";
+  for (int f = 0; f < 6; ++f) {
+    const int t = f == 0 ? 1 : 5;
+    obj += "f";
+    for (int k = 0; k < 4; ++k) obj += " " + std::to_string(faces[f][k] + 1) + "/" + std::to_string(t + k);
+    obj += "\n";
+  }
+  std::ofstream(dir / "block.obj") << obj;
+  std::ofstream(dir / "block.urdf")
+      << "<robot name=\"block\"><link name=\"block\"><inertial><mass value=\"0.2\"/>"
+         "<inertia ixx=\"1e-4\" iyy=\"1e-4\" izz=\"1e-4\" ixy=\"0\" ixz=\"0\" iyz=\"0\"/></inertial>"
+         "<visual><geometry><mesh filename=\"block.obj\"/></geometry></visual>"
+         "<collision><geometry><box size=\"0.06 0.06 0.06\"/></geometry></collision></link></robot>";
+  const ObjectModel block = LoadUrdfObject((dir / "block.urdf").string(), std::nullopt);
+  ASSERT_EQ(block.visuals.size(), 1u);
+  ASSERT_FALSE(block.visuals[0].texture_file.empty());
+  const Scene scene = BuildScene(block, DefaultGripperSpec(), SceneOptions{});
+  const DataPtr data = MakeData(scene.model.get());
+  for (int i = 0; i < scene.model->nq; ++i) data->qpos[i] = scene.qpos_settled[static_cast<size_t>(i)];
+  mj_forward(scene.model.get(), data.get());
+  FreeCamera camera;
+  camera.lookat_W = scene.X_WO_settled.translation();
+  camera.distance_m = 0.5;
+  camera.elevation_deg = -89;
+  RenderContext context{RenderSettings{}};
+  const Image im = context.Render(scene.model.get(), data.get(), camera);
+  const Eigen::Vector3d top = scene.X_WO_settled.translation() + Eigen::Vector3d(0, 0, 0.03);
+  const auto c = PixelAt(im, ProjectToPixel(camera, RenderSettings{}, top));
+  EXPECT_GT(c[0], 2 * c[1]) << int(c[0]) << "," << int(c[1]) << "," << int(c[2]);
+  EXPECT_GT(c[0], 2 * c[2]) << int(c[0]) << "," << int(c[1]) << "," << int(c[2]);
+  std::filesystem::remove_all(dir);
+}
+
 TEST(RenderContextTest, RejectsBadSizesAndCanBeMadeAgain) {
   RenderSettings bad;
   bad.width_px = 4;
