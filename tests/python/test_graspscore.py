@@ -37,6 +37,10 @@ def test_objects_and_grippers_load_with_their_facts(hammer):
     fetch = gs.load_gripper()
     assert fetch.grip_force_N == pytest.approx(100.0)
     assert fetch.max_opening_m == pytest.approx(0.10)
+    panda = gs.load_gripper("panda")  # the Franka hand, imported from its URDF
+    assert panda.name == "panda"
+    assert panda.grip_force_N == pytest.approx(70.0)
+    assert panda.max_opening_m == pytest.approx(0.08)
 
 
 def test_input_errors_are_value_errors_with_the_librarys_message(tmp_path):
