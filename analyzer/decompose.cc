@@ -2,6 +2,7 @@
 
 #include <HACD/hacdHACD.h>
 
+#include <cctype>
 #include <cstdint>
 #include <filesystem>
 #include <sstream>
@@ -39,6 +40,13 @@ std::string HashOf(const TriangleMesh& mesh, const DecompositionParams& p) {
   std::ostringstream s;
   s << std::hex << h;
   return s.str();
+}
+
+// Letters, digits, '-' and '_' of a name (others '_'), at most 60: part of a file name.
+std::string FileSafe(const std::string& name) {
+  std::string out;
+  for (char c : name) out += std::isalnum(static_cast<unsigned char>(c)) || c == '-' ? c : '_';
+  return out.substr(0, 60);
 }
 
 std::string ObjText(const std::vector<TriangleMesh>& parts, const std::string& name) {
@@ -124,7 +132,7 @@ std::vector<std::string> DecomposeObject(ObjectModel& object, const Decompositio
     std::string cache;
     if (!cache_dir.empty()) {
       CreateOutputDir(cache_dir, "cache");
-      cache = (std::filesystem::path(cache_dir) / (object.name + "_" + std::to_string(i) + ".hacd-" + HashOf(p.mesh, params) + ".obj")).string();
+      cache = (std::filesystem::path(cache_dir) / (FileSafe(object.name) + "_" + std::to_string(i) + ".hacd-" + HashOf(p.mesh, params) + ".obj")).string();
       std::error_code ec;
       if (std::filesystem::is_regular_file(cache, ec)) hulls = ReadMeshFile(cache);
     }
