@@ -45,7 +45,7 @@ std::string HashOf(const TriangleMesh& mesh, const DecompositionParams& p) {
 // Letters, digits, '-' and '_' of a name (others '_'), at most 60: part of a file name.
 std::string FileSafe(const std::string& name) {
   std::string out;
-  for (char c : name) out += std::isalnum(static_cast<unsigned char>(c)) || c == '-' ? c : '_';
+  for (char c : name) out += (std::isalnum(static_cast<unsigned char>(c)) || c == '-') ? c : '_';
   return out.substr(0, 60);
 }
 
