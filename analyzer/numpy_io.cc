@@ -16,6 +16,7 @@ namespace graspscore {
 namespace {
 
 constexpr uint64_t kMaxArrayBytes = uint64_t{1} << 31;  // 2 GiB: beyond that a grasp file is not one
+constexpr uint64_t kMaxDeflateRatio = 1032;              // deflate's largest expansion
 
 uint64_t LittleEndian(const std::string& b, size_t at, int bytes) {
   uint64_t v = 0;
@@ -174,6 +175,12 @@ std::map<std::string, std::string> ZipMembers(const std::string& b, const std::s
     const uint64_t data = local + 30 + LittleEndian(b, local + 26, 2) + LittleEndian(b, local + 28, 2);
     if (data + packed > b.size()) ThrowInput(where, "", "truncated zip member");
     const std::string raw = b.substr(data, packed);
+    // The sizes a member declares are checked against its data before anything is allocated
+    // for it: stored, they are equal; deflated, deflate expands by 1032 at most.
+    if (method == 0 && size != packed)
+      ThrowInput(where, "", "a stored member of " + std::to_string(packed) + " bytes declares " + std::to_string(size));
+    if (method == 8 && size > kMaxDeflateRatio * packed + 64)
+      ThrowInput(where, "", std::to_string(packed) + " deflated bytes cannot hold the " + std::to_string(size) + " it declares");
     if (method == 0) members[name] = raw;
     else if (method == 8) members[name] = Inflate(raw, size, where);
     else ThrowInput(where, "", "compression method " + std::to_string(method) + " is not read (stored or deflated are)");

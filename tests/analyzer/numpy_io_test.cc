@@ -112,6 +112,15 @@ TEST(NumpyGrasps, BadArraysAreRefusedNamingTheFileAndWhat) {
                                                {"widths.npy", testing::NpyBytes({2}, {0.01, 0.02})}},
                                               false)),
               "g", {"w.npz", "widths", "expected 1 values"});
+  // Regression (experiments/fuzz, out of memory): a member declaring far more bytes than its
+  // data can hold is refused before anything is allocated for it, stored or deflated.
+  for (bool deflated : {false, true}) {
+    std::string zip = testing::ZipBytes({{"poses.npy", testing::NpyBytes({1, 4, 4}, one)}}, deflated);
+    const size_t cd = zip.find(std::string("PK\x01\x02", 4));
+    ASSERT_NE(cd, std::string::npos);
+    for (int k = 0; k < 4; ++k) zip[cd + 24 + static_cast<size_t>(k)] = k == 3 ? '\x7f' : '\xff';  // 2 GiB
+    ExpectError(file(deflated ? "huge_d.npz" : "huge_s.npz", zip), "g", {"poses.npy", "declares"});
+  }
   // A JSON grasp file states its frame: --frame is refused there.
   ExpectError(file("g.json", R"({"schema": "graspscore.grasps/1", "grasps": []})"), "g", {"g.json", "--frame"});
   std::filesystem::remove_all(dir);
