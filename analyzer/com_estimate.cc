@@ -1,0 +1,88 @@
+#include "analyzer/com_estimate.h"
+
+#include <cmath>
+#include <map>
+#include <utility>
+
+#include "analyzer/contacts.h"
+#include "analyzer/error.h"
+#include "analyzer/json_util.h"
+
+namespace graspscore {
+namespace {
+
+void CheckCloud(const std::vector<Eigen::Vector3d>& cloud, const std::string& where) {
+  if (cloud.empty()) ThrowInput(where, "points", "the cloud is empty");
+  for (size_t i = 0; i < cloud.size(); ++i)
+    if (!cloud[i].allFinite()) ThrowInput(where, "points[" + std::to_string(i) + "]", "must be finite");
+}
+
+using Cell = std::pair<long, long>;
+
+// The cells next to c (8-neighbourhood).
+std::vector<Cell> Neighbours(const Cell& c) {
+  std::vector<Cell> n;
+  for (long dx = -1; dx <= 1; ++dx)
+    for (long dy = -1; dy <= 1; ++dy)
+      if (dx != 0 || dy != 0) n.emplace_back(c.first + dx, c.second + dy);
+  return n;
+}
+
+}  // namespace
+
+Eigen::Vector3d VisiblePointsCentroid(const std::vector<Eigen::Vector3d>& cloud_W, const std::string& where) {
+  CheckCloud(cloud_W, where);
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (const Eigen::Vector3d& p : cloud_W) sum += p;
+  return sum / static_cast<double>(cloud_W.size());
+}
+
+Eigen::Vector3d GeometricCom(const std::vector<Eigen::Vector3d>& cloud_W, const GeometricComParams& params,
+                             const std::string& where) {
+  CheckCloud(cloud_W, where);
+  if (!(params.cell_m > 0)) ThrowInput(where, "cell_m", "must be > 0, got " + FormatNumber(params.cell_m));
+  const double s = params.cell_m;
+  const auto cell_of = [s](double x, double y) { return Cell{std::lround(std::floor(x / s)), std::lround(std::floor(y / s))}; };
+  const auto centre_of = [s](const Cell& c) { return Eigen::Vector2d((c.first + 0.5) * s, (c.second + 0.5) * s); };
+
+  // The highest visible point over each cell.
+  std::map<Cell, double> height;
+  for (const Eigen::Vector3d& p : cloud_W) {
+    if (p.z() < params.above_table_m) continue;
+    double& h = height[cell_of(p.x(), p.y())];
+    h = std::max(h, p.z());
+  }
+  if (height.empty()) ThrowInput(where, "points", "no point lies above the table (z ≥ " + FormatNumber(params.above_table_m) + " m)");
+
+  // The support as seen: the convex hull of the filled cells' centres; its empty cells take the
+  // mean height of their filled neighbours, front by front.
+  std::vector<Eigen::Vector2d> centres;
+  for (const auto& [c, h] : height) centres.push_back(centre_of(c));
+  const std::vector<Eigen::Vector2d> hull = ConvexHull2d(centres);
+  for (bool grew = true; grew;) {
+    grew = false;
+    std::map<Cell, double> front;
+    for (const auto& [c, h] : height)
+      for (const Cell& n : Neighbours(c)) {
+        if (height.count(n) || front.count(n) || !InConvexPolygon(hull, centre_of(n), 0.5 * s)) continue;
+        double sum = 0;
+        int k = 0;
+        for (const Cell& m : Neighbours(n))
+          if (const auto it = height.find(m); it != height.end()) sum += it->second, ++k;
+        front[n] = sum / k;
+      }
+    for (const auto& [c, h] : front) height[c] = h, grew = true;
+  }
+
+  // The columns' centroid.
+  Eigen::Vector3d moment = Eigen::Vector3d::Zero();
+  double volume = 0;
+  for (const auto& [c, h] : height) {
+    const Eigen::Vector2d xy = centre_of(c);
+    moment += h * Eigen::Vector3d(xy.x(), xy.y(), 0.5 * h);
+    volume += h;
+  }
+  return moment / volume;
+}
+
+}  // namespace graspscore

@@ -1,0 +1,29 @@
+// Estimating an object's centre of mass from the partial point cloud a camera sees of it on the
+// table (issue 15; the thesis, chapter 3.2): no MuJoCo, a cloud in W with the table at z = 0.
+#pragma once
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+namespace graspscore {
+
+// The trivial estimate: the centroid of the visible points. InputError (naming `where`) for an
+// empty cloud or a non-finite point.
+Eigen::Vector3d VisiblePointsCentroid(const std::vector<Eigen::Vector3d>& cloud_W, const std::string& where);
+
+struct GeometricComParams {
+  double cell_m = 0.004;         // table-plane grid cell [m]
+  double above_table_m = 0.001;  // points lower than this are the table's, not the object's [m]
+};
+
+// The geometric estimate: the visible surface completed towards the table. Each grid cell of
+// the table plane that holds visible points becomes a column from the table up to its highest
+// point; the cells inside the convex hull of those (the object's resting support as seen) that
+// hold none get the mean height of their filled neighbours, repeatedly, until the hull is full.
+// The estimate is the columns' centroid (uniform density). InputError for an empty cloud, a
+// non-finite point, or no point above the table.
+Eigen::Vector3d GeometricCom(const std::vector<Eigen::Vector3d>& cloud_W, const GeometricComParams& params,
+                             const std::string& where);
+
+}  // namespace graspscore
