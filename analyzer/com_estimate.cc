@@ -43,7 +43,7 @@ Eigen::Vector3d GeometricCom(const std::vector<Eigen::Vector3d>& cloud_W, const 
   if (!(params.cell_m > 0)) ThrowInput(where, "cell_m", "must be > 0, got " + FormatNumber(params.cell_m));
   const double s = params.cell_m;
   const auto cell_of = [s](double x, double y) { return Cell{std::lround(std::floor(x / s)), std::lround(std::floor(y / s))}; };
-  const auto centre_of = [s](const Cell& c) { return Eigen::Vector2d((c.first + 0.5) * s, (c.second + 0.5) * s); };
+  const auto centre_of = [s](const Cell& c) { return Eigen::Vector2d((static_cast<double>(c.first) + 0.5) * s, (static_cast<double>(c.second) + 0.5) * s); };
 
   // The highest visible point over each cell.
   std::map<Cell, double> height;
