@@ -69,7 +69,7 @@ Eigen::Vector3d GeometricCom(const std::vector<Eigen::Vector3d>& cloud_W, const 
         int k = 0;
         for (const Cell& m : Neighbours(n))
           if (const auto it = height.find(m); it != height.end()) sum += it->second, ++k;
-        front[n] = sum / k;
+        if (k >= params.fill_neighbours) front[n] = sum / k;
       }
     for (const auto& [c, h] : front) height[c] = h, grew = true;
   }

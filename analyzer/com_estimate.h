@@ -15,12 +15,15 @@ Eigen::Vector3d VisiblePointsCentroid(const std::vector<Eigen::Vector3d>& cloud_
 struct GeometricComParams {
   double cell_m = 0.004;         // table-plane grid cell [m]
   double above_table_m = 0.001;  // points lower than this are the table's, not the object's [m]
+  int fill_neighbours = 4;       // an unseen cell is filled when this many of its 8 neighbours are [-]
 };
 
 // The geometric estimate: the visible surface completed towards the table. Each grid cell of
 // the table plane that holds visible points becomes a column from the table up to its highest
 // point; the cells inside the convex hull of those (the object's resting support as seen) that
-// hold none get the mean height of their filled neighbours, repeatedly, until the hull is full.
+// hold none but have at least fill_neighbours filled neighbours get their mean height,
+// repeatedly: holes and hidden strips are closed, the concavities of a footprint (between a
+// pan and its handle) are not.
 // The estimate is the columns' centroid (uniform density). InputError for an empty cloud, a
 // non-finite point, or no point above the table.
 Eigen::Vector3d GeometricCom(const std::vector<Eigen::Vector3d>& cloud_W, const GeometricComParams& params,

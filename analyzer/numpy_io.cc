@@ -183,6 +183,20 @@ std::map<std::string, std::string> ZipMembers(const std::string& b, const std::s
 
 }  // namespace
 
+void WriteNpy(const std::string& path, const std::vector<Eigen::Vector3d>& rows) {
+  std::string header = "{'descr': '<f8', 'fortran_order': False, 'shape': (" + std::to_string(rows.size()) + ", 3), }";
+  while ((10 + header.size() + 1) % 64 != 0) header += ' ';
+  header += '\n';
+  std::string b = "\x93NUMPY";
+  b += '\x01';
+  b += '\x00';
+  b += static_cast<char>(header.size() & 0xff);
+  b += static_cast<char>((header.size() >> 8) & 0xff);
+  b += header;
+  for (const Eigen::Vector3d& r : rows) b.append(reinterpret_cast<const char*>(r.data()), 3 * sizeof(double));
+  WriteFileAtomically(path, b);
+}
+
 bool IsNumpyFile(const std::string& path) {
   const std::string ext = std::filesystem::path(path).extension().string();
   return ext == ".npy" || ext == ".npz";

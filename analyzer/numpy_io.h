@@ -25,6 +25,9 @@ NumpyArray ParseNpy(const std::string& bytes, const std::string& where);
 // without its .npy). InputError naming the file and member otherwise.
 std::map<std::string, NumpyArray> ReadNumpyFile(const std::string& path);
 
+// Writes rows (N × 3 doubles, '<f8', C order) as a .npy file (format 1.0).
+void WriteNpy(const std::string& path, const std::vector<Eigen::Vector3d>& rows);
+
 // True for a file name ending in .npy or .npz.
 bool IsNumpyFile(const std::string& path);
 

@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <set>
 #include <string>
 
@@ -271,15 +272,11 @@ void RenderContext::Bind(const mjModel& view) {
                       std::to_string(view.vis.global.offheight));
 }
 
-Image RenderContext::Render(const mjModel* m, mjData* d, const FreeCamera& camera,
-                            const ViewEdits& edits) {
-  const auto start = std::chrono::steady_clock::now();
+mjModel RenderContext::PrepareScene(const mjModel* m, mjData* d, const FreeCamera& camera, int extra_geoms) {
   MakeCurrent();
   mjModel view = ViewModel(*m, settings_, camera);
   Bind(view);
-
-  // The abstract scene: the model's geoms as edited, decoration, lights.
-  const int capacity = m->ngeom + static_cast<int>(edits.decor.size()) + 64;
+  const int capacity = m->ngeom + extra_geoms + 64;
   if (capacity > scn_capacity_) {
     mjv_freeScene(&scn_);
     mjv_makeScene(&view, &scn_, capacity);
@@ -293,13 +290,19 @@ Image RenderContext::Render(const mjModel* m, mjData* d, const FreeCamera& camer
   opt.geomgroup[kCollisionPartsGroup] = settings_.collision_parts ? 1 : 0;
   mjvCamera cam = MujocoCamera(camera);
   mjv_updateScene(&view, d, &opt, nullptr, &cam, mjCAT_ALL, &scn_);
+  for (int f : {mjRND_FOG, mjRND_SKYBOX, mjRND_REFLECTION, mjRND_SEGMENT, mjRND_IDCOLOR}) scn_.flags[f] = 0;
+  return view;
+}
+
+Image RenderContext::Render(const mjModel* m, mjData* d, const FreeCamera& camera,
+                            const ViewEdits& edits) {
+  const auto start = std::chrono::steady_clock::now();
+  // The abstract scene: the model's geoms as edited, decoration, lights.
+  PrepareScene(m, d, camera, static_cast<int>(edits.decor.size()));
   ApplyGeomEdits(*m, edits, scn_);
   AddDecor(edits.decor, scn_);
   AddKeyLight(camera, edits.shadows, scn_);
-  scn_.flags[mjRND_FOG] = 0;
   scn_.flags[mjRND_SHADOW] = edits.shadows ? 1 : 0;
-  scn_.flags[mjRND_SKYBOX] = 0;
-  scn_.flags[mjRND_REFLECTION] = 0;
 
   // Draw offscreen and read back colour with coverage.
   const int ss = settings_.supersample;
@@ -320,6 +323,44 @@ Image RenderContext::Render(const mjModel* m, mjData* d, const FreeCamera& camer
   render_ms_ += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
                     .count();
   return im;
+}
+
+DepthImage RenderContext::RenderDepth(const mjModel* m, mjData* d, const FreeCamera& camera) {
+  const auto start = std::chrono::steady_clock::now();
+  const mjModel view = PrepareScene(m, d, camera, 0);
+  // Each geom drawn in a colour that encodes its place in the scene (segid + 1 in RGB).
+  scn_.flags[mjRND_SEGMENT] = 1;
+  scn_.flags[mjRND_IDCOLOR] = 1;
+  scn_.flags[mjRND_SHADOW] = 0;
+  const int ss = settings_.supersample;
+  const int W = ss * settings_.width_px, H = ss * settings_.height_px;
+  mjr_setBuffer(mjFB_OFFSCREEN, &con_);
+  const mjrRect viewport = {0, 0, W, H};
+  mjr_render(viewport, &scn_, &con_);
+  std::vector<unsigned char> rgb(3 * static_cast<size_t>(W) * H);
+  std::vector<float> depth(static_cast<size_t>(W) * H);
+  mjr_readPixels(rgb.data(), depth.data(), viewport, &con_);
+
+  // One sample per output pixel (the middle of its supersampled block): depths are not averaged.
+  const double extent = m->stat.extent > 0 ? m->stat.extent : 1.0;
+  const double zn = view.vis.map.znear * extent, zf = view.vis.map.zfar * extent;
+  DepthImage out;
+  out.width = settings_.width_px;
+  out.height = settings_.height_px;
+  out.depth_m.assign(static_cast<size_t>(out.width) * out.height, std::numeric_limits<float>::infinity());
+  out.geom.assign(out.depth_m.size(), -1);
+  for (int y = 0; y < out.height; ++y)
+    for (int x = 0; x < out.width; ++x) {
+      const size_t at = static_cast<size_t>(H - 1 - (ss * y + ss / 2)) * W + static_cast<size_t>(ss * x + ss / 2);  // rows bottom-up
+      const size_t o = static_cast<size_t>(y) * out.width + x;
+      const int id = rgb[3 * at] + 256 * rgb[3 * at + 1] + 65536 * rgb[3 * at + 2] - 1;
+      if (id < 0 || id >= scn_.ngeom || depth[at] >= 1.0f) continue;
+      if (scn_.geoms[id].objtype == mjOBJ_GEOM) out.geom[o] = scn_.geoms[id].objid;
+      out.depth_m[o] = static_cast<float>(zn / (1.0 - depth[at] * (1.0 - zn / zf)));
+    }
+  ++render_count_;
+  render_ms_ += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  return out;
 }
 
 }  // namespace graspscore

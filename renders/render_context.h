@@ -64,6 +64,17 @@ struct ViewEdits {
   bool shadows = true;                             // the key light casts shadows
 };
 
+// What a depth camera sees: the depth along the view axis and the model geom drawn at each
+// pixel, rows from the top.
+struct DepthImage {
+  int width = 0, height = 0;
+  std::vector<float> depth_m;  // [m]; +inf where nothing is drawn
+  std::vector<int> geom;       // model geom id, or -1 (nothing, or a decoration)
+
+  float DepthAt(int x, int y) const { return depth_m[static_cast<size_t>(y) * width + x]; }
+  int GeomAt(int x, int y) const { return geom[static_cast<size_t>(y) * width + x]; }
+};
+
 // Owns the OSMesa context and MuJoCo's render context. Construct one per thread that renders
 // (a process normally needs one); each Render call makes its context current first, so
 // several instances may alternate on one thread. Throws RenderError when OSMesa cannot
@@ -83,6 +94,10 @@ class RenderContext {
   Image Render(const mjModel* m, mjData* d, const FreeCamera& camera,
                const ViewEdits& edits = {});
 
+  // The depth and the geom at each pixel of the view Render would draw (no decorations): one
+  // sample per pixel, not averaged. Depth z = zn / (1 − d·(1 − zn/zf)) from the depth buffer d.
+  DepthImage RenderDepth(const mjModel* m, mjData* d, const FreeCamera& camera);
+
   // Number of images rendered and their total wall time [ms] (for reports of speed).
   int render_count() const { return render_count_; }
   double render_ms() const { return render_ms_; }
@@ -92,6 +107,9 @@ class RenderContext {
 
   void MakeCurrent();
   void Bind(const mjModel& view);
+  // Makes the context current, binds the view model and fills scn_ with the model's geoms
+  // (room for extra_geoms more), no fog, skybox, reflection or segmentation; returns the view.
+  mjModel PrepareScene(const mjModel* m, mjData* d, const FreeCamera& camera, int extra_geoms);
 
   RenderSettings settings_;
   std::unique_ptr<OsMesa> osmesa_;

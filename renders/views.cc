@@ -173,6 +173,29 @@ Eigen::Vector2d ProjectToPixel(const FreeCamera& camera, const RenderSettings& s
   return {0.5 * (ndc_x + 1.0) * settings.width_px, 0.5 * (1.0 - ndc_y) * settings.height_px};
 }
 
+Eigen::Vector3d BackProject(const FreeCamera& camera, const RenderSettings& settings, const Eigen::Vector2d& pixel,
+                            double z_m) {
+  Eigen::Vector3d forward, up, right;
+  CameraAxes(camera, &forward, &up, &right);
+  const Eigen::Vector3d eye = camera.lookat_W - camera.distance_m * forward;
+  const double t = std::tan(0.5 * settings.fovy_deg * kDeg);
+  const double aspect = static_cast<double>(settings.width_px) / settings.height_px;
+  const double ndc_x = 2.0 * pixel.x() / settings.width_px - 1.0;
+  const double ndc_y = 1.0 - 2.0 * pixel.y() / settings.height_px;
+  return eye + z_m * (forward + ndc_x * t * aspect * right + ndc_y * t * up);
+}
+
+Pose CameraPose_W(const FreeCamera& camera) {
+  Eigen::Vector3d forward, up, right;
+  CameraAxes(camera, &forward, &up, &right);
+  Pose X = Pose::Identity();
+  X.linear().col(0) = right;
+  X.linear().col(1) = -up;
+  X.linear().col(2) = forward;
+  X.translation() = camera.lookat_W - camera.distance_m * forward;
+  return X;
+}
+
 FreeCamera FitCamera(const std::vector<Eigen::Vector3d>& points, double azimuth_deg,
                      double elevation_deg, const RenderSettings& settings, double fill) {
   FreeCamera cam;

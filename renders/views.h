@@ -68,6 +68,15 @@ std::vector<Eigen::Vector3d> GlyphPoints_W(const GlyphShape& shape, const Pose& 
 Eigen::Vector2d ProjectToPixel(const FreeCamera& camera, const RenderSettings& settings,
                                const Eigen::Vector3d& p_W, double* z_m = nullptr);
 
+// The world point at depth z_m along the view axis behind pixel `pixel` (ProjectToPixel's
+// inverse).
+Eigen::Vector3d BackProject(const FreeCamera& camera, const RenderSettings& settings, const Eigen::Vector2d& pixel,
+                            double z_m);
+
+// The camera's pose in the world: origin at its eye, x right, y down, z forward (the image's
+// axes, as OpenCV's camera frame).
+Pose CameraPose_W(const FreeCamera& camera);
+
 // A camera at the given azimuth and elevation, aimed at the centre of `points` and as close as
 // lets every point fall inside the central `fill` fraction of the image.
 FreeCamera FitCamera(const std::vector<Eigen::Vector3d>& points, double azimuth_deg,

@@ -79,6 +79,20 @@ TEST(NumpyGrasps, AnNpzStoredOrDeflatedCarriesWidthsScoresAndLabels) {
   std::filesystem::remove_all(dir);
 }
 
+// WriteNpy writes what ReadNumpyFile (and numpy) reads back.
+TEST(NumpyGrasps, WriteNpyRoundTrips) {
+  const std::filesystem::path dir = testing::TempDir("numpy_write");
+  const std::vector<Eigen::Vector3d> rows = {{0.1, -0.2, 0.3}, {1e-9, 4, -5.5}};
+  WriteNpy((dir / "rows.npy").string(), rows);
+  const auto arrays = ReadNumpyFile((dir / "rows.npy").string());
+  ASSERT_EQ(arrays.count("rows"), 1u);
+  const NumpyArray& a = arrays.at("rows");
+  EXPECT_EQ(a.shape, (std::vector<size_t>{2, 3}));
+  for (size_t i = 0; i < 2; ++i)
+    for (int k = 0; k < 3; ++k) EXPECT_EQ(a.values[3 * i + static_cast<size_t>(k)], rows[i][k]);
+  std::filesystem::remove_all(dir);
+}
+
 void ExpectError(const std::string& path, const std::string& frame, const std::vector<std::string>& needles) {
   try {
     ReadGrasps(path, nullptr, frame);

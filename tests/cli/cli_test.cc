@@ -442,5 +442,22 @@ TEST(Cli, ANumpyPoseArrayIsReadInTheFrameItNames) {
   std::filesystem::remove_all(dir);
 }
 
+// observe writes a cloud of the object seen from the asked number of cameras, and refuses a
+// bad option with exit 2 naming it.
+TEST(Cli, ObserveWritesTheCloudAndItsCameras) {
+  const std::filesystem::path dir = testing::TempDir("cli_observe");
+  const Result r = RunCli("observe --object can --views 2 --out " + (dir / "obs").string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  const nlohmann::json views = nlohmann::json::parse(std::ifstream(dir / "obs" / "views.json"));
+  EXPECT_EQ(views["views"].size(), 2u);
+  EXPECT_GT(views["points"].get<int>(), 500);
+  EXPECT_TRUE(std::filesystem::is_regular_file(dir / "obs" / "cloud.ply"));
+  EXPECT_TRUE(std::filesystem::is_regular_file(dir / "obs" / "cloud.npy"));
+  const Result bad = RunCli("observe --object can --views 0 --out " + (dir / "bad").string());
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.output.find("--views"), std::string::npos) << bad.output;
+  std::filesystem::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace graspscore
