@@ -119,55 +119,73 @@ void AppendWelded(const std::vector<Eigen::Vector3d>& vertices,
 }
 
 // Every mesh of a file, placed by its node transforms; meshes sharing a name are merged.
-std::vector<NamedMesh> ReadNamedMeshes(const std::string& path) {
+// One mesh of a file as `VisitMeshes` hands it over: placed by its node's transforms, its
+// triangles (points and lines carry no volume).
+struct PlacedMesh {
+  const aiScene* scene;
+  const aiNode* node;
+  unsigned index;  // in scene->mMeshes
+  const aiMesh* mesh;
+  std::vector<Eigen::Vector3d> vertices;
+  std::vector<Eigen::Vector3i> faces;
+};
+
+// Reads a mesh file with assimp (`flags` besides triangulation and joined vertices) and calls
+// visit(PlacedMesh&) for every mesh of every node that has triangles. InputError naming the file
+// when it cannot be read or holds no triangles.
+template <typename Visit>
+void VisitMeshes(const std::string& path, Assimp::Importer& importer, unsigned flags, Visit visit) {
   std::error_code ec;
   if (!fs::is_regular_file(path, ec)) ThrowInput(path, "", "cannot open file");
+  const aiScene* scene = importer.ReadFile(path, flags | aiProcess_Triangulate | aiProcess_JoinIdenticalVertices);
+  if (scene == nullptr || (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE) != 0 || scene->mRootNode == nullptr)
+    ThrowInput(path, "", std::string("cannot read mesh file: ") + importer.GetErrorString());
+  bool any = false;
+  auto walk = [&](auto&& self, const aiNode* node, const aiMatrix4x4& parent) -> void {
+    const aiMatrix4x4 X = parent * node->mTransformation;
+    for (unsigned k = 0; k < node->mNumMeshes; ++k) {
+      PlacedMesh pm{scene, node, node->mMeshes[k], scene->mMeshes[node->mMeshes[k]], {}, {}};
+      const aiMesh* m = pm.mesh;
+      pm.vertices.resize(m->mNumVertices);
+      for (unsigned i = 0; i < m->mNumVertices; ++i) {
+        const aiVector3D v = X * m->mVertices[i];
+        pm.vertices[i] = Eigen::Vector3d(v.x, v.y, v.z);
+      }
+      for (unsigned f = 0; f < m->mNumFaces; ++f) {
+        const aiFace& face = m->mFaces[f];
+        if (face.mNumIndices != 3) continue;
+        pm.faces.emplace_back(static_cast<int>(face.mIndices[0]), static_cast<int>(face.mIndices[1]),
+                              static_cast<int>(face.mIndices[2]));
+      }
+      if (pm.faces.empty()) continue;
+      any = true;
+      visit(pm);
+    }
+    for (unsigned c = 0; c < node->mNumChildren; ++c) self(self, node->mChildren[c], X);
+  };
+  walk(walk, scene->mRootNode, aiMatrix4x4());
+  if (!any) ThrowInput(path, "", "no triangle meshes in file");
+}
+
+std::vector<NamedMesh> ReadNamedMeshes(const std::string& path) {
   Assimp::Importer importer;
   importer.SetPropertyInteger(AI_CONFIG_PP_RVC_FLAGS,
                               aiComponent_NORMALS | aiComponent_TANGENTS_AND_BITANGENTS |
                                   aiComponent_COLORS | aiComponent_TEXCOORDS);
-  const aiScene* scene = importer.ReadFile(
-      path, aiProcess_RemoveComponent | aiProcess_Triangulate | aiProcess_JoinIdenticalVertices);
-  if (scene == nullptr || (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE) != 0 ||
-      scene->mRootNode == nullptr)
-    ThrowInput(path, "", std::string("cannot read mesh file: ") + importer.GetErrorString());
-
   std::vector<NamedMesh> out;
   std::vector<std::map<std::array<double, 3>, int>> welds;
-  auto visit = [&](auto&& self, const aiNode* node, const aiMatrix4x4& parent) -> void {
-    const aiMatrix4x4 X = parent * node->mTransformation;
-    for (unsigned k = 0; k < node->mNumMeshes; ++k) {
-      const unsigned mi = node->mMeshes[k];
-      const aiMesh* m = scene->mMeshes[mi];
-      std::vector<Eigen::Vector3d> vertices(m->mNumVertices);
-      for (unsigned i = 0; i < m->mNumVertices; ++i) {
-        const aiVector3D v = X * m->mVertices[i];
-        vertices[i] = Eigen::Vector3d(v.x, v.y, v.z);
-      }
-      std::vector<Eigen::Vector3i> faces;
-      for (unsigned f = 0; f < m->mNumFaces; ++f) {
-        const aiFace& face = m->mFaces[f];
-        if (face.mNumIndices != 3) continue;  // points and lines carry no volume
-        faces.emplace_back(static_cast<int>(face.mIndices[0]), static_cast<int>(face.mIndices[1]),
-                           static_cast<int>(face.mIndices[2]));
-      }
-      if (faces.empty()) continue;
-      std::string name = m->mName.C_Str();
-      if (name.empty()) name = node->mName.C_Str();
-      if (name.empty()) name = "mesh" + std::to_string(mi);
-      auto it = std::find_if(out.begin(), out.end(),
-                             [&](const NamedMesh& nm) { return nm.name == name; });
-      if (it == out.end()) {
-        out.push_back({name, {}});
-        welds.emplace_back();
-        it = out.end() - 1;
-      }
-      AppendWelded(vertices, faces, it->mesh, welds[static_cast<size_t>(it - out.begin())]);
+  VisitMeshes(path, importer, aiProcess_RemoveComponent, [&](const PlacedMesh& pm) {
+    std::string name = pm.mesh->mName.C_Str();
+    if (name.empty()) name = pm.node->mName.C_Str();
+    if (name.empty()) name = "mesh" + std::to_string(pm.index);
+    auto it = std::find_if(out.begin(), out.end(), [&](const NamedMesh& nm) { return nm.name == name; });
+    if (it == out.end()) {
+      out.push_back({name, {}});
+      welds.emplace_back();
+      it = out.end() - 1;
     }
-    for (unsigned c = 0; c < node->mNumChildren; ++c) self(self, node->mChildren[c], X);
-  };
-  visit(visit, scene->mRootNode, aiMatrix4x4());
-  if (out.empty()) ThrowInput(path, "", "no triangle meshes in file");
+    AppendWelded(pm.vertices, pm.faces, it->mesh, welds[static_cast<size_t>(it - out.begin())]);
+  });
   return out;
 }
 
@@ -370,41 +388,25 @@ ObjectModel ObjectFromJson(const json& j, const std::string& where, const std::s
 }
 
 std::vector<VisualMesh> ReadVisualMeshFile(const std::string& path) {
-  std::error_code ec;
-  if (!fs::is_regular_file(path, ec)) ThrowInput(path, "", "cannot open file");
   Assimp::Importer importer;
-  const aiScene* scene = importer.ReadFile(path, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices);
-  if (scene == nullptr || (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE) != 0 || scene->mRootNode == nullptr)
-    ThrowInput(path, "", std::string("cannot read mesh file: ") + importer.GetErrorString());
   std::vector<VisualMesh> out;
-  auto visit = [&](auto&& self, const aiNode* node, const aiMatrix4x4& parent) -> void {
-    const aiMatrix4x4 X = parent * node->mTransformation;
-    for (unsigned k = 0; k < node->mNumMeshes; ++k) {
-      const aiMesh* m = scene->mMeshes[node->mMeshes[k]];
-      VisualMesh v;
-      for (unsigned i = 0; i < m->mNumVertices; ++i) {
-        const aiVector3D p = X * m->mVertices[i];
-        v.mesh.vertices.emplace_back(p.x, p.y, p.z);
-        if (m->HasTextureCoords(0)) v.texcoords.emplace_back(m->mTextureCoords[0][i].x, m->mTextureCoords[0][i].y);
-      }
-      for (unsigned f = 0; f < m->mNumFaces; ++f)
-        if (m->mFaces[f].mNumIndices == 3)
-          v.mesh.faces.emplace_back(static_cast<int>(m->mFaces[f].mIndices[0]), static_cast<int>(m->mFaces[f].mIndices[1]),
-                                    static_cast<int>(m->mFaces[f].mIndices[2]));
-      if (v.mesh.faces.empty()) continue;
-      v.rgba = DiffuseColour(scene, m);
-      aiString texture;
-      if (!v.texcoords.empty() && m->mMaterialIndex < scene->mNumMaterials &&
-          scene->mMaterials[m->mMaterialIndex]->GetTexture(aiTextureType_DIFFUSE, 0, &texture) == AI_SUCCESS) {
-        const fs::path file = fs::path(path).parent_path() / texture.C_Str();
-        if (fs::is_regular_file(file, ec)) v.texture_file = file.string();
-      }
-      out.push_back(std::move(v));
+  VisitMeshes(path, importer, 0, [&](PlacedMesh& pm) {
+    const aiMesh* m = pm.mesh;
+    VisualMesh v;
+    v.mesh.vertices = std::move(pm.vertices);
+    v.mesh.faces = std::move(pm.faces);
+    if (m->HasTextureCoords(0))
+      for (unsigned i = 0; i < m->mNumVertices; ++i) v.texcoords.emplace_back(m->mTextureCoords[0][i].x, m->mTextureCoords[0][i].y);
+    v.rgba = DiffuseColour(pm.scene, m);
+    aiString texture;
+    std::error_code ec;
+    if (!v.texcoords.empty() && m->mMaterialIndex < pm.scene->mNumMaterials &&
+        pm.scene->mMaterials[m->mMaterialIndex]->GetTexture(aiTextureType_DIFFUSE, 0, &texture) == AI_SUCCESS) {
+      const fs::path file = fs::path(path).parent_path() / texture.C_Str();
+      if (fs::is_regular_file(file, ec)) v.texture_file = file.string();
     }
-    for (unsigned c = 0; c < node->mNumChildren; ++c) self(self, node->mChildren[c], X);
-  };
-  visit(visit, scene->mRootNode, aiMatrix4x4());
-  if (out.empty()) ThrowInput(path, "", "no triangle meshes in file");
+    out.push_back(std::move(v));
+  });
   return out;
 }
 
