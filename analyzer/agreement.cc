@@ -329,11 +329,14 @@ void LabelConfusion::Add(bool label, Outcome outcome) {
   ++(label ? (stable ? success_stable : success_not) : (stable ? failure_stable : failure_not));
 }
 
-std::array<LabelConfusion, kNumTestKinds> LabelConfusionOf(const std::vector<RolloutRecord>& records) {
-  std::array<LabelConfusion, kNumTestKinds> c{};
+void AddLabelled(LabelConfusions& c, TestKind test, bool label, Outcome outcome) {
+  if (test == TestKind::kLift || test == TestKind::kHold) c[static_cast<size_t>(test)].Add(label, outcome);
+}
+
+LabelConfusions LabelConfusionOf(const std::vector<RolloutRecord>& records) {
+  LabelConfusions c{};
   for (const RolloutRecord& r : records)
-    if (r.label && (r.test == TestKind::kLift || r.test == TestKind::kHold))
-      c[static_cast<size_t>(r.test)].Add(*r.label, r.outcome);
+    if (r.label) AddLabelled(c, r.test, *r.label, r.outcome);
   return c;
 }
 

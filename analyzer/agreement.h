@@ -66,8 +66,14 @@ struct LabelConfusion {
   }
 };
 
+using LabelConfusions = std::array<LabelConfusion, kNumTestKinds>;  // per test
+
+// Counts one labelled rollout: lift and hold only (a slide's outcome is not what a grasp
+// label says).
+void AddLabelled(LabelConfusions& c, TestKind test, bool label, Outcome outcome);
+
 // The lift and hold records that carry a label, per test (the others stay empty).
-std::array<LabelConfusion, kNumTestKinds> LabelConfusionOf(const std::vector<RolloutRecord>& records);
+LabelConfusions LabelConfusionOf(const std::vector<RolloutRecord>& records);
 
 // "success-stable a, success-not b, failure-stable c, failure-not d; agreement x".
 std::string LabelConfusionText(const LabelConfusion& c);

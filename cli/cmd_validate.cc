@@ -66,7 +66,7 @@ int RunValidate(const ValidateArgs& args) {
   const Scene scene = BuildScene(object, gripper, scene_options);
   std::array<std::array<int, kNumOutcomes>, kNumTestKinds> counts{};
   // The grasps' external labels against our lift and hold outcomes.
-  std::array<LabelConfusion, kNumTestKinds> vs_label{};
+  LabelConfusions vs_label{};
   int critical = 0;
   const BatchSummary summary =
       RunBatchToFileOnRanks(scene, params, grasps, options, args.out, args.resume, [&](const nlohmann::json& r) {
@@ -78,8 +78,7 @@ int RunValidate(const ValidateArgs& args) {
         const std::optional<TestKind> kind = ParseTestKind(test);
         const std::optional<Outcome> outcome = ParseOutcome(r.at("outcome").get<std::string>());
         if (kind && outcome) ++counts[static_cast<size_t>(*kind)][static_cast<size_t>(*outcome)];
-        if (kind && outcome && r.contains("label") && (*kind == TestKind::kLift || *kind == TestKind::kHold))
-          vs_label[static_cast<size_t>(*kind)].Add(r["label"].get<bool>(), *outcome);
+        if (kind && outcome && r.contains("label")) AddLabelled(vs_label, *kind, r["label"].get<bool>(), *outcome);
       });
   if (MpiSession::Rank() != 0) return 0;  // rank 0 reports for all
   if (terminal) std::cerr << '\n';

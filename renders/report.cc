@@ -771,7 +771,7 @@ std::string MarginPlotsHtml(const ReportData& data) {
 // The grasps' external labels (ACRONYM's FleX) against the lift and hold outcomes, when the
 // rollouts carry labels.
 std::string LabelsHtml(const std::vector<RolloutRecord>& records) {
-  const std::array<LabelConfusion, kNumTestKinds> c = LabelConfusionOf(records);
+  const LabelConfusions c = LabelConfusionOf(records);
   std::string rows;
   for (TestKind t : {TestKind::kLift, TestKind::kHold}) {
     const LabelConfusion& x = c[static_cast<size_t>(t)];
