@@ -142,13 +142,14 @@ std::vector<std::string> DecomposeObject(ObjectModel& object, const Decompositio
     }
     if (!cache.empty()) files.push_back(cache);
     // The part's mass properties, shared out by the hulls' volumes (the object's stay the mesh's).
+    std::vector<MassProperties> unit;  // each hull's at unit density: its volume as mass
     double total = 0;
-    for (const TriangleMesh& h : hulls) total += MeshMassProperties(h, 1.0, part_where).mass_kg;
+    for (const TriangleMesh& h : hulls) total += unit.emplace_back(MeshMassProperties(h, 1.0, part_where)).mass_kg;
     for (size_t k = 0; k < hulls.size(); ++k) {
       Part q = p;
       q.name = p.name + "_c" + std::to_string(k);
       q.mesh = std::move(hulls[k]);
-      const MassProperties h = MeshMassProperties(q.mesh, 1.0, part_where);
+      const MassProperties& h = unit[k];
       q.props_O = Transformed(h, p.X_OP);
       q.props_O.mass_kg = total > 0 ? p.props_O.mass_kg * h.mass_kg / total : 0;
       q.props_O.inertia_kgm2 *= total > 0 ? p.props_O.mass_kg / total : 0;

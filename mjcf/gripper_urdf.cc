@@ -161,9 +161,9 @@ Finger FingerOf(const urdf::ModelInterface& model, const urdf::Joint& j, const s
 size_t PadOf(const Finger& f) {
   size_t best = 0;
   double best_reach = 1e9;
+  Pose X_AP = Pose::Identity();  // the finger's opening direction as y
+  X_AP.linear() = Eigen::Quaterniond::FromTwoVectors(f.axis_P, Eigen::Vector3d::UnitY()).toRotationMatrix();
   for (size_t i = 0; i < f.elements.size(); ++i) {
-    Pose X_AP = Pose::Identity();
-    X_AP.linear() = Eigen::Quaterniond::FromTwoVectors(f.axis_P, Eigen::Vector3d::UnitY()).toRotationMatrix();
     const double reach = BoundsIn(X_AP, f.elements[i]).lo.y();
     if (reach < best_reach - 1e-9) best = i, best_reach = reach;
   }
