@@ -217,18 +217,16 @@ TEST_F(RenderTest, GlyphsAreDrawnInTheirClassColoursWhereTheyProject) {
   EXPECT_LT(Similarity(c0, GraspClassColour(GraspClass::kBoth)), 0.9);
 }
 
-// A URDF object is drawn with its visual geometry in its material's colour; asked for the
-// collision parts, the renders show those instead (in the parts' grey).
-TEST(RenderVisualsTest, AUrdfObjectIsDrawnWithItsVisualUnlessTheCollisionPartsAreAsked) {
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "graspscore_render_visuals";
-  std::filesystem::create_directories(dir);
-  std::ofstream(dir / "block.urdf")
-      << "<robot name=\"block\"><link name=\"block\"><inertial><mass value=\"0.2\"/>"
-         "<inertia ixx=\"1e-4\" iyy=\"1e-4\" izz=\"1e-4\" ixy=\"0\" ixz=\"0\" iyz=\"0\"/></inertial>"
-         "<visual><geometry><box size=\"0.06 0.06 0.06\"/></geometry><material name=\"red\"><color rgba=\"0.9 0.1 0.1 1\"/></material></visual>"
-         "<collision><geometry><box size=\"0.06 0.06 0.06\"/></geometry></collision></link></robot>";
-  const ObjectModel block = LoadUrdfObject((dir / "block.urdf").string(), std::nullopt);
-  ASSERT_EQ(block.visuals.size(), 1u);
+// A URDF of a 6 cm, 0.2 kg block: a box for collisions and `visual` (a <visual> element) drawn.
+std::string BlockUrdf(const std::string& visual) {
+  return "<robot name=\"block\"><link name=\"block\"><inertial><mass value=\"0.2\"/>"
+         "<inertia ixx=\"1e-4\" iyy=\"1e-4\" izz=\"1e-4\" ixy=\"0\" ixz=\"0\" iyz=\"0\"/></inertial>" +
+         visual + "<collision><geometry><box size=\"0.06 0.06 0.06\"/></geometry></collision></link></robot>";
+}
+
+// The colour drawn at the centre of the block's top face, the block at rest in its scene, seen
+// from straight above.
+std::array<std::uint8_t, 3> TopOfBlockFromAbove(const ObjectModel& block, const RenderSettings& settings) {
   const Scene scene = BuildScene(block, DefaultGripperSpec(), SceneOptions{});
   const DataPtr data = MakeData(scene.model.get());
   for (int i = 0; i < scene.model->nq; ++i) data->qpos[i] = scene.qpos_settled[static_cast<size_t>(i)];
@@ -237,12 +235,24 @@ TEST(RenderVisualsTest, AUrdfObjectIsDrawnWithItsVisualUnlessTheCollisionPartsAr
   camera.lookat_W = scene.X_WO_settled.translation();
   camera.distance_m = 0.5;
   camera.elevation_deg = -89;
+  RenderContext context(settings);
+  const Image im = context.Render(scene.model.get(), data.get(), camera);
+  return PixelAt(im, ProjectToPixel(camera, settings, scene.X_WO_settled.translation() + Eigen::Vector3d(0, 0, 0.03)));
+}
+
+// A URDF object is drawn with its visual geometry in its material's colour; asked for the
+// collision parts, the renders show those instead (in the parts' grey).
+TEST(RenderVisualsTest, AUrdfObjectIsDrawnWithItsVisualUnlessTheCollisionPartsAreAsked) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "graspscore_render_visuals";
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "block.urdf") << BlockUrdf(
+      "<visual><geometry><box size=\"0.06 0.06 0.06\"/></geometry><material name=\"red\"><color rgba=\"0.9 0.1 0.1 1\"/></material></visual>");
+  const ObjectModel block = LoadUrdfObject((dir / "block.urdf").string(), std::nullopt);
+  ASSERT_EQ(block.visuals.size(), 1u);
   for (bool collision_parts : {false, true}) {
     RenderSettings settings;
     settings.collision_parts = collision_parts;
-    RenderContext context(settings);
-    const Image im = context.Render(scene.model.get(), data.get(), camera);
-    const auto c = PixelAt(im, ProjectToPixel(camera, settings, scene.X_WO_settled.translation() + Eigen::Vector3d(0, 0, 0.03)));
+    const auto c = TopOfBlockFromAbove(block, settings);
     if (collision_parts) {
       EXPECT_LT(std::abs(int(c[0]) - int(c[1])), 20) << int(c[0]) << "," << int(c[1]) << "," << int(c[2]);
     } else {
@@ -283,26 +293,11 @@ TEST(RenderVisualsTest, AVisualMeshIsDrawnWithItsTextureWhereTheObjSaysSo) {
     obj += "\n";
   }
   std::ofstream(dir / "block.obj") << obj;
-  std::ofstream(dir / "block.urdf")
-      << "<robot name=\"block\"><link name=\"block\"><inertial><mass value=\"0.2\"/>"
-         "<inertia ixx=\"1e-4\" iyy=\"1e-4\" izz=\"1e-4\" ixy=\"0\" ixz=\"0\" iyz=\"0\"/></inertial>"
-         "<visual><geometry><mesh filename=\"block.obj\"/></geometry></visual>"
-         "<collision><geometry><box size=\"0.06 0.06 0.06\"/></geometry></collision></link></robot>";
+  std::ofstream(dir / "block.urdf") << BlockUrdf("<visual><geometry><mesh filename=\"block.obj\"/></geometry></visual>");
   const ObjectModel block = LoadUrdfObject((dir / "block.urdf").string(), std::nullopt);
   ASSERT_EQ(block.visuals.size(), 1u);
   ASSERT_FALSE(block.visuals[0].texture_file.empty());
-  const Scene scene = BuildScene(block, DefaultGripperSpec(), SceneOptions{});
-  const DataPtr data = MakeData(scene.model.get());
-  for (int i = 0; i < scene.model->nq; ++i) data->qpos[i] = scene.qpos_settled[static_cast<size_t>(i)];
-  mj_forward(scene.model.get(), data.get());
-  FreeCamera camera;
-  camera.lookat_W = scene.X_WO_settled.translation();
-  camera.distance_m = 0.5;
-  camera.elevation_deg = -89;
-  RenderContext context{RenderSettings{}};
-  const Image im = context.Render(scene.model.get(), data.get(), camera);
-  const Eigen::Vector3d top = scene.X_WO_settled.translation() + Eigen::Vector3d(0, 0, 0.03);
-  const auto c = PixelAt(im, ProjectToPixel(camera, RenderSettings{}, top));
+  const auto c = TopOfBlockFromAbove(block, RenderSettings{});
   EXPECT_GT(c[0], 2 * c[1]) << int(c[0]) << "," << int(c[1]) << "," << int(c[2]);
   EXPECT_GT(c[0], 2 * c[2]) << int(c[0]) << "," << int(c[1]) << "," << int(c[2]);
   std::filesystem::remove_all(dir);
