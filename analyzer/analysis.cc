@@ -7,6 +7,7 @@
 #include <numeric>
 #include <unordered_map>
 
+#include "analyzer/com_error.h"
 #include "analyzer/error.h"
 #include "analyzer/geometry.h"
 #include "analyzer/json_util.h"
@@ -76,10 +77,11 @@ std::vector<int> ClusterGrasps(const std::vector<Grasp>& grasps, const Clusterin
 
 namespace {
 
-// Ranks cluster representatives by margin(g); writes rank and recommended via the setters.
-template <typename MarginOf, typename SetRank>
+// Ranks cluster representatives by margin(g); writes rank and recommended via the setters: the
+// first recommended_count eligible ones within the threshold are recommended.
+template <typename MarginOf, typename Eligible, typename SetRank>
 void RankBy(std::vector<GraspAnalysis>& grasps, int num_clusters, int recommended_count,
-            double margin_threshold, MarginOf margin_of, SetRank set_rank) {
+            double margin_threshold, MarginOf margin_of, Eligible eligible, SetRank set_rank) {
   std::vector<int> best(static_cast<size_t>(num_clusters), -1);
   for (size_t i = 0; i < grasps.size(); ++i) {
     int& b = best[static_cast<size_t>(grasps[i].cluster)];
@@ -89,17 +91,18 @@ void RankBy(std::vector<GraspAnalysis>& grasps, int num_clusters, int recommende
   std::stable_sort(best.begin(), best.end(), [&](int a, int b) {
     return margin_of(grasps[static_cast<size_t>(a)]) < margin_of(grasps[static_cast<size_t>(b)]);
   });
+  int recommended_so_far = 0;
   for (size_t r = 0; r < best.size(); ++r) {
     GraspAnalysis& g = grasps[static_cast<size_t>(best[r])];
-    const bool recommended = static_cast<int>(r) < recommended_count &&
-                             margin_of(g) <= margin_threshold;
+    const bool recommended = recommended_so_far < recommended_count && margin_of(g) <= margin_threshold && eligible(g);
+    recommended_so_far += recommended;
     set_rank(g, static_cast<int>(r) + 1, recommended);
   }
 }
 
 }  // namespace
 
-void RankAndRecommend(std::vector<GraspAnalysis>& grasps, const GripperSpec& gripper) {
+void RankAndRecommend(std::vector<GraspAnalysis>& grasps, const GripperSpec& gripper, double min_probability) {
   std::vector<Grasp> plain;
   plain.reserve(grasps.size());
   for (const auto& g : grasps) plain.push_back(g.grasp);
@@ -114,12 +117,14 @@ void RankAndRecommend(std::vector<GraspAnalysis>& grasps, const GripperSpec& gri
   const RankingParams& rp = gripper.ranking;
   RankBy(grasps, num_clusters, rp.recommended_count, rp.margin_threshold,
          [](const GraspAnalysis& g) { return g.lift.margin; },
+         [min_probability](const GraspAnalysis& g) { return g.p_stable_lift >= min_probability; },
          [](GraspAnalysis& g, int rank, bool rec) {
            g.rank_lift = rank;
            g.recommended_lift = rec;
          });
   RankBy(grasps, num_clusters, rp.recommended_count, rp.slide_margin_threshold,
          [](const GraspAnalysis& g) { return g.slide.margin; },
+         [min_probability](const GraspAnalysis& g) { return g.p_stable_slide >= min_probability; },
          [](GraspAnalysis& g, int rank, bool rec) {
            g.rank_slide = rank;
            g.recommended_slide = rec;
@@ -200,6 +205,7 @@ Analysis Reanalyze(const Analysis& analysis, TorqueModel model, const ModelParam
   const TorqueScene scene = SceneOf(a);
   for (GraspAnalysis& g : a.grasps) AnalyzeOne(scene, a.options, g);
   RankAndRecommend(a.grasps, a.gripper);
+  ApplyComError(a);
   return a;
 }
 
@@ -291,6 +297,7 @@ nlohmann::json AnalysisToJson(const Analysis& a) {
                       {"recommended_lift", g.recommended_lift},
                       {"recommended_slide", g.recommended_slide}});
     if (g.grasp.label) grasps.back()["label"] = *g.grasp.label;
+    if (a.com_estimate) grasps.back()["p_stable"] = {{"lift", g.p_stable_lift}, {"slide", g.p_stable_slide}};
   }
   const GripperSpec& gs = a.gripper;
   nlohmann::json doc = {
@@ -323,6 +330,7 @@ nlohmann::json AnalysisToJson(const Analysis& a) {
       {"gravity", kGravity},
       {"grasps", std::move(grasps)}};
   if (a.settle) doc["settle"] = SettleToJson(*a.settle);
+  if (a.com_estimate) doc["com_estimate"] = ComEstimateToJson(*a.com_estimate, a);
   return doc;
 }
 
@@ -457,6 +465,10 @@ Analysis ReadAnalysis(const std::string& path) {
     }
     g.recommended_lift = Bool(e, "recommended_lift", at, false);
     g.recommended_slide = Bool(e, "recommended_slide", at, false);
+    if (e.contains("p_stable")) {
+      g.p_stable_lift = CheckRange(Number(e["p_stable"], "lift", at + ".p_stable", 1.0), ranges::kUnit, path, prefix + ".p_stable.lift");
+      g.p_stable_slide = CheckRange(Number(e["p_stable"], "slide", at + ".p_stable", 1.0), ranges::kUnit, path, prefix + ".p_stable.slide");
+    }
     a.grasps.push_back(std::move(g));
   }
   if (j.contains("settle")) {
@@ -470,6 +482,7 @@ Analysis ReadAnalysis(const std::string& path) {
     r.tolerance_rad = Number(st, "tolerance_rad", path + ": settle", r.tolerance_rad);
     a.settle = r;
   }
+  if (j.contains("com_estimate")) a.com_estimate = ComEstimateFromJson(j["com_estimate"], path);
   return a;
 }
 

@@ -2,6 +2,7 @@
 // and the graspscore.analysis/1 file.
 #pragma once
 
+#include <cstdint>
 #include <nlohmann/json_fwd.hpp>
 #include <optional>
 #include <string>
@@ -36,6 +37,20 @@ struct SettleReport {
   std::string Message(const std::string& object) const;
 };
 
+// Where an analysis' CoM came from when it was estimated (issue 15: `analyze --cloud`, `--com`)
+// rather than the object model's, and how much it is doubted.
+struct ComEstimateReport {
+  std::string source;             // the cloud file, or "--com"
+  std::string estimator = "given";  // trivial, geometric, learned, or given
+  Eigen::Vector3d com_W = Eigen::Vector3d::Zero();  // the estimate, in the analysis' W [m]
+  double sigma_m = 0.0;           // per-axis standard deviation of its error (isotropic) [m]
+  int samples = 64;               // CoMs drawn from N(com_W, σ² I) for each grasp's probabilities
+  std::uint64_t seed = 1;         // of the draws
+  double min_probability = 0.9;   // recommended only when stable in at least this share of the draws
+  std::optional<Eigen::Vector3d> true_com_W;  // the object's CoM when the observation knew it [m]
+  Pose X_W_cloud = Pose::Identity();  // the cloud's frame in the analysis' W (the object moved since it was seen)
+};
+
 struct GraspAnalysis {
   Grasp grasp;
   GraspContacts contacts;          // where the pads hold the object (pivot_G)
@@ -49,6 +64,9 @@ struct GraspAnalysis {
   int rank_slide = 0;         // 1-based rank among slide cluster representatives; 0 if none
   bool recommended_lift = false;
   bool recommended_slide = false;
+  // Shares of the CoM draws under which the grasp is stable (1 without a CoM estimate).
+  double p_stable_lift = 1.0;
+  double p_stable_slide = 1.0;
 };
 
 struct Analysis {
@@ -60,6 +78,7 @@ struct Analysis {
   double pad_friction = 0.8;       // the object's surface friction (pads) [-]
   SupportRegion support;           // the object's support on the table at X_WO
   std::optional<SettleReport> settle;
+  std::optional<ComEstimateReport> com_estimate;  // com_O is an estimate: where from, how doubted
   GripperSpec gripper;
   AnalysisOptions options;         // options.model is always set in an analysis
   std::vector<GraspAnalysis> grasps;
@@ -76,8 +95,9 @@ double GraspAngleDistance(const Eigen::Matrix3d& R_OA, const Eigen::Matrix3d& R_
 std::vector<int> ClusterGrasps(const std::vector<Grasp>& grasps, const ClusteringParams& params);
 
 // Ranks each cluster's best member by margin (ties by input order) and marks the first
-// recommended_count with margin ≤ margin_threshold as recommended; fills cluster/rank fields.
-void RankAndRecommend(std::vector<GraspAnalysis>& grasps, const GripperSpec& gripper);
+// recommended_count with margin ≤ margin_threshold (and, for lift and slide, p_stable ≥
+// min_probability) as recommended; fills cluster/rank fields.
+void RankAndRecommend(std::vector<GraspAnalysis>& grasps, const GripperSpec& gripper, double min_probability = 0.0);
 
 // Full analysis of a grasp set on an object resting at object.X_WO.
 Analysis AnalyzeGrasps(const ObjectModel& object, const GripperSpec& gripper,

@@ -11,6 +11,7 @@
 #include "cli/command.h"
 #include "cli/common.h"
 #include "experiments/calibration/calibration_experiment.h"
+#include "experiments/com/com_experiment.h"
 #include "experiments/thesis_table/thesis_table.h"
 
 namespace graspscore::cli {
@@ -161,8 +162,97 @@ void AddThesisTable(CLI::App* cmd, Runner& run) {
   });
 }
 
+void AddObserveRangeOptions(CLI::App* cmd, ObserveOptions& o) {
+  cmd->add_option("--views", o.views, "cameras per cloud (default 5)")->check(CLI::Range(1, 100));
+  cmd->add_option("--noise", o.noise_m, "depth noise sigma at 1 m [m]: sigma = noise (z / 1 m)^2 (default 0)")
+      ->check(CLI::Range(0.0, 0.1));
+}
+
+void AddComTrain(CLI::App* cmd, Runner& run) {
+  auto o = std::make_shared<ComTrainOptions>();
+  CLI::App* t = cmd->add_subcommand(
+      "com-train",
+      "Trains the learned CoM estimator (learned/README.md) on clouds of generated objects (compositions of "
+      "primitives with random densities, settled on the table, seen by 5 seeded cameras each). Writes "
+      "DIR/com_net.pt (the weights), DIR/com_train.json, and the clouds DIR/com_samples.npy / .json, reused by a "
+      "rerun with the same settings. The same seed gives the same weights.");
+  t->add_option("--out", o->out_dir, "output folder DIR")->required();
+  t->add_option("--objects", o->objects, "generated objects (default 1000)")->check(CLI::Range(1, 1000000));
+  t->add_option("--observations", o->observations, "clouds per object, each from other cameras (default 2)")
+      ->check(CLI::Range(1, 100));
+  t->add_option("--epochs", o->train.epochs, "training epochs (default 60)")->check(CLI::Range(1, 100000));
+  t->add_option("--batch", o->train.batch, "clouds per training step (default 32)")->check(CLI::Range(1, 4096));
+  t->add_option("--learning-rate", o->train.learning_rate, "Adam's step size (default 0.002)")
+      ->check(CLI::Range(1e-6, 1.0));
+  t->add_option("--seed", o->seed, "seed of the objects, the cameras and the training (default 1)")->check(SeedCheck());
+  t->add_option("--threads", o->threads, "worker threads generating the clouds (default 2); results do not depend on it")
+      ->check(CLI::Range(1, 1024));
+  AddObserveRangeOptions(t, o->observe);
+  t->callback([o, &run] {
+    run = [o] {
+      o->log = [](const std::string& s) { std::cout << s << std::endl; };
+      const nlohmann::json doc = RunComTrain(*o);
+      std::cout << "trained " << doc["parameters"].get<int>() << " parameters on " << doc["train_samples"].get<int>()
+                << " clouds in " << FormatFixed(doc["train_wall_s"].get<double>(), 0)
+                << " s; validation mean CoM error "
+                << FormatFixed(doc["validation_mean_error_m"].back().get<double>() * 1000.0, 1) << " mm; wrote "
+                << o->out_dir << "/com_net.pt, com_train.json\n";
+      return 0;
+    };
+  });
+}
+
+void AddCom(CLI::App* cmd, Runner& run) {
+  auto o = std::make_shared<ComExperimentOptions>();
+  CLI::App* t = cmd->add_subcommand(
+      "com",
+      "CoM estimators on held-out objects: each object settled on the table and seen by 5 seeded cameras; the "
+      "trivial (visible points' centroid), geometric (completed to the table) and learned estimates against the "
+      "true CoM; then rollouts of the grasps recommended with the best estimate. Writes DIR/com.json (mean, 90th "
+      "percentile and per-object errors, the default estimator, the rollouts' precision) and DIR/com_estimators.json.");
+  t->add_option("--out", o->out_dir, "output folder DIR")->required();
+  t->add_option("--objects", o->objects,
+                "objects, comma-separated: built-in names, object or URDF files, or shared-ycb (default: the 12 "
+                "built-ins and shared-ycb)")
+      ->delimiter(',');
+  t->add_option("--weights", o->weights, "the learned estimator's weights (default: the shipped learned/com_net.pt)");
+  t->add_option("--rollouts", o->rollouts,
+                "where to roll out the grasps recommended with the default estimator's CoM and with the true one: "
+                "builtins (default), all or none")
+      ->check(CLI::IsMember({"builtins", "all", "none"}));
+  t->add_option("--count", o->count, "grasps proposed per object for the rollouts (default 40)")->check(CLI::Range(1, 100000));
+  t->add_option("--com-samples", o->com_samples, "CoM draws per grasp (default 64)")->check(CLI::Range(1, 100000));
+  t->add_option("--com-min-probability", o->min_probability,
+                "recommend only grasps stable in at least this share of the draws (default 0.9)")
+      ->check(RangeCheck(ranges::kUnit));
+  t->add_option("--seed", o->observe.seed, "seed of the cameras (default 1)")->check(SeedCheck());
+  t->add_option("--threads", o->threads, "worker threads (default 2); results do not depend on it")
+      ->check(CLI::Range(1, 1024));
+  AddObserveRangeOptions(t, o->observe);
+  t->callback([o, &run, t] {
+    o->command = CommandLine("com", t);
+    run = [o] {
+      o->log = [](const std::string& s) { std::cout << s << std::endl; };
+      const nlohmann::json doc = RunComExperiment(*o);
+      for (const auto& [name, e] : doc["estimators"].items())
+        std::cout << name << ": mean error " << FormatFixed(e["mean_error_m"].get<double>() * 1000.0, 1)
+                  << " mm, 90th percentile " << FormatFixed(e["p90_error_m"].get<double>() * 1000.0, 1) << " mm\n";
+      if (doc.contains("recommended_rollouts")) {
+        const nlohmann::json& r = doc["recommended_rollouts"];
+        for (const char* which : {"estimated", "true"})
+          std::cout << "recommended with the " << which << " CoM: precision lift " << Fixed(r[which]["lift"]["precision"])
+                    << ", hold " << Fixed(r[which]["hold"]["precision"]) << ", slide "
+                    << Fixed(r[which]["slide"]["precision"]) << "\n";
+      }
+      std::cout << "default " << doc["default"].get<std::string>() << "; wrote " << o->out_dir
+                << "/com.json, com_estimators.json\n";
+      return 0;
+    };
+  });
+}
+
 void AddExperiment(CLI::App& app, Runner& run) {
-  CLI::App* cmd = app.add_subcommand("experiment", "Reproducible experiments (calibration, thesis-table)");
+  CLI::App* cmd = app.add_subcommand("experiment", "Reproducible experiments (calibration, thesis-table, com-train, com)");
   cmd->require_subcommand(1);
   auto args = std::make_shared<CalibrationArgs>();
   CLI::App* cal = cmd->add_subcommand(
@@ -206,6 +296,8 @@ void AddExperiment(CLI::App& app, Runner& run) {
     run = [args] { return RunCalibration(*args); };
   });
   AddThesisTable(cmd, run);
+  AddComTrain(cmd, run);
+  AddCom(cmd, run);
 }
 
 }  // namespace

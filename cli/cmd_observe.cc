@@ -41,7 +41,7 @@ int RunObserve(ObserveArgs args) {
   const Scene scene = BuildScene(object, DefaultGripperSpec(), SceneOptions{});
   const Observation o = Observe(scene, args.observe);
   const std::string dir = args.out + "/";
-  WritePly(dir + "cloud.ply", o.points_W);
+  WritePly(dir + "cloud.ply", o.points_W, "graspscore observe: object points in W [m]");
   WriteNpy(dir + "cloud.npy", o.points_W);
   nlohmann::json views = nlohmann::json::array();
   for (const ObservedView& v : o.views) views.push_back(ViewToJson(v));

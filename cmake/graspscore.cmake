@@ -7,11 +7,12 @@ if(GRASPSCORE_WERROR)
   list(APPEND GRASPSCORE_WARNINGS -Werror)
 endif()
 
-# graspscore_library(<folder> SOURCES ... [DEPS ...] [PRIVATE_DEPS ...])
+# graspscore_library(<folder> [NO_EXPORT] SOURCES ... [DEPS ...] [PRIVATE_DEPS ...])
 # Declares the library graspscore_<folder> with the alias graspscore::<folder>, installed (with
-# the folder's headers under include/graspscore/<folder>/) and exported as graspscore::<folder>.
+# the folder's headers under include/graspscore/<folder>/) and exported as graspscore::<folder>;
+# NO_EXPORT: for the graspscore program and the tests only (not in the installable package).
 function(graspscore_library name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;PRIVATE_DEPS" ${ARGN})
+  cmake_parse_arguments(ARG "NO_EXPORT" "" "SOURCES;DEPS;PRIVATE_DEPS" ${ARGN})
   add_library(graspscore_${name} STATIC ${ARG_SOURCES})
   add_library(graspscore::${name} ALIAS graspscore_${name})
   set_target_properties(graspscore_${name} PROPERTIES EXPORT_NAME ${name} POSITION_INDEPENDENT_CODE ON)
@@ -20,6 +21,9 @@ function(graspscore_library name)
                              $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_link_libraries(graspscore_${name} PUBLIC ${ARG_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
   target_compile_options(graspscore_${name} PRIVATE ${GRASPSCORE_WARNINGS})
+  if(ARG_NO_EXPORT)
+    return()
+  endif()
   install(TARGETS graspscore_${name} EXPORT graspscoreTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
   graspscore_install_headers()
 endfunction()

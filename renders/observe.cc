@@ -100,14 +100,5 @@ Observation Observe(const Scene& scene, const ObserveOptions& options, RenderCon
   return out;
 }
 
-void WritePly(const std::string& path, const std::vector<Eigen::Vector3d>& points) {
-  std::ostringstream s;
-  s.imbue(std::locale::classic());
-  s.precision(9);
-  s << "ply\nformat ascii 1.0\ncomment graspscore observe: object points in W [m]\nelement vertex " << points.size()
-    << "\nproperty double x\nproperty double y\nproperty double z\nend_header\n";
-  for (const Eigen::Vector3d& p : points) s << p.x() << ' ' << p.y() << ' ' << p.z() << '\n';
-  WriteFileAtomically(path, s.str());
-}
 
 }  // namespace graspscore

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "analyzer/point_cloud.h"
 #include "analyzer/pose.h"
 #include "mjcf/scene.h"
 #include "renders/render_context.h"
@@ -45,7 +46,5 @@ struct Observation {
 // same options give the same observation. InputError for options out of range.
 Observation Observe(const Scene& scene, const ObserveOptions& options, RenderContext* context = nullptr);
 
-// Writes points as an ASCII PLY (x y z in metres).
-void WritePly(const std::string& path, const std::vector<Eigen::Vector3d>& points);
 
 }  // namespace graspscore

@@ -15,6 +15,7 @@
 #include "analyzer/calibration.h"
 #include "analyzer/error.h"
 #include "analyzer/json_util.h"
+#include "analyzer/point_cloud.h"
 #include "analyzer/torque.h"
 #include "renders/filmstrip.h"
 #include "renders/html.h"
@@ -284,6 +285,7 @@ struct ReportImages {
   bool drawn = false;               // images were asked for and there is a scene
   std::vector<Figure> overview;     // top and oblique views, coloured by class
   std::vector<Figure> torque;       // lift and slide torques
+  std::vector<Figure> com;          // the cloud and the estimated and true CoM
   std::vector<std::string> strips;  // each filmstrip as HTML
 };
 
@@ -410,6 +412,34 @@ void RenderGraspFigures(RenderContext& context, const ReportData& data, const Im
        "Slide torque at each grasp's worst direction, coloured the same way."});
 }
 
+// With an estimated CoM: the cloud it came from (when its file is there), the estimate and the
+// true CoM (when known), from above and obliquely.
+void RenderComFigures(RenderContext& context, const ReportData& data, const ImageSink& sink, ReportImages& images,
+                      ReportSummary& summary) {
+  const Analysis& analysis = data.analysis;
+  if (!analysis.com_estimate) return;
+  const ComEstimateReport& e = *analysis.com_estimate;
+  ComViewMarks marks;
+  marks.estimate_W = e.com_W;
+  marks.true_W = e.true_com_W;
+  if (std::filesystem::is_regular_file(e.source)) {
+    for (const Eigen::Vector3d& p : ReadPointCloud(e.source)) marks.cloud_W.push_back(e.X_W_cloud * p);
+  } else if (e.source != "--com") {
+    summary.notes.push_back("the CoM estimate's cloud " + e.source + " is not there: the CoM view shows no cloud");
+  }
+  const Scene& scene = *data.input.scene;
+  const FreeCamera top = TopCamera(scene, analysis, {}, context.settings());
+  const FreeCamera oblique = ObliqueCamera(scene, analysis, {}, context.settings());
+  const std::string what = marks.cloud_W.empty() ? "" : "the partial cloud (blue dots, " +
+                                                           std::to_string(marks.cloud_W.size()) + " points), ";
+  images.com.push_back({sink.Save("com_top.png", RenderComView(context, scene, analysis, marks, top)),
+                        "Top view: " + what + "the estimated CoM (orange)" +
+                            (marks.true_W ? std::string(" and the true CoM (green)") : std::string()) +
+                            " in the translucent object."});
+  images.com.push_back({sink.Save("com_oblique.png", RenderComView(context, scene, analysis, marks, oblique)),
+                        "Oblique view of the same."});
+}
+
 // Up to `count` disagreements worth a filmstrip: the most informative first, alternating the
 // two kinds, one per grasp.
 std::vector<const Disagreement*> ChooseFilmstrips(const std::optional<RolloutData>& rollouts,
@@ -509,6 +539,7 @@ ReportImages RenderImages(const ReportData& data, RenderContext* context,
   ReportImages images;
   images.drawn = true;
   RenderGraspFigures(*context, data, sink, images);
+  RenderComFigures(*context, data, sink, images, summary);
 
   const auto film_start = Clock::now();
   const double film_render_before = context->render_ms();
@@ -644,6 +675,30 @@ std::string ObjectHtml(const Analysis& analysis, const ObjectModel* object) {
     return h + "<p class=\"muted\">Parts are not shown: the report was made from the analysis "
                "alone.</p>\n";
   return h + PartsHtml(*object);
+}
+
+// An estimated CoM: where it came from, how far it is doubted, what that did to the recommendations.
+std::string ComEstimateHtml(const Analysis& analysis, const std::vector<Figure>& figures, int width_px) {
+  const ComEstimateReport& e = *analysis.com_estimate;
+  std::string h = "<h2>Centre of mass (estimated)</h2>\n<table class=\"kv\">";
+  h += KvRow("estimator", Esc(e.estimator));
+  h += KvRow("from", Esc(e.source));
+  h += KvRow("estimate in the world", Vec3Text(e.com_W, 4) + " m");
+  if (e.true_com_W) {
+    h += KvRow("true CoM (the observation's)", Vec3Text(*e.true_com_W, 4) + " m");
+    h += KvRow("error", FormatFixed(1e3 * (e.com_W - *e.true_com_W).norm(), 1) + " mm");
+  }
+  h += KvRow("error model", "N(estimate, σ² I), σ = " + FormatFixed(1e3 * e.sigma_m, 1) + " mm per axis; " +
+                                std::to_string(e.samples) + " draws");
+  int doubted = 0;
+  for (const GraspAnalysis& g : analysis.grasps)
+    doubted += g.lift.stable && g.lift.margin <= analysis.gripper.ranking.margin_threshold &&
+               g.p_stable_lift < e.min_probability;
+  h += KvRow("recommended only when", "stable in ≥ " + FormatFixed(100 * e.min_probability, 0) +
+                                          " % of the draws; " + std::to_string(doubted) +
+                                          " lift grasps within the margin threshold fall short");
+  h += "</table>\n";
+  return h + FiguresHtml(figures, "point cloud and centres of mass", width_px);
 }
 
 // The gripper: its limits, where they come from, and the ranking and clustering settings.
@@ -1004,6 +1059,7 @@ std::string PageHtml(const ReportData& data, const ReportImages& images,
     h += FiguresHtml(images.overview, "grasps coloured by class", width_px);
   if (!images.torque.empty()) h += TorqueFiguresHtml(images.torque, width_px);
   h += ObjectHtml(analysis, data.object);
+  if (analysis.com_estimate) h += ComEstimateHtml(analysis, images.com, width_px);
   h += GripperHtml(analysis.gripper, data.limits);
   if (data.rollouts) h += RolloutsHtml(data);
   if (data.input.limits) h += CalibrationHtml(*data.input.limits);

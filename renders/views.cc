@@ -297,6 +297,38 @@ Image RenderGraspView(RenderContext& context, const Scene& scene, const Analysis
   return context.Render(m, data.get(), camera, edits);
 }
 
+Image RenderComView(RenderContext& context, const Scene& scene, const Analysis& analysis, const ComViewMarks& marks,
+                    const FreeCamera& camera) {
+  const mjModel* m = scene.model.get();
+  DataPtr data = MakeData(m);
+  ResetToSettled(scene, data.get());
+  ViewEdits edits;
+  edits.hidden_bodies = {scene.ids.gripper_body, scene.ids.finger_plus_body, scene.ids.finger_minus_body};
+  edits.shadows = false;
+  for (int g = 0; g < m->ngeom; ++g)
+    if (m->geom_bodyid[g] == scene.ids.object_body) {
+      const float* c = m->geom_rgba + 4 * g;
+      edits.geom_rgba[g] = {c[0], c[1], c[2], 0.35f};
+    }
+  const Pose moved = scene.X_WO_settled * analysis.X_WO.inverse();
+  const RenderSettings& rs = context.settings();
+  const double pixel_m = 2.0 * camera.distance_m * std::tan(0.5 * rs.fovy_deg * kDeg) / rs.height_px;
+  const auto sphere = [&](const Eigen::Vector3d& p_W, double radius_m, const std::array<float, 4>& rgba) {
+    DecorGeom d;
+    d.type = mjGEOM_SPHERE;
+    d.size = Eigen::Vector3d::Constant(radius_m);
+    d.X_WD.translation() = moved * p_W;
+    d.rgba = rgba;
+    d.emission = 0.3f;
+    edits.decor.push_back(d);
+  };
+  const std::size_t n = marks.cloud_W.size(), keep = std::min<std::size_t>(n, static_cast<std::size_t>(marks.max_points));
+  for (std::size_t k = 0; k < keep; ++k) sphere(marks.cloud_W[k * n / keep], 1.5 * pixel_m, kCloudRgba);
+  sphere(marks.estimate_W, 6.0 * pixel_m, kEstimateRgba);
+  if (marks.true_W) sphere(*marks.true_W, 6.0 * pixel_m, kTrueComRgba);
+  return context.Render(m, data.get(), camera, edits);
+}
+
 std::vector<int> SelectGlyphGrasps(const Analysis& analysis, int max_count) {
   const int n = static_cast<int>(analysis.grasps.size());
   std::vector<int> out;

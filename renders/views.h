@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -105,6 +106,23 @@ struct GraspViewOptions {
 Image RenderGraspView(RenderContext& context, const Scene& scene, const Analysis& analysis,
                       const std::vector<int>& indices, GlyphColouring colouring,
                       const FreeCamera& camera, const GraspViewOptions& options = {});
+
+// What a CoM view draws besides the object (all in the analysis' W).
+struct ComViewMarks {
+  std::vector<Eigen::Vector3d> cloud_W;           // the partial cloud the estimate came from
+  Eigen::Vector3d estimate_W = Eigen::Vector3d::Zero();
+  std::optional<Eigen::Vector3d> true_W;          // when known
+  int max_points = 1500;                          // an even sample of the cloud beyond this
+};
+inline constexpr std::array<float, 4> kCloudRgba{0.0f, 0.45f, 0.70f, 1.0f};     // Okabe–Ito blue
+inline constexpr std::array<float, 4> kEstimateRgba{0.90f, 0.62f, 0.0f, 1.0f};  // orange
+inline constexpr std::array<float, 4> kTrueComRgba{0.0f, 0.62f, 0.45f, 1.0f};   // bluish green
+
+// The object at rest in `scene` drawn translucent, the cloud's points as small dots, the
+// estimated CoM and the true one as spheres; marks in the analysis' W are moved with the object
+// to where the scene has it (X_WO_settled · X_WO⁻¹).
+Image RenderComView(RenderContext& context, const Scene& scene, const Analysis& analysis, const ComViewMarks& marks,
+                    const FreeCamera& camera);
 
 // Up to max_count grasp indices for an overview: all when they fit, else every recommended
 // grasp and an evenly spaced, deterministic sample of the rest (class proportions kept).

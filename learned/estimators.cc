@@ -1,0 +1,87 @@
+#include "learned/estimators.h"
+
+#include <cmath>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "analyzer/com_estimate.h"
+#include "analyzer/error.h"
+#include "analyzer/gripper.h"
+#include "analyzer/json_util.h"
+#include "analyzer/point_cloud.h"
+#include "learned/com_net.h"
+
+namespace graspscore {
+namespace fs = std::filesystem;
+
+const std::vector<std::string>& ComEstimatorNames() {
+  static const std::vector<std::string> names = {"trivial", "geometric", "learned"};
+  return names;
+}
+
+ComEstimators ShippedComEstimators() {
+  const std::string path = DataDir() + "/learned/com_estimators.json";
+  const nlohmann::json j = ReadJsonFile(path);
+  ComEstimators e;
+  e.default_name = j.at("default").get<std::string>();
+  e.measured_by = j.value("measured_by", "");
+  for (const auto& [name, v] : j.at("estimators").items())
+    e.errors[name] = {v.at("mean_error_m").get<double>(), v.at("p90_error_m").get<double>(), v.at("sigma_m").get<double>()};
+  if (!e.errors.count(e.default_name)) ThrowInput(path, "default", "'" + e.default_name + "' has no measured error");
+  return e;
+}
+
+nlohmann::json ComEstimatorsJson(const nlohmann::json& com, const std::string& command) {
+  nlohmann::json estimators = nlohmann::json::object();
+  for (const auto& [name, v] : com.at("estimators").items())
+    estimators[name] = {{"mean_error_m", v.at("mean_error_m")},
+                        {"p90_error_m", v.at("p90_error_m")},
+                        {"rms_error_m", v.at("rms_error_m")},
+                        {"sigma_m", v.at("rms_error_m").get<double>() / std::sqrt(3.0)}};
+  return {{"schema", "graspscore.com_estimators/1"},
+          {"default", com.at("default")},
+          {"estimators", estimators},
+          {"objects", com.at("objects").size()},
+          {"measured_by", command}};
+}
+
+Eigen::Vector3d EstimateCom(const std::string& name, const std::vector<Eigen::Vector3d>& cloud_W,
+                            const std::string& where, const std::string& weights) {
+  if (name == "trivial") return VisiblePointsCentroid(cloud_W, where);
+  if (name == "geometric") return GeometricCom(cloud_W, GeometricComParams{}, where);
+  if (name == "learned") return LearnedComEstimator::Load(weights.empty() ? DefaultComNetPath() : weights).Estimate(cloud_W, where);
+  ThrowInput(where, "estimator", "'" + name + "' (trivial, geometric or learned)");
+}
+
+ComEstimateReport EstimateFromCloud(const CloudComArgs& args, const Pose& X_WO_analysis) {
+  const std::vector<Eigen::Vector3d> cloud = ReadPointCloud(args.cloud);
+  const ComEstimators shipped = args.estimator.empty() || !args.sigma_m ? ShippedComEstimators() : ComEstimators{};
+  ComEstimateReport e;
+  e.source = args.cloud;
+  e.estimator = args.estimator.empty() ? shipped.default_name : args.estimator;
+  e.com_W = EstimateCom(e.estimator, cloud, args.cloud, args.weights);
+  if (args.sigma_m) {
+    e.sigma_m = *args.sigma_m;
+  } else {
+    const auto it = shipped.errors.find(e.estimator);
+    if (it == shipped.errors.end()) ThrowInput(args.cloud, "com-sigma", "not given, and " + e.estimator + " has no measured error");
+    e.sigma_m = it->second.sigma_m;
+  }
+  e.samples = args.samples;
+  e.seed = args.seed;
+  e.min_probability = args.min_probability;
+  const fs::path beside = fs::path(args.cloud).parent_path() / "views.json";
+  const std::string views = !args.views.empty() ? args.views : fs::is_regular_file(beside) ? beside.string() : "";
+  if (views.empty()) return e;
+  const nlohmann::json v = ReadJsonFile(views);
+  if (v.value("schema", "") != "graspscore.observation/1")
+    ThrowInput(views, "schema", "expected graspscore.observation/1, got " + v.value("schema", std::string("none")));
+  const Pose X_WO_seen = PoseFromJson(v.at("X_WO"), views, "X_WO");
+  const Pose moved = X_WO_analysis * X_WO_seen.inverse();
+  e.com_W = moved * e.com_W;
+  e.X_W_cloud = moved;
+  if (v.contains("true_com_W")) e.true_com_W = moved * Vec3FromJson(v["true_com_W"], views, "true_com_W");
+  return e;
+}
+
+}  // namespace graspscore
