@@ -7,6 +7,7 @@
 #include "analyzer/error.h"
 #include "analyzer/json_util.h"
 #include "analyzer/pose.h"
+#include "analyzer/ranges.h"
 #include "analyzer/seed.h"
 
 namespace graspscore {
@@ -14,6 +15,7 @@ namespace {
 
 void CheckEstimate(const ComEstimateReport& e, const std::string& where) {
   if (!e.com_W.allFinite()) ThrowInput(where, "com", "not finite");
+  CheckVec(e.com_W, ranges::kPositionM, where, "com");
   if (!(e.sigma_m >= 0.0) || e.sigma_m > 1.0)
     ThrowInput(where, "com-sigma", FormatSig(e.sigma_m) + " m (expected 0 to 1 m)");
   if (e.samples < 1) ThrowInput(where, "com-samples", std::to_string(e.samples) + " (expected ≥ 1)");

@@ -30,9 +30,9 @@ struct ComNetImpl : torch::nn::Module {
   ComNetImpl() {
     p1 = register_module("p1", torch::nn::Linear(kChannels, 32));
     p2 = register_module("p2", torch::nn::Linear(32, 64));
-    p3 = register_module("p3", torch::nn::Linear(64, 128));
-    h1 = register_module("h1", torch::nn::Linear(32 + 128, 64));
-    h2 = register_module("h2", torch::nn::Linear(64, 32));
+    p3 = register_module("p3", torch::nn::Linear(64, 256));
+    h1 = register_module("h1", torch::nn::Linear(32 + 256, 128));
+    h2 = register_module("h2", torch::nn::Linear(128, 32));
     h3 = register_module("h3", torch::nn::Linear(32, 3));
   }
   // x: [B, N, kChannels] → [B, N, 3]: every point's estimate of (com − ref) / s.
@@ -140,14 +140,23 @@ void LearnedComEstimator::Save(const std::string& path) const { torch::save(impl
 Eigen::Vector3d LearnedComEstimator::Estimate(const std::vector<Eigen::Vector3d>& cloud_W,
                                               const std::string& where) const {
   const Prepared p = Prepare(cloud_W, where);
-  // Four fixed draws of the object points, averaged: the same cloud gives the same estimate.
-  constexpr int kDraws = 4;
+  // Eight fixed draws of the object points, each turned by another eighth of a turn about z and
+  // its estimate turned back, averaged: the same cloud gives the same estimate, and the network's
+  // leftover dependence on the cloud's heading averages out.
+  constexpr int kDraws = 8;
   std::mt19937_64 rng(0x5eed);
   const std::vector<const Prepared*> examples(kDraws, &p);
+  std::vector<double> angles;
+  for (int k = 0; k < kDraws; ++k) angles.push_back(2.0 * M_PI * k / kDraws);
   torch::NoGradGuard no_grad;
-  const torch::Tensor mean = ObjectMean(impl_->net->forward(Inputs(examples, std::vector<double>(kDraws, 0.0), rng)))
-                                 .mean(0);
-  return p.ref_W + kScaleM * Eigen::Vector3d(mean[0].item<double>(), mean[1].item<double>(), mean[2].item<double>());
+  const torch::Tensor means = ObjectMean(impl_->net->forward(Inputs(examples, angles, rng)));
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (int k = 0; k < kDraws; ++k) {
+    const double c = std::cos(angles[static_cast<std::size_t>(k)]), s = std::sin(angles[static_cast<std::size_t>(k)]);
+    const double x = means[k][0].item<double>(), y = means[k][1].item<double>();
+    sum += Eigen::Vector3d(c * x + s * y, -s * x + c * y, means[k][2].item<double>());
+  }
+  return p.ref_W + kScaleM * sum / kDraws;
 }
 
 namespace {
@@ -209,7 +218,10 @@ double TrainEpoch(ComNet& net, torch::optim::Adam& adam, const std::vector<Prepa
       angles.push_back(a);
     }
     const torch::Tensor y = net->forward(Inputs(examples, angles, rng)).narrow(1, 0, kComNetObjectPoints);
-    const torch::Tensor loss = (y - target).pow(2).sum(2).mean();  // dense: every point's estimate
+    // Dense: every point's estimate; Huber (quadratic within 1 cm), so that the objects whose CoM
+    // their densities put far from anything the cloud shows do not dominate.
+    const torch::Tensor loss =
+        torch::nn::functional::smooth_l1_loss(y, target.expand_as(y), torch::nn::functional::SmoothL1LossFuncOptions().beta(0.1)) * 3.0;
     adam.zero_grad();
     loss.backward();
     adam.step();
@@ -224,7 +236,7 @@ LearnedComEstimator LearnedComEstimator::Train(const std::vector<ComNetSample>& 
                                                const ComNetTrainOptions& options, ComNetTrainReport* report) {
   if (options.epochs < 1 || options.batch < 1 || !(options.learning_rate > 0.0))
     throw InputError("com-train: epochs, batch and learning rate must be positive");
-  torch::set_num_threads(options.threads);  // the same weights from the same seed and threads
+  torch::set_num_threads(1);  // the same weights from the same seed, whatever the machine's cores
   const Split split = SplitByGroup(samples, options.validation_share, options.seed);
   std::vector<Prepared> prepared;
   prepared.reserve(samples.size());

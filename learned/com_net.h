@@ -27,7 +27,6 @@ struct ComNetTrainOptions {
   double learning_rate = 2e-3;     // Adam, halved every epochs / 4 epochs
   double validation_share = 0.1;   // share of the objects (groups) held out for validation
   std::uint64_t seed = 1;          // weights, batches, rotations and subsamples
-  int threads = 1;                 // torch's intra-op threads (the weights are reproduced with the same count)
   std::function<void(const std::string&)> progress;  // one line per epoch, when set
 };
 

@@ -663,9 +663,11 @@ std::string ObjectHtml(const Analysis& analysis, const ObjectModel* object) {
   h += KvRow("name", Esc(ObjectName(analysis)));
   h += KvRow("mass", FormatSig(analysis.mass_kg, 4) + " kg");
   h += KvRow("centre of mass (object frame)", Vec3Text(analysis.com_O, 4) + " m");
-  h += KvRow("mass properties from", analysis.mass_properties == "urdf_inertial" ? "the URDF's <inertial>"
-                                     : analysis.mass_properties == "object_file" ? "the object file (com_m, inertia_kgm2)"
-                                                                                 : "the collision geometry at uniform density");
+  const std::string& from = analysis.mass_properties;
+  h += KvRow("mass properties from", from == "urdf_inertial"  ? "the URDF's <inertial>"
+                                     : from == "object_file"  ? "the object file (com_m, inertia_kgm2)"
+                                     : analysis.com_estimate ? "the CoM " + Esc(from) + ", the inertia the model's about it"
+                                                              : "the collision geometry at uniform density");
   h += KvRow("resting pose: origin in the world", Vec3Text(analysis.X_WO.translation(), 4) + " m");
   if (object && !object->source.empty()) h += KvRow("source", Esc(object->source));
   if (object) h += KvRow("friction (pads)", FormatSig(object->friction, 3));

@@ -8,7 +8,7 @@ packages=(
   libbullet-extras-dev libgtest-dev libbenchmark-dev
   python3-dev python3-numpy python3-pybind11 pybind11-dev python3-pytest python3-setuptools
   libopenmpi-dev openmpi-bin
-  libtorch-dev
+  libtorch-dev libopenblas0-pthread
   clang libclang-rt-14-dev
   chromium
 )

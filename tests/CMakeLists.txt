@@ -1,5 +1,5 @@
 # One test executable per source folder; tests/<folder>/*_test.cc mirror <folder>/*.cc.
-foreach(folder analyzer mjcf validator renders pipeline cli experiments)
+foreach(folder analyzer mjcf validator renders learned pipeline cli experiments)
   file(GLOB folder_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*_test.cc)
   if(folder_tests AND TARGET graspscore_${folder})
     graspscore_test(${folder}_tests SOURCES ${folder_tests} DEPS graspscore::${folder})
@@ -33,3 +33,5 @@ find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(ZLIB REQUIRED)
 target_link_libraries(analyzer_tests PRIVATE HDF5::HDF5 ZLIB::ZLIB)
 target_link_libraries(cli_tests PRIVATE HDF5::HDF5 ZLIB::ZLIB)
+# The CoM experiments' tests (generated objects, com-train) live with the other experiments'.
+target_link_libraries(experiments_tests PRIVATE graspscore::com_experiment)

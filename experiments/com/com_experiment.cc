@@ -164,7 +164,6 @@ nlohmann::json RunComTrain(const ComTrainOptions& o) {
   }
   ComNetTrainOptions t = o.train;
   t.seed = o.seed;
-  t.threads = o.threads;
   t.progress = o.log;
   ComNetTrainReport r;
   const auto start = std::chrono::steady_clock::now();

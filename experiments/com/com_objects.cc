@@ -68,7 +68,7 @@ std::vector<Part> Single(Rng& rng) {
 }
 
 std::vector<Part> Bar(Rng& rng) {
-  const Eigen::Vector3d e(Uniform(rng, 0.05, 0.25), Uniform(rng, 0.008, 0.05), Uniform(rng, 0.004, 0.03));
+  const Eigen::Vector3d e(Uniform(rng, 0.05, 0.25), Uniform(rng, 0.008, 0.05), Uniform(rng, 0.002, 0.03));
   std::vector<Part> parts = {Primitive(Shape::kBox, e, At(Eigen::Vector3d::Zero()), LogUniform(rng, 200, 3000))};
   const int extra = Integer(rng, 0, 3);
   for (int i = 0; i < extra; ++i) {
@@ -122,11 +122,11 @@ std::vector<Part> Flat(Rng& rng) {
   return {base, handle};
 }
 
-std::vector<Part> Filled(Rng& rng) {
+// A box of floor, lid and four walls with a block of contents.
+std::vector<Part> FilledBox(Rng& rng) {
   const Eigen::Vector3d e(Uniform(rng, 0.03, 0.12), Uniform(rng, 0.02, 0.10), Uniform(rng, 0.03, 0.15));
   const double wall = Uniform(rng, 0.002, 0.006), shell = LogUniform(rng, 200, 3000);
   std::vector<Part> parts;
-  // Floor, lid and four walls.
   for (int s : {-1, 1}) {
     parts.push_back(Primitive(Shape::kBox, {e.x(), e.y(), wall}, At({0, 0, s * (e.z() - wall)}), shell));
     parts.push_back(Primitive(Shape::kBox, {wall, e.y(), e.z()}, At({s * (e.x() - wall), 0, 0}), shell));
@@ -140,6 +140,33 @@ std::vector<Part> Filled(Rng& rng) {
   parts.push_back(Primitive(Shape::kBox, c, At(at), LogUniform(rng, 100, 3000)));
   return parts;
 }
+
+// A bottle or can: a cylinder of floor, lid and twelve wall staves, with a cylinder of contents
+// on its floor and, at times, a neck on its lid.
+std::vector<Part> FilledCylinder(Rng& rng) {
+  const double r = Uniform(rng, 0.02, 0.06), h = Uniform(rng, 0.03, 0.12), wall = Uniform(rng, 0.0015, 0.005);
+  const double shell = LogUniform(rng, 200, 3000);
+  std::vector<Part> parts;
+  for (int s : {-1, 1}) parts.push_back(Primitive(Shape::kCylinder, {r, wall, 0}, At({0, 0, s * (h - wall)}), shell));
+  constexpr int kStaves = 12;
+  const double half_width = r * std::tan(M_PI / kStaves);
+  for (int k = 0; k < kStaves; ++k) {
+    const double a = 2 * M_PI * k / kStaves;
+    parts.push_back(Primitive(Shape::kBox, {wall, half_width, h}, At({(r - wall) * std::cos(a), (r - wall) * std::sin(a), 0}, Yaw(a)),
+                              shell));
+  }
+  const double cr = Uniform(rng, 0.5, 1) * (r - 2 * wall), ch = Uniform(rng, 0.15, 1) * (h - 2 * wall);
+  const double off = Uniform(rng, 0, 1) * (r - 2 * wall - cr), dir = Uniform(rng, 0, 2 * M_PI);
+  parts.push_back(Primitive(Shape::kCylinder, {cr, ch, 0}, At({off * std::cos(dir), off * std::sin(dir), -h + 2 * wall + ch}),
+                            LogUniform(rng, 100, 3000)));
+  if (Integer(rng, 0, 1) == 0) {
+    const double nr = Uniform(rng, 0.2, 0.6) * r, nh = Uniform(rng, 0.1, 0.5) * h;
+    parts.push_back(Primitive(Shape::kCylinder, {nr, nh, 0}, At({0, 0, h + nh}), shell));
+  }
+  return parts;
+}
+
+std::vector<Part> Filled(Rng& rng) { return Integer(rng, 0, 1) == 0 ? FilledBox(rng) : FilledCylinder(rng); }
 
 }  // namespace
 

@@ -16,7 +16,7 @@ enum class ComObjectFamily {
   kTool,         // a long handle (wood, plastic) with a compact head (metal) at one end
   kComposition,  // 2–5 primitives, each touching the one before, each of its own density
   kFlat,         // a disc or plate with a handle out of its rim, level or raised
-  kFilled,       // a thin-walled box with a block of contents off its centre
+  kFilled,       // a thin-walled box, or a can or bottle, partly filled with contents of another density
   kBar,          // a long bar or board, with up to three small parts of other densities on it
 };
 inline constexpr int kComObjectFamilies = 6;

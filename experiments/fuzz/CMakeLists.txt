@@ -40,4 +40,5 @@ graspscore_fuzzer(fuzz_npy SOURCE fuzz_numpy.cc DEPS graspscore::analyzer
                   DEFINES GRASPSCORE_FUZZ_NUMPY_EXT=".npy")
 graspscore_fuzzer(fuzz_npz SOURCE fuzz_numpy.cc DEPS graspscore::analyzer
                   DEFINES GRASPSCORE_FUZZ_NUMPY_EXT=".npz")
+graspscore_fuzzer(fuzz_ply SOURCE fuzz_ply.cc DEPS graspscore::analyzer)
 graspscore_fuzzer(fuzz_urdf SOURCE fuzz_urdf.cc DEPS graspscore::mjcf console_bridge::console_bridge)

@@ -459,5 +459,49 @@ TEST(Cli, ObserveWritesTheCloudAndItsCameras) {
   std::filesystem::remove_all(dir);
 }
 
+TEST(Cli, AnalyzeWithACloudEstimatesTheCoMAndTheReportShowsIt) {
+  const std::filesystem::path dir = testing::TempDir("cli_cloud");
+  const std::string obs = (dir / "obs").string(), grasps = (dir / "grasps.json").string(),
+                    analysis = (dir / "analysis.json").string();
+  ASSERT_EQ(RunCli("observe --object can --views 3 --out " + obs).code, 0);
+  ASSERT_EQ(RunCli("propose --object can --count 12 --out " + grasps).code, 0);
+  const Result r = RunCli("analyze --object can --grasps " + grasps + " --cloud " + obs + "/cloud.ply --com-samples 16 --out " +
+                          analysis);
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("from the true CoM"), std::string::npos) << r.output;
+  const nlohmann::json a = nlohmann::json::parse(std::ifstream(analysis));
+  const nlohmann::json& e = a["com_estimate"];
+  EXPECT_EQ(e["source"], obs + "/cloud.ply");
+  EXPECT_GT(e["sigma_m"].get<double>(), 0.0);  // the estimator's measured error
+  EXPECT_LT(e["error_m"].get<double>(), 0.03);  // a can seen from three sides: within 3 cm
+  for (const nlohmann::json& g : a["grasps"]) {
+    const double p = g["p_stable"]["lift"].get<double>();
+    EXPECT_TRUE(p >= 0.0 && p <= 1.0);
+    if (g["recommended_lift"].get<bool>()) {
+      EXPECT_GE(p, 0.9);
+    }
+  }
+  const Result rep = RunCli("report --analysis " + analysis + " --object can --width 160 --height 120 --out " +
+                            (dir / "report").string());
+  ASSERT_EQ(rep.code, 0) << rep.output;
+  std::ifstream html(dir / "report" / "index.html");
+  const std::string page((std::istreambuf_iterator<char>(html)), std::istreambuf_iterator<char>());
+  EXPECT_NE(page.find("Centre of mass (estimated)"), std::string::npos);
+  EXPECT_TRUE(std::filesystem::is_regular_file(dir / "report" / "com_top.png"));
+
+  // --com with its σ; a cloud that is not there, and --cloud with --com, are refused.
+  const Result given = RunCli("analyze --object can --grasps " + grasps + " --com 0,0,0.06 --com-sigma 0.002 --out " +
+                              (dir / "given.json").string());
+  EXPECT_EQ(given.code, 0) << given.output;
+  const Result missing = RunCli("analyze --object can --grasps " + grasps + " --cloud " + obs + "/none.ply --out " +
+                                (dir / "m.json").string());
+  EXPECT_EQ(missing.code, 2);
+  EXPECT_NE(missing.output.find("none.ply"), std::string::npos) << missing.output;
+  const Result both = RunCli("analyze --object can --grasps " + grasps + " --cloud " + obs + "/cloud.ply --com 0,0,0 --out " +
+                             (dir / "b.json").string());
+  EXPECT_EQ(both.code, 2) << both.output;
+  std::filesystem::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace graspscore

@@ -1,0 +1,111 @@
+#include "experiments/com/com_experiment.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "analyzer/com_estimate.h"
+#include "analyzer/mass_properties.h"
+#include "experiments/com/com_objects.h"
+#include "learned/com_net.h"
+
+namespace graspscore {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path FreshDir(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("graspscore_test_" + name);
+  fs::remove_all(dir);
+  return dir;
+}
+
+std::string Bytes(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// The CoM the parts would have at one uniform density.
+Eigen::Vector3d UniformCentroid(const ObjectModel& o) {
+  std::vector<MassProperties> parts;
+  for (const Part& p : o.parts) parts.push_back(Transformed(ShapeMassProperties(p, 1000.0, "test"), p.X_OP));
+  return Combined(parts).com_m;
+}
+
+TEST(ComObjects, EveryFamilyIsGeneratedTheSameFromTheSameSeedAndIsNonUniform) {
+  int non_uniform = 0;
+  for (int i = 0; i < 4 * kComObjectFamilies; ++i) {
+    const ObjectModel a = GenerateComObject(7, i), b = GenerateComObject(7, i);
+    ASSERT_EQ(a.parts.size(), b.parts.size());
+    EXPECT_EQ(a.props_O.com_m, b.props_O.com_m);
+    EXPECT_GE(a.props_O.mass_kg, 0.1 - 1e-9);
+    EXPECT_LE(a.props_O.mass_kg, 2.0 + 1e-9);
+    EXPECT_NE(a.name.find(ComObjectFamilyName(static_cast<ComObjectFamily>(i % kComObjectFamilies))), std::string::npos);
+    if (a.parts.size() > 1) non_uniform += (a.props_O.com_m - UniformCentroid(a)).norm() > 0.002;
+  }
+  // Densities differ between parts: most multi-part objects' CoM is not their shape's centroid.
+  EXPECT_GE(non_uniform, 10);
+  EXPECT_NE(GenerateComObject(7, 3).props_O.com_m, GenerateComObject(8, 3).props_O.com_m);
+}
+
+TEST(ComObjects, AGeneratedObjectSettlesAndIsSeenAboveTheTable) {
+  const ObservedCloud c = ObserveAtRest(GenerateComObject(1, 1), ObserveOptions{});
+  EXPECT_TRUE(c.settled);
+  ASSERT_GT(c.cloud_W.size(), 100u);
+  EXPECT_GT(c.com_W.z(), 0.0);
+  for (const Eigen::Vector3d& p : c.cloud_W) EXPECT_GT(p.z(), -0.002);
+}
+
+TEST(ComTrain, TheSameSeedGivesTheSameCloudsAndWeightsWhateverTheThreadsAndARerunReusesTheClouds) {
+  ComTrainOptions o;
+  o.objects = 12;
+  o.observations = 1;
+  o.train.epochs = 2;
+  o.train.batch = 8;
+  std::vector<std::string> lines;
+  o.log = [&](const std::string& s) { lines.push_back(s); };
+  const fs::path a = FreshDir("com_train_a"), b = FreshDir("com_train_b");
+  o.out_dir = a.string();
+  o.threads = 2;
+  RunComTrain(o);
+  o.out_dir = b.string();
+  o.threads = 1;
+  const nlohmann::json doc = RunComTrain(o);
+  EXPECT_GT(doc["train_samples"].get<int>(), 5);
+  EXPECT_EQ(Bytes(a / "com_samples.npy"), Bytes(b / "com_samples.npy"));
+  const ObservedCloud c = ObserveAtRest(GenerateComObject(99, 2), ObserveOptions{});
+  EXPECT_EQ(LearnedComEstimator::Load((a / "com_net.pt").string()).Estimate(c.cloud_W, "test"),
+            LearnedComEstimator::Load((b / "com_net.pt").string()).Estimate(c.cloud_W, "test"));
+  lines.clear();
+  RunComTrain(o);
+  ASSERT_FALSE(lines.empty());
+  EXPECT_NE(lines.front().find("reusing"), std::string::npos) << lines.front();
+  fs::remove_all(a);
+  fs::remove_all(b);
+}
+
+TEST(ComTrain, TheShippedWeightsBeatTheGeometricEstimateOnGeneratedObjectsTheyWereNotTrainedOn) {
+  // The shipped weights were trained with seed 1 (learned/README.md); seed 424242 draws others.
+  const LearnedComEstimator net = LearnedComEstimator::Load(DefaultComNetPath());
+  double learned = 0, geometric = 0;
+  int n = 0;
+  for (int i = 0; i < 5 * kComObjectFamilies; ++i) {
+    ObserveOptions v;
+    v.seed = 1000 + static_cast<std::uint64_t>(i);
+    const ObservedCloud c = ObserveAtRest(GenerateComObject(424242, i), v);
+    if (!c.settled || c.cloud_W.size() < 50) continue;
+    learned += (net.Estimate(c.cloud_W, "test") - c.com_W).norm();
+    geometric += (GeometricCom(c.cloud_W, {}, "test") - c.com_W).norm();
+    ++n;
+  }
+  ASSERT_GT(n, 20);
+  EXPECT_LT(learned / n, 0.85 * geometric / n) << "learned " << learned / n << " m, geometric " << geometric / n << " m";
+}
+
+}  // namespace
+}  // namespace graspscore
