@@ -239,7 +239,7 @@ void AddCom(CLI::App* cmd, Runner& run) {
                   << " mm, 90th percentile " << FormatFixed(e["p90_error_m"].get<double>() * 1000.0, 1) << " mm\n";
       if (doc.contains("recommended_rollouts")) {
         const nlohmann::json& r = doc["recommended_rollouts"];
-        for (const char* which : {"estimated", "true"})
+        for (const char* which : {"estimated", "estimated_without_sigma", "true"})
           std::cout << "recommended with the " << which << " CoM: precision lift " << Fixed(r[which]["lift"]["precision"])
                     << ", hold " << Fixed(r[which]["hold"]["precision"]) << ", slide "
                     << Fixed(r[which]["slide"]["precision"]) << "\n";

@@ -275,7 +275,7 @@ struct Held {
 };
 
 struct RecommendedRollouts {
-  Held estimated, truth;  // recommended with the estimated CoM, with the true CoM
+  Held estimated, ungated, truth;  // recommended with the estimated CoM, the same without σ, with the true CoM
   Eigen::Vector3d estimate_W;
   double sigma_m = 0.0;
 };
@@ -307,11 +307,17 @@ RecommendedRollouts RolloutRecommended(const ObjectEstimates& r, const ComExperi
   e.min_probability = o.min_probability;
   e.true_com_W = r.com_W;
   const Analysis est = AnalyzeWithEstimatedCom(object, gripper, grasps, ao, e);
+  ComEstimateReport certain = e;
+  certain.sigma_m = 0.0;
+  const Analysis ungated = AnalyzeWithEstimatedCom(object, gripper, grasps, ao, certain);
   const Analysis truth = AnalyzeGrasps(object, gripper, grasps, ao);
   std::vector<Grasp> lift, slide;
   for (std::size_t i = 0; i < grasps.size(); ++i) {
-    if (est.grasps[i].recommended_lift || truth.grasps[i].recommended_lift) lift.push_back(grasps[i]);
-    if (est.grasps[i].recommended_slide || truth.grasps[i].recommended_slide) slide.push_back(grasps[i]);
+    const auto any = [&](bool GraspAnalysis::*rec) {
+      return est.grasps[i].*rec || ungated.grasps[i].*rec || truth.grasps[i].*rec;
+    };
+    if (any(&GraspAnalysis::recommended_lift)) lift.push_back(grasps[i]);
+    if (any(&GraspAnalysis::recommended_slide)) slide.push_back(grasps[i]);
   }
   std::map<std::string, std::vector<RolloutResult>> by_grasp;
   const auto run = [&](const std::vector<Grasp>& g, bool lift_tests) {
@@ -339,6 +345,7 @@ RecommendedRollouts RolloutRecommended(const ObjectEstimates& r, const ComExperi
     }
   };
   count(est, out.estimated);
+  count(ungated, out.ungated);
   count(truth, out.truth);
   return out;
 }
@@ -405,7 +412,7 @@ nlohmann::json RunComExperiment(const ComExperimentOptions& o) {
     Log(o.log, "rollouts of the grasps recommended with the " + best + " estimate (sigma from the other objects) and "
                    "with the true CoM, on " + std::to_string(rolled.size()) + " objects");
     std::vector<RecommendedRollouts> rr(rolled.size());
-    Held estimated, truth;
+    Held estimated, ungated, truth;
     nlohmann::json by_object = nlohmann::json::object();
     RunInOrder(
         rolled.size(), o.threads,
@@ -415,8 +422,12 @@ nlohmann::json RunComExperiment(const ComExperimentOptions& o) {
         [&](std::size_t k) {
           const ObjectEstimates& r = results[rolled[k]];
           estimated.Add(rr[k].estimated);
+          ungated.Add(rr[k].ungated);
           truth.Add(rr[k].truth);
-          by_object[r.name] = {{"sigma_m", rr[k].sigma_m}, {"estimated", rr[k].estimated.ToJson()}, {"true", rr[k].truth.ToJson()}};
+          by_object[r.name] = {{"sigma_m", rr[k].sigma_m},
+                               {"estimated", rr[k].estimated.ToJson()},
+                               {"estimated_without_sigma", rr[k].ungated.ToJson()},
+                               {"true", rr[k].truth.ToJson()}};
           const auto& h = rr[k].estimated;
           const auto lift = static_cast<std::size_t>(TestKind::kLift), hold = static_cast<std::size_t>(TestKind::kHold),
                      slide = static_cast<std::size_t>(TestKind::kSlide);
@@ -429,6 +440,7 @@ nlohmann::json RunComExperiment(const ComExperimentOptions& o) {
     doc["recommended_rollouts"] = {{"estimator", best},
                                    {"objects", by_object},
                                    {"estimated", estimated.ToJson()},
+                                   {"estimated_without_sigma", ungated.ToJson()},
                                    {"true", truth.ToJson()},
                                    {"min_probability", o.min_probability},
                                    {"com_samples", o.com_samples},

@@ -51,8 +51,8 @@ struct ComExperimentOptions {
   std::string weights;               // default DefaultComNetPath()
   int threads = 2;
   // Rollouts of the grasps recommended with the default estimator's CoM (σ its error on the
-  // other objects) and with the true CoM, on the objects named here ("builtins": the 12
-  // built-ins; "all"; "none").
+  // other objects), with the same estimate taken as certain (σ = 0) and with the true CoM, on the
+  // objects named here ("builtins": the 12 built-ins; "all"; "none").
   std::string rollouts = "builtins";
   int count = 40;                    // grasps proposed per object
   int slide_directions = 8;          // of the analysis and the slide rollouts
