@@ -62,11 +62,7 @@ void AddComOptions(CLI::App* cmd, AnalyzeArgs& args) {
                   "per-axis standard deviation of the CoM estimate's error [m] (default: the estimator's measured "
                   "one with --cloud, 0 with --com)")
       ->check(CLI::Range(0.0, 1.0));
-  cmd->add_option("--com-samples", args.cloud.samples, "CoMs drawn from the estimate's error per grasp (default 64)")
-      ->check(CLI::Range(1, 100000));
-  cmd->add_option("--com-min-probability", args.cloud.min_probability,
-                  "recommend only grasps stable in at least this share of the draws (default 0.9)")
-      ->check(RangeCheck(ranges::kUnit));
+  AddComErrorOptions(cmd, args.cloud.samples, args.cloud.min_probability);
   cmd->add_option("--com-seed", args.cloud.seed, "seed of the CoM draws (default 1)")->check(SeedCheck());
 }
 

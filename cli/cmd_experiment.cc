@@ -221,10 +221,7 @@ void AddCom(CLI::App* cmd, Runner& run) {
                 "builtins (default), all or none")
       ->check(CLI::IsMember({"builtins", "all", "none"}));
   t->add_option("--count", o->count, "grasps proposed per object for the rollouts (default 40)")->check(CLI::Range(1, 100000));
-  t->add_option("--com-samples", o->com_samples, "CoM draws per grasp (default 64)")->check(CLI::Range(1, 100000));
-  t->add_option("--com-min-probability", o->min_probability,
-                "recommend only grasps stable in at least this share of the draws (default 0.9)")
-      ->check(RangeCheck(ranges::kUnit));
+  AddComErrorOptions(t, o->com_samples, o->min_probability);
   t->add_option("--seed", o->observe.seed, "seed of the cameras (default 1)")->check(SeedCheck());
   t->add_option("--threads", o->threads, "worker threads (default 2); results do not depend on it")
       ->check(CLI::Range(1, 1024));

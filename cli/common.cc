@@ -113,6 +113,14 @@ std::string ModelHelp() {
          std::string(TorqueModelName(DefaultGripperSpec().model)) + ")";
 }
 
+void AddComErrorOptions(CLI::App* cmd, int& samples, double& min_probability) {
+  cmd->add_option("--com-samples", samples, "CoMs drawn from the estimate's error per grasp (default 64)")
+      ->check(CLI::Range(1, 100000));
+  cmd->add_option("--com-min-probability", min_probability,
+                  "recommend only grasps stable in at least this share of the draws (default 0.9)")
+      ->check(RangeCheck(ranges::kUnit));
+}
+
 std::string ObjectHelp() {
   std::string names;
   for (const auto& n : BuiltinObjectNames()) names += (names.empty() ? "" : ", ") + n;

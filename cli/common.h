@@ -43,6 +43,10 @@ GripperSpec LoadGripperArg(const std::string& gripper_path, const std::string& l
 // Help text listing the built-in objects.
 std::string ObjectHelp();
 
+// --com-samples and --com-min-probability: how a CoM estimate's error is sampled and how sure a
+// recommended grasp must be (analyze, experiment com).
+void AddComErrorOptions(CLI::App* cmd, int& samples, double& min_probability);
+
 // --grasps and --frame: a grasp file and, for a .npy / .npz pose array, its gripper convention.
 struct GraspFileArgs {
   std::string path;

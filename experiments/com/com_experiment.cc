@@ -280,22 +280,16 @@ struct RecommendedRollouts {
   double sigma_m = 0.0;
 };
 
-// Lift and hold rollouts of the grasps recommended for lifting, slides of those recommended for
-// sliding, under either analysis; each rollout run once and counted for both.
-RecommendedRollouts RolloutRecommended(const ObjectEstimates& r, const ComExperimentOptions& o, const std::string& estimator,
-                                       double sigma_m) {
-  const Scene& scene = *r.scene;
-  ObjectModel object = scene.object;
-  object.X_WO = scene.X_WO_settled;
+// The three analyses of one object's proposed grasps whose recommendations are rolled out.
+struct ThreeAnalyses {
+  Analysis estimated, ungated, truth;
+};
+
+ThreeAnalyses AnalyseThreeWays(const ObjectModel& object, const ObjectEstimates& r, const ComExperimentOptions& o,
+                               const std::string& estimator, double sigma_m, const std::vector<Grasp>& grasps) {
   const GripperSpec gripper = DefaultGripperSpec();
-  const ValidatorParams params;
-  ProposerParams pp;
-  pp.count = o.count;
-  pp.seed = o.observe.seed;
-  pp.approach = params.Approach();
-  const std::vector<Grasp> grasps = ProposalGrasps(ProposeGrasps(object, gripper, pp));
   AnalysisOptions ao;
-  ao.table_friction = scene.options.table_friction;
+  ao.table_friction = r.scene->options.table_friction;
   ao.slide_directions = o.slide_directions;
   ComEstimateReport e;
   e.estimator = estimator;
@@ -306,47 +300,65 @@ RecommendedRollouts RolloutRecommended(const ObjectEstimates& r, const ComExperi
   e.seed = o.observe.seed;
   e.min_probability = o.min_probability;
   e.true_com_W = r.com_W;
-  const Analysis est = AnalyzeWithEstimatedCom(object, gripper, grasps, ao, e);
   ComEstimateReport certain = e;
   certain.sigma_m = 0.0;
-  const Analysis ungated = AnalyzeWithEstimatedCom(object, gripper, grasps, ao, certain);
-  const Analysis truth = AnalyzeGrasps(object, gripper, grasps, ao);
+  return {AnalyzeWithEstimatedCom(object, gripper, grasps, ao, e),
+          AnalyzeWithEstimatedCom(object, gripper, grasps, ao, certain), AnalyzeGrasps(object, gripper, grasps, ao)};
+}
+
+// The rollouts of an analysis' recommended grasps (lift and hold of those for lifting, the
+// slides of those for sliding) counted into h.
+void CountRecommended(const Analysis& a, std::map<std::string, std::vector<RolloutResult>>& by_grasp, Held& h) {
+  for (const GraspAnalysis& g : a.grasps) {
+    h.grasps_lift += g.recommended_lift;
+    h.grasps_slide += g.recommended_slide;
+    for (const RolloutResult& res : by_grasp[g.grasp.id]) {
+      const bool wanted = res.test.kind == TestKind::kSlide ? g.recommended_slide : g.recommended_lift;
+      if (!wanted || res.outcome == Outcome::kInfeasible || res.outcome == Outcome::kSimError) continue;
+      const auto k = static_cast<std::size_t>(res.test.kind);
+      ++h.counted[k];
+      h.stable[k] += res.outcome == Outcome::kStable;
+    }
+  }
+}
+
+// Proposes grasps on the object at rest, analyses them three ways and rolls out every grasp one
+// of the analyses recommends, once, counting it for each analysis that recommends it.
+RecommendedRollouts RolloutRecommended(const ObjectEstimates& r, const ComExperimentOptions& o, const std::string& estimator,
+                                       double sigma_m) {
+  const Scene& scene = *r.scene;
+  ObjectModel object = scene.object;
+  object.X_WO = scene.X_WO_settled;
+  const ValidatorParams params;
+  ProposerParams pp;
+  pp.count = o.count;
+  pp.seed = o.observe.seed;
+  pp.approach = params.Approach();
+  const std::vector<Grasp> grasps = ProposalGrasps(ProposeGrasps(object, DefaultGripperSpec(), pp));
+  const ThreeAnalyses a = AnalyseThreeWays(object, r, o, estimator, sigma_m, grasps);
   std::vector<Grasp> lift, slide;
   for (std::size_t i = 0; i < grasps.size(); ++i) {
     const auto any = [&](bool GraspAnalysis::*rec) {
-      return est.grasps[i].*rec || ungated.grasps[i].*rec || truth.grasps[i].*rec;
+      return a.estimated.grasps[i].*rec || a.ungated.grasps[i].*rec || a.truth.grasps[i].*rec;
     };
     if (any(&GraspAnalysis::recommended_lift)) lift.push_back(grasps[i]);
     if (any(&GraspAnalysis::recommended_slide)) slide.push_back(grasps[i]);
   }
   std::map<std::string, std::vector<RolloutResult>> by_grasp;
-  const auto run = [&](const std::vector<Grasp>& g, bool lift_tests) {
+  const auto run = [&](const std::vector<Grasp>& g, const std::vector<TestSpec>& tests) {
     BatchOptions bo;
     bo.seed = o.observe.seed;
-    bo.tests = lift_tests ? MakeTests(true, true, false, 0) : MakeTests(false, false, true, o.slide_directions);
+    bo.tests = tests;
     RunBatch(scene, params, g, bo, [&](const RolloutResult& res) { by_grasp[res.grasp_id].push_back(res); });
   };
-  run(lift, true);
-  run(slide, false);
+  run(lift, MakeTests(true, true, false, 0));
+  run(slide, MakeTests(false, false, true, o.slide_directions));
   RecommendedRollouts out;
-  out.estimate_W = e.com_W;
+  out.estimate_W = EstimateOf(r, estimator);
   out.sigma_m = sigma_m;
-  const auto count = [&](const Analysis& a, Held& h) {
-    for (const GraspAnalysis& g : a.grasps) {
-      h.grasps_lift += g.recommended_lift;
-      h.grasps_slide += g.recommended_slide;
-      for (const RolloutResult& res : by_grasp[g.grasp.id]) {
-        const bool wanted = res.test.kind == TestKind::kSlide ? g.recommended_slide : g.recommended_lift;
-        if (!wanted || res.outcome == Outcome::kInfeasible || res.outcome == Outcome::kSimError) continue;
-        const auto k = static_cast<std::size_t>(res.test.kind);
-        ++h.counted[k];
-        h.stable[k] += res.outcome == Outcome::kStable;
-      }
-    }
-  };
-  count(est, out.estimated);
-  count(ungated, out.ungated);
-  count(truth, out.truth);
+  CountRecommended(a.estimated, by_grasp, out.estimated);
+  CountRecommended(a.ungated, by_grasp, out.ungated);
+  CountRecommended(a.truth, by_grasp, out.truth);
   return out;
 }
 
@@ -356,11 +368,10 @@ bool WantsRollouts(const ComExperimentOptions& o, const ObjectEstimates& r) {
 
 }  // namespace
 
-nlohmann::json RunComExperiment(const ComExperimentOptions& o) {
-  if (o.rollouts != "builtins" && o.rollouts != "all" && o.rollouts != "none")
-    ThrowInput("experiment com", "rollouts", "'" + o.rollouts + "' (builtins, all or none)");
-  CreateOutputDir(o.out_dir);
-  const std::vector<std::string> objects = ExperimentObjects(o.objects);
+namespace {
+
+// Every object settled, observed and estimated three ways, on o.threads workers.
+std::vector<ObjectEstimates> EstimateAll(const std::vector<std::string>& objects, const ComExperimentOptions& o) {
   const std::vector<std::string> builtins = BuiltinObjectNames();
   const LearnedComEstimator learned = LearnedComEstimator::Load(o.weights.empty() ? DefaultComNetPath() : o.weights);
   std::vector<ObjectEstimates> results(objects.size());
@@ -389,6 +400,66 @@ nlohmann::json RunComExperiment(const ComExperimentOptions& o) {
           line << " " << name << " " << FormatFixed((est - results[i].com_W).norm() * 1000.0, 1) << " mm";
         Log(o.log, line.str());
       });
+  return results;
+}
+
+std::string HeldLine(const std::string& name, const Held& h) {
+  const auto of = [&](TestKind t) {
+    const auto k = static_cast<std::size_t>(t);
+    return std::to_string(h.stable[k]) + "/" + std::to_string(h.counted[k]);
+  };
+  return "  " + name + ": recommended with the estimate " + std::to_string(h.grasps_lift) + " lift, " +
+         std::to_string(h.grasps_slide) + " slide grasps; stable " + of(TestKind::kLift) + " lifts, " +
+         of(TestKind::kHold) + " holds, " + of(TestKind::kSlide) + " slides";
+}
+
+// The rollouts of the recommended grasps on the objects o.rollouts names (null when none).
+nlohmann::json RecommendedRolloutsJson(const std::vector<ObjectEstimates>& results, const ComExperimentOptions& o,
+                                       const std::string& best) {
+  std::vector<std::size_t> rolled;
+  for (std::size_t i = 0; i < results.size(); ++i)
+    if (WantsRollouts(o, results[i])) rolled.push_back(i);
+  if (rolled.empty()) return nullptr;
+  Log(o.log, "rollouts of the grasps recommended with the " + best + " estimate (sigma from the other objects) and "
+                 "with the true CoM, on " + std::to_string(rolled.size()) + " objects");
+  std::vector<RecommendedRollouts> rr(rolled.size());
+  Held estimated, ungated, truth;
+  nlohmann::json by_object = nlohmann::json::object();
+  RunInOrder(
+      rolled.size(), o.threads,
+      [&](std::size_t k, int) {
+        rr[k] = RolloutRecommended(results[rolled[k]], o, best, LeaveOneOutSigma(results, best, rolled[k]));
+      },
+      [&](std::size_t k) {
+        const std::string& name = results[rolled[k]].name;
+        estimated.Add(rr[k].estimated);
+        ungated.Add(rr[k].ungated);
+        truth.Add(rr[k].truth);
+        by_object[name] = {{"sigma_m", rr[k].sigma_m},
+                           {"estimated", rr[k].estimated.ToJson()},
+                           {"estimated_without_sigma", rr[k].ungated.ToJson()},
+                           {"true", rr[k].truth.ToJson()}};
+        Log(o.log, HeldLine(name, rr[k].estimated));
+      });
+  return {{"estimator", best},
+          {"objects", by_object},
+          {"estimated", estimated.ToJson()},
+          {"estimated_without_sigma", ungated.ToJson()},
+          {"true", truth.ToJson()},
+          {"min_probability", o.min_probability},
+          {"com_samples", o.com_samples},
+          {"count", o.count},
+          {"slide_directions", o.slide_directions}};
+}
+
+}  // namespace
+
+nlohmann::json RunComExperiment(const ComExperimentOptions& o) {
+  if (o.rollouts != "builtins" && o.rollouts != "all" && o.rollouts != "none")
+    ThrowInput("experiment com", "rollouts", "'" + o.rollouts + "' (builtins, all or none)");
+  CreateOutputDir(o.out_dir);
+  const std::vector<std::string> objects = ExperimentObjects(o.objects);
+  const std::vector<ObjectEstimates> results = EstimateAll(objects, o);
   nlohmann::json estimators = nlohmann::json::object();
   std::string best = "learned";
   for (const std::string& name : ComEstimatorNames()) estimators[name] = EstimatorJson(results, name);
@@ -404,49 +475,7 @@ nlohmann::json RunComExperiment(const ComExperimentOptions& o) {
                                      {"distance_m", {v.distance_min_m, v.distance_max_m}}}},
                         {"objects", objects},
                         {"command", o.command}};
-
-  std::vector<std::size_t> rolled;
-  for (std::size_t i = 0; i < results.size(); ++i)
-    if (WantsRollouts(o, results[i])) rolled.push_back(i);
-  if (!rolled.empty()) {
-    Log(o.log, "rollouts of the grasps recommended with the " + best + " estimate (sigma from the other objects) and "
-                   "with the true CoM, on " + std::to_string(rolled.size()) + " objects");
-    std::vector<RecommendedRollouts> rr(rolled.size());
-    Held estimated, ungated, truth;
-    nlohmann::json by_object = nlohmann::json::object();
-    RunInOrder(
-        rolled.size(), o.threads,
-        [&](std::size_t k, int) {
-          rr[k] = RolloutRecommended(results[rolled[k]], o, best, LeaveOneOutSigma(results, best, rolled[k]));
-        },
-        [&](std::size_t k) {
-          const ObjectEstimates& r = results[rolled[k]];
-          estimated.Add(rr[k].estimated);
-          ungated.Add(rr[k].ungated);
-          truth.Add(rr[k].truth);
-          by_object[r.name] = {{"sigma_m", rr[k].sigma_m},
-                               {"estimated", rr[k].estimated.ToJson()},
-                               {"estimated_without_sigma", rr[k].ungated.ToJson()},
-                               {"true", rr[k].truth.ToJson()}};
-          const auto& h = rr[k].estimated;
-          const auto lift = static_cast<std::size_t>(TestKind::kLift), hold = static_cast<std::size_t>(TestKind::kHold),
-                     slide = static_cast<std::size_t>(TestKind::kSlide);
-          Log(o.log, "  " + r.name + ": recommended with the estimate " + std::to_string(h.grasps_lift) + " lift, " +
-                         std::to_string(h.grasps_slide) + " slide grasps; stable " + std::to_string(h.stable[lift]) + "/" +
-                         std::to_string(h.counted[lift]) + " lifts, " + std::to_string(h.stable[hold]) + "/" +
-                         std::to_string(h.counted[hold]) + " holds, " + std::to_string(h.stable[slide]) + "/" +
-                         std::to_string(h.counted[slide]) + " slides");
-        });
-    doc["recommended_rollouts"] = {{"estimator", best},
-                                   {"objects", by_object},
-                                   {"estimated", estimated.ToJson()},
-                                   {"estimated_without_sigma", ungated.ToJson()},
-                                   {"true", truth.ToJson()},
-                                   {"min_probability", o.min_probability},
-                                   {"com_samples", o.com_samples},
-                                   {"count", o.count},
-                                   {"slide_directions", o.slide_directions}};
-  }
+  if (nlohmann::json r = RecommendedRolloutsJson(results, o, best); !r.is_null()) doc["recommended_rollouts"] = r;
   WriteJsonFile(o.out_dir + "/com.json", doc);
   WriteJsonFile(o.out_dir + "/com_estimators.json", ComEstimatorsJson(doc, o.command));
   return doc;

@@ -107,5 +107,32 @@ TEST(ComTrain, TheShippedWeightsBeatTheGeometricEstimateOnGeneratedObjectsTheyWe
   EXPECT_LT(learned / n, 0.85 * geometric / n) << "learned " << learned / n << " m, geometric " << geometric / n << " m";
 }
 
+TEST(ComExperiment, WritesTheEstimatorsSideBySideAndRollsOutTheRecommendedGrasps) {
+  ComExperimentOptions o;
+  o.out_dir = FreshDir("com_experiment").string();
+  o.objects = {"can", "hammer"};
+  o.count = 8;
+  o.com_samples = 16;
+  const nlohmann::json doc = RunComExperiment(o);
+  const nlohmann::json file = nlohmann::json::parse(std::ifstream(fs::path(o.out_dir) / "com.json"));
+  EXPECT_EQ(file, doc);
+  for (const char* name : {"trivial", "geometric", "learned"}) {
+    const nlohmann::json& e = doc["estimators"][name];
+    EXPECT_GT(e["mean_error_m"].get<double>(), 0.0) << name;
+    EXPECT_GE(e["p90_error_m"].get<double>(), 0.0) << name;
+    EXPECT_EQ(e["by_object"].size(), 2u) << name;
+  }
+  // A can seen from the side: the visible points lie on its near half, the completion fills it.
+  const auto error = [&](const char* e, const char* obj) { return doc["estimators"][e]["by_object"][obj]["error_m"].get<double>(); };
+  EXPECT_LT(error("geometric", "can"), 0.005);
+  EXPECT_GT(error("trivial", "can"), 2 * error("geometric", "can"));
+  EXPECT_TRUE(doc["default"].is_string());
+  const nlohmann::json& r = doc["recommended_rollouts"];
+  EXPECT_EQ(r["objects"].size(), 2u);  // both are built-ins
+  EXPECT_GT(r["estimated"]["lift"]["rollouts"].get<int>(), 0);
+  EXPECT_TRUE(fs::is_regular_file(fs::path(o.out_dir) / "com_estimators.json"));
+  fs::remove_all(o.out_dir);
+}
+
 }  // namespace
 }  // namespace graspscore
