@@ -995,7 +995,7 @@ std::string DisagreementsHtml(const RolloutData& rollouts, const ReportImages& i
 
 // The i-th grasp (from 0) as a row of the grasp table, with its rollouts when there are any.
 std::string GraspRowHtml(size_t i, const GraspAnalysis& g, double slide_step_deg,
-                         const TestRecords* records) {
+                         const TestRecords* records, bool com_estimated) {
   const GraspClass gc = ClassOf(g);
   const std::string rank = g.rank_lift > 0 ? std::to_string(g.rank_lift) : std::string();
   const std::string rank_s = g.rank_slide > 0 ? std::to_string(g.rank_slide) : std::string();
@@ -1013,6 +1013,9 @@ std::string GraspRowHtml(size_t i, const GraspAnalysis& g, double slide_step_deg
       "</td><td class=\"num\">" + FormatFixed(g.grasp.width_m * 1000, 1) +
       "</td><td class=\"num\">" + std::to_string(g.cluster) + "</td><td class=\"num\">" + rank +
       "</td><td class=\"num\">" + rank_s + "</td><td>" + rec + "</td>";
+  if (com_estimated)
+    h += "<td class=\"num\">" + FormatFixed(g.p_stable_lift, 2) + "</td><td class=\"num\">" +
+         FormatFixed(g.p_stable_slide, 2) + "</td>";
   if (records) {
     for (int t = 0; t < kNumTestKinds; ++t) {
       const TestCell c = OutcomeCell((*records)[static_cast<size_t>(t)]);
@@ -1034,12 +1037,13 @@ std::string GraspTableHtml(const Analysis& analysis, const std::optional<Rollout
        "<th data-num>slide margin</th><th data-num>worst slide θ [°]</th>"
        "<th data-num>width [mm]</th><th data-num>cluster</th><th data-num>lift rank</th>"
        "<th data-num>slide rank</th><th>recommended</th>";
+  if (analysis.com_estimate) h += "<th data-num>P(stable) lift</th><th data-num>P(stable) slide</th>";
   if (rollouts) h += "<th data-num>lift</th><th data-num>hold</th><th data-num>slide</th>";
   h += "</tr></thead><tbody>\n";
   const double slide_step_deg = 360.0 / std::max(1, analysis.options.slide_directions);
   for (size_t i = 0; i < analysis.grasps.size(); ++i)
-    h += GraspRowHtml(i, analysis.grasps[i], slide_step_deg,
-                      rollouts ? &rollouts->records_of[i] : nullptr);
+    h += GraspRowHtml(i, analysis.grasps[i], slide_step_deg, rollouts ? &rollouts->records_of[i] : nullptr,
+                      analysis.com_estimate.has_value());
   h += "</tbody></table></div>\n";
   return h;
 }

@@ -487,6 +487,7 @@ TEST(Cli, AnalyzeWithACloudEstimatesTheCoMAndTheReportShowsIt) {
   std::ifstream html(dir / "report" / "index.html");
   const std::string page((std::istreambuf_iterator<char>(html)), std::istreambuf_iterator<char>());
   EXPECT_NE(page.find("Centre of mass (estimated)"), std::string::npos);
+  EXPECT_NE(page.find("P(stable) lift"), std::string::npos);
   EXPECT_TRUE(std::filesystem::is_regular_file(dir / "report" / "com_top.png"));
 
   // --com with its σ; a cloud that is not there, and --cloud with --com, are refused.
@@ -497,6 +498,10 @@ TEST(Cli, AnalyzeWithACloudEstimatesTheCoMAndTheReportShowsIt) {
                                 (dir / "m.json").string());
   EXPECT_EQ(missing.code, 2);
   EXPECT_NE(missing.output.find("none.ply"), std::string::npos) << missing.output;
+  const Result foreign = RunCli("analyze --object can --grasps " + grasps + " --cloud " + obs + "/cloud.ply --views " +
+                                grasps + " --out " + (dir / "f.json").string());
+  EXPECT_EQ(foreign.code, 2);
+  EXPECT_NE(foreign.output.find("graspscore.observation/1"), std::string::npos) << foreign.output;
   const Result both = RunCli("analyze --object can --grasps " + grasps + " --cloud " + obs + "/cloud.ply --com 0,0,0 --out " +
                              (dir / "b.json").string());
   EXPECT_EQ(both.code, 2) << both.output;
