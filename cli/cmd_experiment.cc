@@ -175,9 +175,9 @@ void AddComTrain(CLI::App* cmd, Runner& run) {
       "Trains the learned CoM estimator (learned/README.md) on clouds of generated objects (compositions of "
       "primitives with random densities, settled on the table, seen by 5 seeded cameras each). Writes "
       "DIR/com_net.pt (the weights), DIR/com_train.json, and the clouds DIR/com_samples.npy / .json, reused by a "
-      "rerun with the same settings. The same seed gives the same weights.");
+      "rerun with the same settings. The same seed gives the same weights; the defaults give the shipped ones.");
   t->add_option("--out", o->out_dir, "output folder DIR")->required();
-  t->add_option("--objects", o->objects, "generated objects (default 1000)")->check(CLI::Range(1, 1000000));
+  t->add_option("--objects", o->objects, "generated objects (default 4000)")->check(CLI::Range(1, 1000000));
   t->add_option("--observations", o->observations, "clouds per object, each from other cameras (default 2)")
       ->check(CLI::Range(1, 100));
   t->add_option("--epochs", o->train.epochs, "training epochs (default 60)")->check(CLI::Range(1, 100000));

@@ -31,7 +31,7 @@ ObservedCloud ObserveAtRest(const ObjectModel& object, const ObserveOptions& opt
 
 struct ComTrainOptions {
   std::string out_dir;
-  int objects = 1000;         // generated objects
+  int objects = 4000;         // generated objects (the shipped weights' number)
   int observations = 2;       // clouds per object, each from its own cameras
   int points = 1024;          // points kept per cloud (drawn with the seed)
   ObserveOptions observe;     // views 5; seed replaced per cloud

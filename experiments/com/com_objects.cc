@@ -36,9 +36,36 @@ Part Primitive(Shape shape, const Eigen::Vector3d& size, const Pose& X_OP, doubl
   return p;
 }
 
-// A random primitive with its largest half extent about `scale` [m].
+// A closed convex mesh: a prism on a random convex polygon of 3–8 corners, tapered towards its
+// top (a wedge, a frustum, a pyramid's stump), half height and corner radii about `scale`.
+Part RandomPrism(Rng& rng, double scale, const Pose& X_OP, double density) {
+  const int n = Integer(rng, 3, 8);
+  std::vector<double> angles;
+  for (int i = 0; i < n; ++i) angles.push_back(2 * M_PI * (i + Uniform(rng, 0.1, 0.9)) / n);
+  const double half = scale * Uniform(rng, 0.3, 1), taper = Uniform(rng, 0.3, 1);
+  Part p = Primitive(Shape::kMesh, Eigen::Vector3d::Zero(), X_OP, density);
+  std::vector<Eigen::Vector3d>& v = p.mesh.vertices;
+  for (double a : angles) {
+    const double r = scale * Uniform(rng, 0.6, 1);
+    v.emplace_back(r * std::cos(a), r * std::sin(a), -half);
+  }
+  for (int i = 0; i < n; ++i) v.emplace_back(taper * v[static_cast<std::size_t>(i)].x(), taper * v[static_cast<std::size_t>(i)].y(), half);
+  std::vector<Eigen::Vector3i>& f = p.mesh.faces;
+  for (int i = 1; i + 1 < n; ++i) {
+    f.emplace_back(0, i + 1, i);              // bottom, seen from below
+    f.emplace_back(n, n + i, n + i + 1);      // top, seen from above
+  }
+  for (int i = 0; i < n; ++i) {
+    const int j = (i + 1) % n;
+    f.emplace_back(i, j, n + j);
+    f.emplace_back(i, n + j, n + i);
+  }
+  return p;
+}
+
+// A random primitive (or prism mesh) with its largest half extent about `scale` [m].
 Part RandomPrimitive(Rng& rng, double scale, const Pose& X_OP, double density) {
-  switch (Integer(rng, 0, 3)) {
+  switch (Integer(rng, 0, 4)) {
     case 0:
       return Primitive(Shape::kBox,
                        {scale * Uniform(rng, 0.3, 1), scale * Uniform(rng, 0.3, 1), scale * Uniform(rng, 0.3, 1)}, X_OP,
@@ -48,6 +75,8 @@ Part RandomPrimitive(Rng& rng, double scale, const Pose& X_OP, double density) {
     case 2:
       return Primitive(Shape::kCapsule, {scale * Uniform(rng, 0.2, 0.6), scale * Uniform(rng, 0.2, 0.8), 0}, X_OP,
                        density);
+    case 3:
+      return RandomPrism(rng, scale, X_OP, density);
     default:
       return Primitive(Shape::kSphere, {scale * Uniform(rng, 0.4, 1), 0, 0}, X_OP, density);
   }
@@ -59,6 +88,11 @@ Eigen::Vector3d HalfExtents(const Part& p) {
     case Shape::kBox: return p.size_m;
     case Shape::kCylinder: return {p.size_m.x(), p.size_m.x(), p.size_m.y()};
     case Shape::kCapsule: return {p.size_m.x(), p.size_m.x(), p.size_m.y() + p.size_m.x()};
+    case Shape::kMesh: {
+      Eigen::Vector3d e = Eigen::Vector3d::Zero();
+      for (const Eigen::Vector3d& q : p.mesh.vertices) e = e.cwiseMax(q.cwiseAbs());
+      return e;
+    }
     default: return Eigen::Vector3d::Constant(p.size_m.x());
   }
 }

@@ -1,5 +1,5 @@
 // Generated training objects for the learned CoM estimator (issue 15): compositions of
-// primitives with random, non-uniform densities. None of them is a built-in or a YCB object:
+// primitives and convex prism meshes with random, non-uniform densities. None of them is a built-in or a YCB object:
 // those are the held-out set.
 #pragma once
 
@@ -12,7 +12,7 @@ namespace graspscore {
 
 // The families the generator draws from, in turn by index.
 enum class ComObjectFamily {
-  kSingle,       // one box, cylinder, capsule or sphere, uniform
+  kSingle,       // one box, cylinder, capsule, sphere or prism mesh, uniform
   kTool,         // a long handle (wood, plastic) with a compact head (metal) at one end
   kComposition,  // 2–5 primitives, each touching the one before, each of its own density
   kFlat,         // a disc or plate with a handle out of its rim, level or raised
