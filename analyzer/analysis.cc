@@ -204,8 +204,10 @@ Analysis Reanalyze(const Analysis& analysis, TorqueModel model, const ModelParam
   a.gripper.params = params;
   const TorqueScene scene = SceneOf(a);
   for (GraspAnalysis& g : a.grasps) AnalyzeOne(scene, a.options, g);
-  RankAndRecommend(a.grasps, a.gripper);
-  ApplyComError(a);
+  if (a.com_estimate)
+    ApplyComError(a);  // the probabilities under the new model, then the ranking with them
+  else
+    RankAndRecommend(a.grasps, a.gripper);
   return a;
 }
 

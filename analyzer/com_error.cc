@@ -81,18 +81,25 @@ nlohmann::json ComEstimateToJson(const ComEstimateReport& e, const Analysis& a) 
 }
 
 ComEstimateReport ComEstimateFromJson(const nlohmann::json& j, const std::string& where) {
-  ComEstimateReport e;
   if (!j.is_object()) ThrowInput(where, "com_estimate", "expected an object");
-  e.source = j.value("source", "");
-  e.estimator = j.value("estimator", "given");
-  e.com_W = Vec3FromJson(j.at("com_W"), where, "com_estimate.com_W");
-  e.sigma_m = j.at("sigma_m").is_number() ? j["sigma_m"].get<double>() : std::nan("");
-  e.samples = j.at("samples").is_number_integer() ? j["samples"].get<int>() : 0;
-  e.seed = j.value("seed", std::uint64_t{1});
-  e.min_probability = j.at("min_probability").is_number() ? j["min_probability"].get<double>() : std::nan("");
+  const std::string at = where + ": com_estimate";
+  ComEstimateReport e;
+  e.source = String(j, "source", at, "");
+  e.estimator = String(j, "estimator", at, "given");
+  e.com_W = Vec3FromJson(Require(j, "com_W", where, "com_estimate"), where, "com_estimate.com_W");
+  e.sigma_m = RequiredNumber(j, "sigma_m", at);
+  const double samples = RequiredNumber(j, "samples", at);
+  if (samples != std::floor(samples) || samples < 1 || samples > 1e6)
+    ThrowInput(at, "samples", "expected a whole number from 1 to 1e6, got " + FormatNumber(samples));
+  e.samples = static_cast<int>(samples);
+  if (j.contains("seed")) {
+    if (!j["seed"].is_number_unsigned()) ThrowInput(at, "seed", "expected a whole number ≥ 0, got " + Shown(j["seed"]));
+    e.seed = j["seed"].get<std::uint64_t>();
+  }
+  e.min_probability = RequiredNumber(j, "min_probability", at);
   if (j.contains("X_W_cloud")) e.X_W_cloud = PoseFromJson(j["X_W_cloud"], where, "com_estimate.X_W_cloud");
   if (j.contains("true_com_W")) e.true_com_W = Vec3FromJson(j["true_com_W"], where, "com_estimate.true_com_W");
-  CheckEstimate(e, where + ": com_estimate");
+  CheckEstimate(e, at);
   return e;
 }
 

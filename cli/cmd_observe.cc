@@ -6,6 +6,7 @@
 
 #include "analyzer/json_util.h"
 #include "analyzer/numpy_io.h"
+#include "analyzer/point_cloud.h"
 #include "cli/command.h"
 #include "cli/common.h"
 #include "renders/observe.h"

@@ -46,6 +46,16 @@ struct ComNetImpl : torch::nn::Module {
 };
 TORCH_MODULE(ComNet);
 
+// v turned about z by the angle whose cosine and sine are c and s.
+Eigen::Vector3d TurnedAboutZ(const Eigen::Vector3d& v, double c, double s) {
+  return {c * v.x() - s * v.y(), s * v.x() + c * v.y(), v.z()};
+}
+
+// A row of three of a float tensor as a vector.
+Eigen::Vector3d Vec3Of(const torch::Tensor& row) {
+  return {row[0].item<double>(), row[1].item<double>(), row[2].item<double>()};
+}
+
 // A cloud as the network sees it: reference point (the geometric estimate) and input features.
 struct Prepared {
   Eigen::Vector3d ref_W;
@@ -73,9 +83,10 @@ void Fill(const Prepared& p, double angle, std::mt19937_64& rng, float* out) {
   std::uniform_int_distribution<std::size_t> pick(0, p.object.size() - 1);
   for (int i = 0; i < kComNetObjectPoints; ++i, out += kChannels) {
     const Eigen::Vector3d& q = p.object[pick(rng)];
-    out[0] = static_cast<float>(c * q.x() - s * q.y());
-    out[1] = static_cast<float>(s * q.x() + c * q.y());
-    out[2] = static_cast<float>(q.z());
+    const Eigen::Vector3d t = TurnedAboutZ(q, c, s);
+    out[0] = static_cast<float>(t.x());
+    out[1] = static_cast<float>(t.y());
+    out[2] = static_cast<float>(t.z());
     out[3] = static_cast<float>(q.z() + ref_z);
     out[4] = 0.0f;
   }
@@ -152,9 +163,8 @@ Eigen::Vector3d LearnedComEstimator::Estimate(const std::vector<Eigen::Vector3d>
   const torch::Tensor means = ObjectMean(impl_->net->forward(Inputs(examples, angles, rng)));
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
   for (int k = 0; k < kDraws; ++k) {
-    const double c = std::cos(angles[static_cast<std::size_t>(k)]), s = std::sin(angles[static_cast<std::size_t>(k)]);
-    const double x = means[k][0].item<double>(), y = means[k][1].item<double>();
-    sum += Eigen::Vector3d(c * x + s * y, -s * x + c * y, means[k][2].item<double>());
+    const double a = angles[static_cast<std::size_t>(k)];
+    sum += TurnedAboutZ(Vec3Of(means[k]), std::cos(a), -std::sin(a));  // turned back
   }
   return p.ref_W + kScaleM * sum / kDraws;
 }
@@ -185,8 +195,7 @@ double ValidationError(ComNet& net, const std::vector<Prepared>& prepared, const
   double sum = 0.0;
   for (std::size_t i : indices) {
     const torch::Tensor m = ObjectMean(net->forward(Inputs({&prepared[i]}, {0.0}, rng)))[0];
-    const Eigen::Vector3d est =
-        prepared[i].ref_W + kScaleM * Eigen::Vector3d(m[0].item<double>(), m[1].item<double>(), m[2].item<double>());
+    const Eigen::Vector3d est = prepared[i].ref_W + kScaleM * Vec3Of(m);
     sum += (est - samples[i].com_W).norm();
   }
   net->train();
@@ -208,12 +217,10 @@ double TrainEpoch(ComNet& net, torch::optim::Adam& adam, const std::vector<Prepa
     torch::Tensor target = torch::empty({static_cast<long>(end - start), 1, 3});
     for (std::size_t k = start; k < end; ++k) {
       const std::size_t i = order[k];
-      const double a = turn(rng), c = std::cos(a), s = std::sin(a);
-      const Eigen::Vector3d d = (samples[i].com_W - prepared[i].ref_W) / kScaleM;
+      const double a = turn(rng);
+      const Eigen::Vector3d d = TurnedAboutZ((samples[i].com_W - prepared[i].ref_W) / kScaleM, std::cos(a), std::sin(a));
       float* t = target.data_ptr<float>() + (k - start) * 3;
-      t[0] = static_cast<float>(c * d.x() - s * d.y());
-      t[1] = static_cast<float>(s * d.x() + c * d.y());
-      t[2] = static_cast<float>(d.z());
+      for (int axis = 0; axis < 3; ++axis) t[axis] = static_cast<float>(d[axis]);
       examples.push_back(&prepared[i]);
       angles.push_back(a);
     }

@@ -1,7 +1,6 @@
 #include "renders/observe.h"
 
 #include <cmath>
-#include <fstream>
 #include <memory>
 #include <random>
 
@@ -52,13 +51,18 @@ FreeCamera DrawCamera(const Eigen::Vector3d& centre, const ObserveOptions& o, st
 
 }  // namespace
 
-Observation Observe(const Scene& scene, const ObserveOptions& options, RenderContext* context) {
-  CheckOptions(options);
+RenderSettings ObserveRenderSettings(const ObserveOptions& options) {
   RenderSettings settings;
   settings.width_px = options.width_px;
   settings.height_px = options.height_px;
   settings.supersample = 1;
   settings.fovy_deg = options.fovy_deg;
+  return settings;
+}
+
+Observation Observe(const Scene& scene, const ObserveOptions& options, RenderContext* context) {
+  CheckOptions(options);
+  const RenderSettings settings = ObserveRenderSettings(options);
   std::unique_ptr<RenderContext> own;
   if (context == nullptr || context->settings().width_px != settings.width_px ||
       context->settings().height_px != settings.height_px || context->settings().fovy_deg != settings.fovy_deg) {
@@ -99,6 +103,5 @@ Observation Observe(const Scene& scene, const ObserveOptions& options, RenderCon
   }
   return out;
 }
-
 
 }  // namespace graspscore

@@ -7,7 +7,6 @@
 #include <string>
 #include <vector>
 
-#include "analyzer/point_cloud.h"
 #include "analyzer/pose.h"
 #include "mjcf/scene.h"
 #include "renders/render_context.h"
@@ -40,11 +39,13 @@ struct Observation {
   std::vector<ObservedView> views;
 };
 
+// The render settings of an observation's depth images (size, field of view, no supersampling).
+RenderSettings ObserveRenderSettings(const ObserveOptions& options);
+
 // Renders the scene's object at rest (the hand moved out of sight) from options.views cameras:
 // azimuth uniform around the object, height and distance uniform in their ranges, aimed at the
 // object's centre with jitter; the pixels that show an object geom become points. Seeded: the
 // same options give the same observation. InputError for options out of range.
 Observation Observe(const Scene& scene, const ObserveOptions& options, RenderContext* context = nullptr);
-
 
 }  // namespace graspscore

@@ -252,15 +252,29 @@ double LongSideAzimuthDeg(const std::vector<Eigen::Vector3d>& points) {
   return phi + 90.0;
 }
 
+namespace {
+
+// The edits every view of the object at rest starts from: the hand is not drawn.
+ViewEdits HandHidden(const Scene& scene) {
+  ViewEdits edits;
+  edits.hidden_bodies = {scene.ids.gripper_body, scene.ids.finger_plus_body, scene.ids.finger_minus_body};
+  return edits;
+}
+
+// The width one pixel spans at the camera's look-at distance [m].
+double PixelSizeM(const FreeCamera& camera, const RenderSettings& rs) {
+  return 2.0 * camera.distance_m * std::tan(0.5 * rs.fovy_deg * kDeg) / rs.height_px;
+}
+
+}  // namespace
+
 Image RenderGraspView(RenderContext& context, const Scene& scene, const Analysis& analysis,
                       const std::vector<int>& indices, GlyphColouring colouring,
                       const FreeCamera& camera, const GraspViewOptions& options) {
   const mjModel* m = scene.model.get();
   DataPtr data = MakeData(m);
   ResetToSettled(scene, data.get());
-  ViewEdits edits;
-  edits.hidden_bodies = {scene.ids.gripper_body, scene.ids.finger_plus_body,
-                         scene.ids.finger_minus_body};
+  ViewEdits edits = HandHidden(scene);
   const std::vector<int> table = TableBodies(scene);
   if (!options.show_table) edits.hidden_bodies.insert(edits.hidden_bodies.end(), table.begin(), table.end());
   for (int g = 0; g < m->ngeom; ++g)
@@ -268,10 +282,7 @@ Image RenderGraspView(RenderContext& context, const Scene& scene, const Analysis
       edits.geom_rgba[g] = options.table_rgba;
   edits.shadows = options.shadows;
 
-  const RenderSettings& rs = context.settings();
-  const double pixel_m =
-      2.0 * camera.distance_m * std::tan(0.5 * rs.fovy_deg * kDeg) / rs.height_px;
-  const double r = 0.5 * options.bar_px * pixel_m;
+  const double r = 0.5 * options.bar_px * PixelSizeM(camera, context.settings());
   const GlyphShape shape = GlyphShapeOf(scene.gripper);
   // Each grasp's own limits under the analysis' model.
   const auto limits_of = [&](const GraspAnalysis& g) -> Eigen::Vector3d {
@@ -302,8 +313,7 @@ Image RenderComView(RenderContext& context, const Scene& scene, const Analysis& 
   const mjModel* m = scene.model.get();
   DataPtr data = MakeData(m);
   ResetToSettled(scene, data.get());
-  ViewEdits edits;
-  edits.hidden_bodies = {scene.ids.gripper_body, scene.ids.finger_plus_body, scene.ids.finger_minus_body};
+  ViewEdits edits = HandHidden(scene);
   edits.shadows = false;
   for (int g = 0; g < m->ngeom; ++g)
     if (m->geom_bodyid[g] == scene.ids.object_body) {
@@ -311,8 +321,7 @@ Image RenderComView(RenderContext& context, const Scene& scene, const Analysis& 
       edits.geom_rgba[g] = {c[0], c[1], c[2], 0.35f};
     }
   const Pose moved = scene.X_WO_settled * analysis.X_WO.inverse();
-  const RenderSettings& rs = context.settings();
-  const double pixel_m = 2.0 * camera.distance_m * std::tan(0.5 * rs.fovy_deg * kDeg) / rs.height_px;
+  const double pixel_m = PixelSizeM(camera, context.settings());
   const auto sphere = [&](const Eigen::Vector3d& p_W, double radius_m, const std::array<float, 4>& rgba) {
     DecorGeom d;
     d.type = mjGEOM_SPHERE;

@@ -67,20 +67,6 @@ void CheckOrWriteSettings(const fs::path& dir, const nlohmann::json& settings) {
   WriteJsonFile(path.string(), {{"schema", "graspscore.experiment.settings/1"}, {"settings", settings}});
 }
 
-// Built-in names and object files; "shared-ycb" expands to the shared YCB URDFs.
-std::vector<std::string> ResolveObjects(const std::vector<std::string>& given) {
-  if (given.empty()) return BuiltinObjectNames();
-  std::vector<std::string> out;
-  for (const std::string& g : given) {
-    if (g == "shared-ycb") {
-      for (const std::string& u : SharedYcbObjects()) out.push_back(u);
-    } else {
-      out.push_back(g);
-    }
-  }
-  return out;
-}
-
 // One object's pipeline output that the models are evaluated on.
 struct ObjectRun {
   std::string name;
@@ -265,6 +251,19 @@ void WriteText(const fs::path& path, const std::string& text) {
 }
 
 }  // namespace
+
+std::vector<std::string> ResolveObjects(const std::vector<std::string>& given) {
+  if (given.empty()) return BuiltinObjectNames();
+  std::vector<std::string> out;
+  for (const std::string& g : given) {
+    if (g == "shared-ycb") {
+      for (const std::string& u : SharedYcbObjects()) out.push_back(u);
+    } else {
+      out.push_back(g);
+    }
+  }
+  return out;
+}
 
 std::vector<std::string> SharedYcbObjects() {
   const char* env = std::getenv("GRASPSCORE_SHARED_DIR");

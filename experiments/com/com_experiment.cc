@@ -18,6 +18,7 @@
 #include "analyzer/numpy_io.h"
 #include "analyzer/object_io.h"
 #include "analyzer/parallel.h"
+#include "analyzer/point_cloud.h"
 #include "analyzer/pose.h"
 #include "analyzer/proposer.h"
 #include "analyzer/seed.h"
@@ -27,6 +28,7 @@
 #include "mjcf/scene.h"
 #include "mjcf/urdf.h"
 #include "validator/batch.h"
+#include "validator/probe.h"
 
 namespace graspscore {
 namespace fs = std::filesystem;
@@ -90,11 +92,7 @@ std::vector<ComNetSample> GenerateSamples(const ComTrainOptions& o) {
         ObserveOptions v = o.observe;
         v.seed = MixSeed(o.seed ^ MixSeed((static_cast<std::uint64_t>(i) << 8) + static_cast<std::uint64_t>(k) + 1));
         auto& ctx = contexts[static_cast<std::size_t>(worker)];
-        if (!ctx) {
-          RenderSettings s;
-          s.width_px = v.width_px, s.height_px = v.height_px, s.supersample = 1, s.fovy_deg = v.fovy_deg;
-          ctx = std::make_unique<RenderContext>(s);
-        }
+        if (!ctx) ctx = std::make_unique<RenderContext>(ObserveRenderSettings(v));
         const ObservedCloud c = ObserveAtRest(object, v, ctx.get());
         if (!c.settled || c.cloud_W.size() < 50) return;
         slot[j] = {Subsample(c.cloud_W, o.points, v.seed), c.com_W, i};
@@ -131,16 +129,23 @@ std::vector<ComNetSample> ReadSamples(const nlohmann::json& settings, const std:
   if (!fs::is_regular_file(json) || !fs::is_regular_file(npy)) return {};
   const nlohmann::json j = ReadJsonFile(json);
   if (j.value("settings", nlohmann::json()) != settings) return {};
-  const NumpyArray a = ReadNumpyFile(npy).begin()->second;
+  const std::vector<Eigen::Vector3d> rows = ReadPointCloud(npy);
   std::vector<ComNetSample> out;
-  for (const nlohmann::json& s : j.at("samples")) {
+  const nlohmann::json& listed = Require(j, "samples", json);
+  for (std::size_t i = 0; i < listed.size(); ++i) {
+    const nlohmann::json& s = listed[i];
+    const std::string at = json + ": samples[" + std::to_string(i) + "]";
+    const auto whole = [&](const char* key) {
+      const double v = RequiredNumber(s, key, at);
+      if (v < 0 || v != std::floor(v)) ThrowInput(at, key, "expected a whole number ≥ 0, got " + FormatNumber(v));
+      return static_cast<std::size_t>(v);
+    };
     ComNetSample c;
-    c.group = s.at("group").get<int>();
-    c.com_W = Vec3FromJson(s.at("com_W"), json, "com_W");
-    const std::size_t off = s.at("offset").get<std::size_t>(), n = s.at("points").get<std::size_t>();
-    if ((off + n) * 3 > a.values.size()) ThrowInput(npy, "rows", "fewer than com_samples.json lists");
-    for (std::size_t r = off; r < off + n; ++r)
-      c.cloud_W.emplace_back(a.values[3 * r], a.values[3 * r + 1], a.values[3 * r + 2]);
+    c.group = static_cast<int>(whole("group"));
+    c.com_W = Vec3FromJson(Require(s, "com_W", at), at, "com_W");
+    const std::size_t off = whole("offset"), n = whole("points");
+    if (off + n > rows.size()) ThrowInput(npy, "rows", "fewer than com_samples.json lists");
+    c.cloud_W.assign(rows.begin() + static_cast<std::ptrdiff_t>(off), rows.begin() + static_cast<std::ptrdiff_t>(off + n));
     out.push_back(std::move(c));
   }
   return out;
@@ -187,32 +192,6 @@ nlohmann::json RunComTrain(const ComTrainOptions& o) {
 
 namespace {
 
-std::vector<std::string> ExperimentObjects(const std::vector<std::string>& given) {
-  std::vector<std::string> in = given;
-  if (in.empty()) {
-    in = BuiltinObjectNames();
-    in.push_back("shared-ycb");
-  }
-  std::vector<std::string> out;
-  for (const std::string& g : in) {
-    if (g != "shared-ycb") {
-      out.push_back(g);
-      continue;
-    }
-    for (const std::string& u : SharedYcbObjects()) out.push_back(u);
-  }
-  return out;
-}
-
-double Percentile(std::vector<double> v, double q) {
-  if (v.empty()) return std::nan("");
-  std::sort(v.begin(), v.end());
-  const double pos = q * static_cast<double>(v.size() - 1);
-  const auto lo = static_cast<std::size_t>(std::floor(pos));
-  const std::size_t hi = std::min(v.size() - 1, lo + 1);
-  return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
-}
-
 struct ObjectEstimates {
   std::string name;
   bool builtin = false;
@@ -241,7 +220,7 @@ nlohmann::json EstimatorJson(const std::vector<ObjectEstimates>& results, const 
     by_object[r.name] = {{"error_m", e.norm()}, {"error_W_m", Vec3ToJson(e)}, {"estimate_W", Vec3ToJson(est)},
                          {"true_com_W", Vec3ToJson(r.com_W)}, {"points", r.points}};
   }
-  return {{"mean_error_m", mean}, {"p90_error_m", Percentile(errors, 0.9)}, {"rms_error_m", std::sqrt(sq)},
+  return {{"mean_error_m", mean}, {"p90_error_m", Quantile(errors, 0.9)}, {"rms_error_m", std::sqrt(sq)},
           {"by_object", by_object}};
 }
 
@@ -458,7 +437,12 @@ nlohmann::json RunComExperiment(const ComExperimentOptions& o) {
   if (o.rollouts != "builtins" && o.rollouts != "all" && o.rollouts != "none")
     ThrowInput("experiment com", "rollouts", "'" + o.rollouts + "' (builtins, all or none)");
   CreateOutputDir(o.out_dir);
-  const std::vector<std::string> objects = ExperimentObjects(o.objects);
+  std::vector<std::string> given = o.objects;
+  if (given.empty()) {
+    given = BuiltinObjectNames();
+    given.push_back("shared-ycb");
+  }
+  const std::vector<std::string> objects = ResolveObjects(given);
   const std::vector<ObjectEstimates> results = EstimateAll(objects, o);
   nlohmann::json estimators = nlohmann::json::object();
   std::string best = "learned";
