@@ -14,40 +14,11 @@
 #include "analyzer/feasibility.h"  // Obstacle
 #include "analyzer/gripper.h"
 #include "analyzer/object.h"
+#include "analyzer/pad.h"  // PadModel, PadContact (shared with the statics analysis)
 #include "analyzer/pose.h"
 #include "mjcf/mj_util.h"
 
 namespace graspscore {
-
-// How the finger pads touch the object (mjcf/README.md, "Pad contact models").
-enum class PadModel {
-  kDome,  // one shallow ellipsoid per pad: one well-placed contact, torsion from condim ≥ 4
-  kBox,   // one box per pad: box–box pairs give a patch of contacts, other pairs one contact
-  kGrid,  // 5 × 3 small boxes per pad: a sampled pressure patch for every object shape
-};
-
-// "dome", "box", "grid".
-const char* PadModelName(PadModel m);
-
-// Parses a pad model name; throws InputError naming where/field otherwise.
-PadModel PadModelFromName(const std::string& name, const std::string& where,
-                          const std::string& field);
-
-// Contact parameters of the finger–object contacts. The sliding friction μ is the object's.
-struct PadContact {
-  PadModel model = PadModel::kDome;
-  int condim = 4;                        // 3: sliding; 4: + torsional; 6: + rolling [-]
-  // Radius a of the pressure patch that one contact stands for [m]. Its torsional friction
-  // (the most torque about the contact normal per newton of normal force) is that of a
-  // uniform-pressure disc, (2/3)·μ·a. For the dome, one contact per pad: the closing-axis
-  // limit is τmax_y ≈ 2 · F_grip · (2/3)·μ·a = 0.107 N·m at 100 N, μ 0.8, a = 1 mm.
-  double patch_radius_m = 0.001;
-  double rolling_friction_m = 0.0001;    // rolling friction [m] (condim 6 only)
-  bool multiccd = false;                 // MuJoCo 2.2.2's experimental multi-point convex collision
-};
-
-// Torsional friction coefficient [m] of a finger–object contact: (2/3)·μ·a.
-double TorsionalFriction(const PadContact& pad, double object_friction);
 
 // Everything that shapes a compiled scene besides the object and the gripper spec.
 struct SceneOptions {
