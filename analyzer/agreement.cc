@@ -1,16 +1,20 @@
 #include "analyzer/agreement.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <map>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <numbers>
+#include <random>
 #include <set>
 #include <unordered_map>
 
 #include "analyzer/calibration.h"
 #include "analyzer/error.h"
 #include "analyzer/json_util.h"
+#include "analyzer/statics_model.h"
 #include "analyzer/torque.h"
 
 namespace graspscore {
@@ -144,6 +148,31 @@ void AgreementReport::Add(bool predicted_stable, const LabelledExample& e) {
   all.Add(predicted_stable, e);
   by_test[static_cast<size_t>(e.test)].Add(predicted_stable, e);
   by_object[e.object].Add(predicted_stable, e);
+  by_object_test[e.object][static_cast<size_t>(e.test)].Add(predicted_stable, e);
+}
+
+std::array<double, 2> ObjectBootstrapInterval(const AgreementReport& r, TestKind test,
+                                              double (*statistic)(const ConfusionMatrix&), int resamples,
+                                              std::uint64_t seed, double share) {
+  std::vector<const ConfusionMatrix*> objects;
+  for (const auto& [name, per_test] : r.by_object_test) objects.push_back(&per_test[static_cast<size_t>(test)]);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  if (objects.empty() || resamples < 1) return {nan, nan};
+  std::mt19937_64 rng(seed);
+  std::uniform_int_distribution<size_t> pick(0, objects.size() - 1);
+  std::vector<double> values;
+  for (int b = 0; b < resamples; ++b) {
+    ConfusionMatrix pooled;
+    for (size_t i = 0; i < objects.size(); ++i) pooled += *objects[pick(rng)];
+    const double v = statistic(pooled);
+    if (std::isfinite(v)) values.push_back(v);
+  }
+  if (2 * values.size() < static_cast<size_t>(resamples)) return {nan, nan};
+  std::sort(values.begin(), values.end());
+  const auto at = [&](double q) {
+    return values[static_cast<size_t>(std::floor(q * static_cast<double>(values.size() - 1)))];
+  };
+  return {at(0.5 - share / 2), at(0.5 + share / 2)};
 }
 
 AgreementReport Agreement(const std::vector<LabelledExample>& examples, const Limits& limits) {
@@ -234,7 +263,18 @@ Pairing PairRollouts(const Analysis& analysis, const std::string& analysis_where
   std::unordered_map<std::string, size_t> index;
   for (size_t i = 0; i < analysis.grasps.size(); ++i) index.emplace(analysis.grasps[i].grasp.id, i);
   const TorqueScene scene = SceneOf(analysis);
+  const bool statics = scene.model == TorqueModel::kStatics;
   const std::string object = analysis.object_name.empty() ? analysis_where : analysis.object_name;
+  // A slide direction's load, computed once per grasp and direction (tests and ramps share it).
+  std::map<std::pair<std::string, double>, SlideDirection> slides;
+  const auto slide_at = [&](const GraspAnalysis& g, double direction_deg) -> const SlideDirection& {
+    const auto key = std::make_pair(g.grasp.id, direction_deg);
+    auto it = slides.find(key);
+    if (it == slides.end())
+      it = slides.emplace(key, AnalyzeSlideDirection(scene, g.grasp.X_OG, LoadPointOf(g),
+                                                     direction_deg * std::numbers::pi / 180.0)).first;
+    return it->second;
+  };
   Pairing p;
   for (const RolloutRecord& r : rollouts.records) {
     const GraspAnalysis& g = analysis.grasps[GraspOf(index, r.grasp_id, r.object, r.line, analysis,
@@ -256,14 +296,16 @@ Pairing PairRollouts(const Analysis& analysis, const std::string& analysis_where
     if (r.test == TestKind::kSlide) {
       e.direction_deg = r.direction_deg;
       e.table_friction = scene.table_friction;
-      const SlideDirection d = AnalyzeSlideDirection(scene, g.grasp.X_OG, LoadPointOf(g),
-                                                     r.direction_deg * std::numbers::pi / 180.0);
+      const SlideDirection& d = slide_at(g, r.direction_deg);
       e.tau_G = d.tau_G;
+      if (statics) e.statics_margin = d.margin;
       e.wedge_friction = d.wedge_friction;
       e.pitch_axis_G = d.pitch_axis_G;
       e.jam_weight_Nm = d.jam_weight_Nm;
     } else {
-      e.tau_G = AnalyzeLift(scene, g.grasp.X_OG, LoadPointOf(g)).tau_G;  // hold: the same gravity torque
+      const LiftResult lift = AnalyzeLift(scene, g.grasp.X_OG, LoadPointOf(g));  // hold: the same gravity load
+      e.tau_G = lift.tau_G;
+      if (statics) e.statics_margin = lift.margin;
     }
     p.data.examples.push_back(std::move(e));
   }
@@ -279,9 +321,7 @@ Pairing PairRollouts(const Analysis& analysis, const std::string& analysis_where
       c.friction = r.value;
       c.friction_prev = r.value_prev;
       c.censoring = r.censoring;
-      c.critical_friction = AnalyzeSlideDirection(scene, g.grasp.X_OG, LoadPointOf(g),
-                                                  r.direction_deg * std::numbers::pi / 180.0)
-                                .critical_friction;
+      c.critical_friction = slide_at(g, r.direction_deg).critical_friction;
       p.data.slides.push_back(std::move(c));
       continue;
     }
@@ -294,6 +334,12 @@ Pairing PairRollouts(const Analysis& analysis, const std::string& analysis_where
     c.censoring = r.censoring;
     c.slipped = r.outcome == Outcome::kSlipped || r.outcome == Outcome::kDropped;
     c.features = g.features;
+    c.sign = r.sign;
+    c.value = r.value;
+    if (statics && r.load == CriticalLoadKind::kWeight)
+      c.predicted = PredictedCriticalWeight(scene, g.grasp.X_OG, LoadPointOf(g));
+    else if (statics && c.axis >= 0)
+      c.predicted = PredictedCriticalCouple(scene, g.grasp.X_OG, LoadPointOf(g), c.axis, r.sign);
     p.data.loads.push_back(std::move(c));
   }
   return p;
@@ -309,6 +355,30 @@ Pairing PairFiles(const std::string& analysis_path, const std::string& rollouts_
                   const PairingOptions& options) {
   const Analysis analysis = ReadAnalysis(analysis_path);
   return PairRollouts(analysis, analysis_path, ReadRolloutFile(rollouts_path), rollouts_path, options);
+}
+
+nlohmann::json CriticalPredictionToJson(const CalibrationData& data) {
+  std::map<std::string, std::vector<double>> ratios;
+  for (const CriticalLoad& c : data.loads) {
+    if (c.censoring != Censoring::kNone || !std::isfinite(c.predicted) || !(c.value > 0)) continue;
+    const std::string name = c.axis < 0 ? "weight" : "couple_" + CoupleName(c.axis, c.sign);
+    ratios[name].push_back(c.predicted / c.value);
+  }
+  for (const CriticalSlide& c : data.slides) {
+    if (c.censoring != Censoring::kNone || std::isnan(c.critical_friction) || !(c.friction > 0)) continue;
+    ratios["friction"].push_back(std::min(c.critical_friction, kMaxTableFriction) / c.friction);
+  }
+  nlohmann::json j = nlohmann::json::object();
+  for (auto& [name, r] : ratios) {
+    std::sort(r.begin(), r.end());
+    const size_t n = r.size();
+    const double median = n % 2 ? r[n / 2] : 0.5 * (r[n / 2 - 1] + r[n / 2]);
+    int within = 0;
+    for (double x : r) within += x >= 0.75 && x <= 1.25;
+    j[name] = {{"median_ratio", median}, {"share_within_25pct", static_cast<double>(within) / static_cast<double>(n)},
+               {"n", n}};
+  }
+  return j;
 }
 
 nlohmann::json OutcomeCountsToJson(const OutcomeCounts& counts) {

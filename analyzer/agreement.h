@@ -11,6 +11,7 @@
 
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <map>
 #include <nlohmann/json_fwd.hpp>
 #include <optional>
@@ -92,10 +93,19 @@ struct AgreementReport {
   ConfusionMatrix all;
   std::array<ConfusionMatrix, kNumTestKinds> by_test;  // indexed by TestKind
   std::map<std::string, ConfusionMatrix> by_object;
+  std::map<std::string, std::array<ConfusionMatrix, kNumTestKinds>> by_object_test;
 
   // Counts one example.
   void Add(bool predicted_stable, const LabelledExample& e);
 };
+
+// The central `share` interval of a statistic of one test's pooled confusion (balanced
+// accuracy, precision) when the objects are resampled with replacement `resamples` times
+// (seeded): objects, not examples, are what a new data set would change. NaN when the
+// statistic is undefined in too many resamples (more than half).
+std::array<double, 2> ObjectBootstrapInterval(const AgreementReport& r, TestKind test,
+                                              double (*statistic)(const ConfusionMatrix&), int resamples = 1000,
+                                              std::uint64_t seed = 1, double share = 0.9);
 
 // Agreement of "stable iff margin ≤ 1" with the labels.
 AgreementReport Agreement(const std::vector<LabelledExample>& examples, const Limits& limits);
@@ -141,6 +151,12 @@ void Append(CalibrationData& a, const CalibrationData& b);
 // Reads an analysis file and a rollouts file and pairs them.
 Pairing PairFiles(const std::string& analysis_path, const std::string& rollouts_path,
                   const PairingOptions& options);
+
+// Predicted against measured critical loads (a model's λ* beside the ramps' onsets, for the
+// ramps whose onset was seen): per load ("weight", "couple_+x", …, "couple_-z", "friction")
+// {median_ratio (predicted / measured), share_within_25pct, n}; loads without predictions are
+// left out. A prediction beyond the ramp's range counts as its maximum.
+nlohmann::json CriticalPredictionToJson(const CalibrationData& data);
 
 // {lift: {stable: n, rotated: n, ...}, hold: ..., slide: ...}.
 nlohmann::json OutcomeCountsToJson(const OutcomeCounts& counts);

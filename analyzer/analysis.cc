@@ -9,9 +9,11 @@
 
 #include "analyzer/com_error.h"
 #include "analyzer/error.h"
+#include "analyzer/feasibility.h"
 #include "analyzer/geometry.h"
 #include "analyzer/json_util.h"
 #include "analyzer/ranges.h"
+#include "analyzer/statics_model.h"
 
 namespace graspscore {
 
@@ -148,14 +150,15 @@ namespace {
 // Analyses one grasp whose contacts are known.
 void AnalyzeOne(const TorqueScene& scene, const AnalysisOptions& options, GraspAnalysis& g) {
   const GraspLoadPoint lp = LoadPointOf(g);
-  g.tau_max_G = GraspLimits(scene.model, scene.params, g.features);
+  g.tau_max_G = scene.model == TorqueModel::kStatics ? StaticsLimits(scene, lp)
+                                                     : GraspLimits(scene.model, scene.params, g.features);
   g.lift = AnalyzeLift(scene, g.grasp.X_OG, lp);
   g.slide = AnalyzeSlide(scene, g.grasp.X_OG, lp, options.per_direction ? &g.slide_per_direction : nullptr);
 }
 
 }  // namespace
 
-GraspLoadPoint LoadPointOf(const GraspAnalysis& g) { return {g.contacts.pivot_G, g.features}; }
+GraspLoadPoint LoadPointOf(const GraspAnalysis& g) { return {g.contacts.pivot_G, g.features, g.contacts.set}; }
 
 GraspFeatures FeaturesOf(const GraspContacts& c, const GripperSpec& gripper, double pad_friction) {
   GraspFeatures f;
@@ -191,6 +194,7 @@ Analysis AnalyzeGrasps(const ObjectModel& object, const GripperSpec& gripper,
     GraspAnalysis& g = a.grasps[i];
     g.grasp = grasps[i];
     g.contacts = FindContacts(object, gripper, g.grasp.X_OG, g.grasp.width_m, &bounds);
+    g.contacts.set = FindContactSet(object, gripper, g.grasp.X_OG, ApproachOpening(gripper, g.grasp.width_m, {}), &bounds);
     g.features = FeaturesOf(g.contacts, gripper, object.friction);
     AnalyzeOne(scene, a.options, g);
   }
@@ -221,6 +225,7 @@ TorqueScene SceneOf(const Analysis& a) {
   s.model = a.model();
   s.params = a.gripper.params;
   s.support = a.support;
+  s.pad = a.options.pad;
   return s;
 }
 
@@ -246,13 +251,32 @@ nlohmann::json SettleToJson(const SettleReport& s) {
 
 namespace {
 
+nlohmann::json ContactSetToJson(const ContactSet& s) {
+  nlohmann::json contacts = nlohmann::json::array();
+  for (const FingerContact& c : s.contacts)
+    contacts.push_back({{"finger", c.finger},
+                        {"surface", ContactSurfaceName(c.surface)},
+                        {"part", c.part},
+                        {"p_G", Vec3ToJson(c.p_G)},
+                        {"n_G", Vec3ToJson(c.n_G)},
+                        {"roll_m", {c.roll_m[0], c.roll_m[1], c.roll_m[2], c.roll_m[3]}}});
+  nlohmann::json j = {{"found", s.found}, {"contacts", std::move(contacts)}};
+  if (!s.found) j["why_not"] = s.why_not;
+  return j;
+}
+
 nlohmann::json ContactsToJson(const GraspContacts& c) {
-  if (!c.found) return {{"found", false}, {"why_not", c.why_not}};
-  return {{"found", true},
-          {"plus_G", Vec3ToJson(c.plus_G)},
-          {"minus_G", Vec3ToJson(c.minus_G)},
-          {"separation_m", c.separation_m},
-          {"patch_share", c.patch_share}};
+  nlohmann::json j = {{"found", c.found}};
+  if (!c.found) {
+    j["why_not"] = c.why_not;
+  } else {
+    j.update({{"plus_G", Vec3ToJson(c.plus_G)},
+              {"minus_G", Vec3ToJson(c.minus_G)},
+              {"separation_m", c.separation_m},
+              {"patch_share", c.patch_share}});
+  }
+  if (c.set.found || !c.set.why_not.empty()) j["set"] = ContactSetToJson(c.set);
+  return j;
 }
 
 nlohmann::json SlideToJson(const GraspAnalysis& g, double deg_per_step) {
@@ -328,6 +352,7 @@ nlohmann::json AnalysisToJson(const Analysis& a) {
           {"slide_margin_threshold", gs.ranking.slide_margin_threshold},
           {"recommended_count", gs.ranking.recommended_count}}}}},
       {"table_friction", a.options.table_friction},
+      {"pad", PadContactToJson(a.options.pad)},
       {"slide_directions", a.options.slide_directions},
       {"gravity", kGravity},
       {"grasps", std::move(grasps)}};
@@ -354,6 +379,43 @@ SupportRegion SupportFromJson(const nlohmann::json& j, const std::string& path) 
   return s;
 }
 
+int CountAt(const nlohmann::json& j, const char* key, const std::string& where, int fallback) {
+  const double v = CheckRange(Number(j, key, where, fallback), {-1, 1e6, false, ""}, where, key);
+  if (v != std::floor(v)) ThrowInput(where, key, "expected a whole number, got " + FormatNumber(v));
+  return static_cast<int>(v);
+}
+
+ContactSet ContactSetFromJson(const nlohmann::json& j, const std::string& path, const std::string& where) {
+  ContactSet s;
+  s.found = Bool(j, "found", path + ": " + where, false);
+  s.why_not = String(j, "why_not", path + ": " + where, "");
+  const auto& arr = Require(j, "contacts", path, where);
+  if (!arr.is_array()) ThrowInput(path, where + ".contacts", "expected an array");
+  for (size_t i = 0; i < arr.size(); ++i) {
+    const std::string at = where + ".contacts[" + std::to_string(i) + "]";
+    const auto& e = arr[i];
+    FingerContact c;
+    c.finger = CountAt(e, "finger", path + ": " + at, 1);
+    if (c.finger != 1 && c.finger != -1) ThrowInput(path, at + ".finger", "must be 1 or -1");
+    const std::string surface = String(e, "surface", path + ": " + at, "dome");
+    if (surface != "dome" && surface != "shell")
+      ThrowInput(path, at + ".surface", "expected \"dome\" or \"shell\", got \"" + surface + "\"");
+    c.surface = surface == "dome" ? ContactSurface::kDome : ContactSurface::kShell;
+    c.part = CountAt(e, "part", path + ": " + at, -1);
+    c.p_G = Vec3FromJson(Require(e, "p_G", path, at), path, at + ".p_G");
+    CheckVec(c.p_G, ranges::kPositionM, path, at + ".p_G");
+    c.n_G = Vec3FromJson(Require(e, "n_G", path, at), path, at + ".n_G");
+    if (!(std::abs(c.n_G.norm() - 1) < 1e-6)) ThrowInput(path, at + ".n_G", "must be a unit vector");
+    const auto& roll = Require(e, "roll_m", path, at);
+    if (!roll.is_array() || roll.size() != 4) ThrowInput(path, at + ".roll_m", "expected 4 numbers");
+    for (int k = 0; k < 4; ++k)
+      c.roll_m[k] = CheckRange(NumberValue(roll[static_cast<size_t>(k)], path, at + ".roll_m"), ranges::kDistanceM, path,
+                               at + ".roll_m");
+    s.contacts.push_back(c);
+  }
+  return s;
+}
+
 GraspContacts ContactsFromJson(const nlohmann::json& e, const std::string& path,
                                const std::string& prefix) {
   GraspContacts c;
@@ -363,6 +425,7 @@ GraspContacts ContactsFromJson(const nlohmann::json& e, const std::string& path,
   const std::string where = prefix + ".contacts";
   c.found = Bool(j, "found", path + ": " + where, false);
   c.why_not = String(j, "why_not", path + ": " + where, "");
+  if (j.contains("set")) c.set = ContactSetFromJson(j["set"], path, where + ".set");
   if (!c.found) return c;
   c.plus_G = Vec3FromJson(Require(j, "plus_G", path, where), path, where + ".plus_G");
   c.minus_G = Vec3FromJson(Require(j, "minus_G", path, where), path, where + ".minus_G");
@@ -374,11 +437,6 @@ GraspContacts ContactsFromJson(const nlohmann::json& e, const std::string& path,
 }
 
 // A whole number at j[key] in [−1, 1e6] (clusters, ranks, counts); `fallback` when absent.
-int CountAt(const nlohmann::json& j, const char* key, const std::string& where, int fallback) {
-  const double v = CheckRange(Number(j, key, where, fallback), {-1, 1e6, false, ""}, where, key);
-  if (v != std::floor(v)) ThrowInput(where, key, "expected a whole number, got " + FormatNumber(v));
-  return static_cast<int>(v);
-}
 
 void ReadGripperSection(const nlohmann::json& gr, const std::string& path, GripperSpec& g) {
   g.name = String(gr, "name", path + ": gripper", g.name);
@@ -431,7 +489,7 @@ Analysis ReadAnalysis(const std::string& path) {
   if (j.contains("model")) {
     const auto& m = j["model"];
     const auto model = m.is_string() ? ParseTorqueModel(m.get<std::string>()) : std::nullopt;
-    if (!model) ThrowInput(path, "model", "expected \"thesis\", \"table\" or \"contact\", got " + m.dump());
+    if (!model) ThrowInput(path, "model", std::string("expected ") + TorqueModelChoices() + ", got " + m.dump());
     a.options.model = *model;
   }
   if (KnowsTheTable(*a.options.model) && a.support.hull_W.empty())
@@ -440,6 +498,7 @@ Analysis ReadAnalysis(const std::string& path) {
   a.options.table_friction =
       CheckRange(Number(j, "table_friction", path, 0.5), ranges::kFriction, path, "table_friction");
   a.options.slide_directions = CountAt(j, "slide_directions", path, 16);
+  if (j.contains("pad")) ReadPadContact(j["pad"], path, a.options.pad);
   if (a.options.slide_directions < 1) ThrowInput(path, "slide_directions", "must be ≥ 1");
   const auto& arr = Require(j, "grasps", path, "");
   if (!arr.is_array()) ThrowInput(path, "grasps", "expected an array");

@@ -20,6 +20,7 @@ struct AnalysisOptions {
   int slide_directions = 16;    // K, directions θ_k = 2πk/K
   bool per_direction = false;   // keep every slide direction
   std::optional<TorqueModel> model;  // default: the gripper spec's model
+  PadContact pad;               // the scene's pad contact parameters (the statics model reads them)
 };
 
 // How the object came to rest in simulation before it was analysed (graspscore run and the

@@ -17,6 +17,7 @@
 namespace graspscore {
 
 double ExampleMargin(const LabelledExample& e, const Limits& limits) {
+  if (limits.model == TorqueModel::kStatics) return e.statics_margin;
   const Eigen::Vector3d L = GraspLimits(limits.model, limits.params, e.features);
   double m = TorqueMargin(e.tau_G, L);
   if (e.test == TestKind::kSlide && KnowsTheTable(limits.model))
@@ -480,10 +481,29 @@ double FitMarginThreshold(const std::vector<LabelledExample>& examples, const Li
   return GapMidpoint(values[best_c - 1], values[best_c]);
 }
 
+namespace {
+
+// The statics model's limits are the scene's physics: nothing is fitted but the ranking
+// thresholds.
+FitResult FitStaticsThresholds(const CalibrationData& data, const Limits& prior, const CalibrationParams& params) {
+  FitResult r;
+  r.limits = prior;
+  const char* why = "the statics model has no fitted limits: its parameters are the scene's (grip force, μ, patch radius, condim)";
+  for (ParamFit* f : {&r.axes[0], &r.axes[1], &r.axes[2], &r.wedge, &r.jam}) f->why = why;
+  r.limits.margin_threshold =
+      FitMarginThreshold(data.examples, r.limits, TestKind::kLift, prior.margin_threshold, params.recall_floor);
+  r.limits.slide_margin_threshold = FitMarginThreshold(data.examples, r.limits, TestKind::kSlide,
+                                                       prior.slide_margin_threshold, params.recall_floor);
+  return r;
+}
+
+}  // namespace
+
 FitResult FitLimits(const CalibrationData& data, const Limits& prior, const CalibrationParams& params,
                     bool with_intervals) {
   FitResult r;
   r.limits = prior;
+  if (prior.model == TorqueModel::kStatics) return FitStaticsThresholds(data, prior, params);
   const auto fit_axes = [&](bool intervals) {
     for (int a = 0; a < 3; ++a) {
       Limits p = prior;

@@ -17,7 +17,7 @@ struct PadTouch {
   Eigen::Vector3d p_G;
   double share = 0;
 };
-std::optional<PadTouch> PadContact(const ObjectModel& object, const GripperSpec& gripper,
+std::optional<PadTouch> FirstPadTouch(const ObjectModel& object, const GripperSpec& gripper,
                                    const Pose& X_OG, double opening_m, double side,
                                    const std::vector<PartBound>* bounds, const ContactSearch& s) {
   const Eigen::Vector3d d_O = X_OG.linear() * Eigen::Vector3d(0, -side, 0);
@@ -71,8 +71,8 @@ GraspContacts FindContacts(const ObjectModel& object, const GripperSpec& gripper
                            const ContactSearch& search) {
   const double opening = opening_m > 0 ? opening_m : gripper.max_opening_m;
   GraspContacts c;
-  const auto plus = PadContact(object, gripper, X_OG, opening, +1.0, bounds, search);
-  const auto minus = PadContact(object, gripper, X_OG, opening, -1.0, bounds, search);
+  const auto plus = FirstPadTouch(object, gripper, X_OG, opening, +1.0, bounds, search);
+  const auto minus = FirstPadTouch(object, gripper, X_OG, opening, -1.0, bounds, search);
   if (!plus || !minus) {
     c.why_not = !plus && !minus ? "neither pad meets the object"
                 : !plus         ? "the +y pad meets no part of the object"

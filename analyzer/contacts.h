@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "analyzer/contact_set.h"
 #include "analyzer/gripper.h"
 #include "analyzer/object.h"
 #include "analyzer/pose.h"
@@ -25,6 +26,7 @@ struct GraspContacts {
   Eigen::Vector3d pivot_G = Eigen::Vector3d::Zero(); // [m]
   double separation_m = 0.0;  // distance between the contacts along y (the held width) [m]
   double patch_share = 0.0;   // share of the pad face lying on the object at the first touch (mean of both pads) [-]
+  ContactSet set;             // every contact of both fingers as the simulation will have them (statics model)
 };
 
 // Resolution of the contact search over one pad's face.

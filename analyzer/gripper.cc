@@ -224,7 +224,7 @@ void ReadModelParams(const nlohmann::json& j, const std::string& where, GripperS
     const auto& m = j["model"];
     const auto model = m.is_string() ? ParseTorqueModel(m.get<std::string>()) : std::nullopt;
     if (!model)
-      ThrowInput(where, "model", "expected \"thesis\", \"table\" or \"contact\", got " + m.dump());
+      ThrowInput(where, "model", std::string("expected ") + TorqueModelChoices() + ", got " + m.dump());
     spec.model = *model;
   }
 }

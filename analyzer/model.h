@@ -8,20 +8,23 @@
 
 namespace graspscore {
 
-enum class TorqueModel { kThesis = 0, kTable = 1, kContact = 2 };
-inline constexpr int kNumTorqueModels = 3;
+enum class TorqueModel { kThesis = 0, kTable = 1, kContact = 2, kStatics = 3 };
+inline constexpr int kNumTorqueModels = 4;
 
-// "thesis" | "table" | "contact".
+// "thesis" | "table" | "contact" | "statics".
 const char* TorqueModelName(TorqueModel model);
+
+// "thesis, table, contact or statics": the names, for messages.
+const char* TorqueModelChoices();
 
 // The model named `name`, or nullopt.
 std::optional<TorqueModel> ParseTorqueModel(std::string_view name);
 
 // Every model, in enum order.
 inline constexpr TorqueModel kTorqueModels[] = {TorqueModel::kThesis, TorqueModel::kTable,
-                                                TorqueModel::kContact};
+                                                TorqueModel::kContact, TorqueModel::kStatics};
 
-// True for the models whose slides know the table (table, contact).
+// True for the models whose slides know the table (table, contact, statics).
 inline bool KnowsTheTable(TorqueModel m) { return m != TorqueModel::kThesis; }
 
 // The calibratable parameters of every model (each model reads the ones it uses).

@@ -1,6 +1,9 @@
 #include "analyzer/pad.h"
 
+#include <nlohmann/json.hpp>
+
 #include "analyzer/error.h"
+#include "analyzer/fields.h"
 
 namespace graspscore {
 
@@ -22,6 +25,50 @@ PadModel PadModelFromName(const std::string& name, const std::string& where,
   for (PadModel m : {PadModel::kDome, PadModel::kBox, PadModel::kGrid})
     if (name == PadModelName(m)) return m;
   ThrowInput(where, field, "expected \"dome\", \"box\" or \"grid\", got \"" + name + "\"");
+}
+
+namespace {
+
+// The pad's numeric options.
+const FieldList<PadContact>& PadFields() {
+  static const FieldList<PadContact> fields = {
+      {"patch_radius_m", &PadContact::patch_radius_m, {0, 0.1, false, "m"}},
+      {"rolling_friction_m", &PadContact::rolling_friction_m, {0, 0.1, false, "m"}},
+  };
+  return fields;
+}
+
+}  // namespace
+
+void CheckPadContact(const PadContact& pad, const std::string& where) {
+  if (pad.condim != 3 && pad.condim != 4 && pad.condim != 6)
+    ThrowInput(where, "pad.condim", "must be 3, 4 or 6, got " + std::to_string(pad.condim));
+  CheckFields(pad, PadFields(), where + ": pad");
+}
+
+void ReadPadContact(const nlohmann::json& p, const std::string& where, PadContact& pad) {
+  const std::string pw = where + ": pad";
+  if (!p.is_object()) ThrowInput(where, "pad", "expected a JSON object, got " + p.dump());
+  for (const auto& [k, v] : p.items())
+    if (k != "model" && k != "condim" && k != "multiccd" && !IsField(PadFields(), k))
+      ThrowInput(where, "pad." + k, "unknown pad option");
+  if (p.contains("model")) {
+    if (!p["model"].is_string()) ThrowInput(where, "pad.model", "expected a string");
+    pad.model = PadModelFromName(p["model"].get<std::string>(), where, "pad.model");
+  }
+  pad.condim = static_cast<int>(Number(p, "condim", pw, pad.condim));
+  ReadFields(p, PadFields(), pw, pad);
+  if (p.contains("multiccd")) {
+    if (!p["multiccd"].is_boolean()) ThrowInput(where, "pad.multiccd", "expected true or false");
+    pad.multiccd = p["multiccd"].get<bool>();
+  }
+  CheckPadContact(pad, where);
+}
+
+nlohmann::json PadContactToJson(const PadContact& pad) {
+  nlohmann::json j = {{"model", PadModelName(pad.model)}, {"condim", pad.condim}, {"multiccd", pad.multiccd}};
+  WriteFields(pad, PadFields(), j);
+  return j;
 }
 
 }  // namespace graspscore

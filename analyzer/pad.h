@@ -4,6 +4,7 @@
 // the patch radius, condim, the dome's shape.
 #pragma once
 
+#include <nlohmann/json_fwd.hpp>
 #include <string>
 
 namespace graspscore {
@@ -37,6 +38,16 @@ struct PadContact {
 
 // Torsional friction coefficient [m] of a finger–object contact: (2/3)·μ·a.
 double TorsionalFriction(const PadContact& pad, double object_friction);
+
+// Reads the pad options present in j ({model, condim, patch_radius_m, rolling_friction_m,
+// multiccd}) into `pad`, each checked; InputError naming `where` and the field.
+void ReadPadContact(const nlohmann::json& j, const std::string& where, PadContact& pad);
+
+// Checks a pad's options (condim 3, 4 or 6; the radii's ranges).
+void CheckPadContact(const PadContact& pad, const std::string& where);
+
+// {model, condim, multiccd, patch_radius_m, rolling_friction_m}.
+nlohmann::json PadContactToJson(const PadContact& pad);
 
 // The dome pad's shape on each finger, in the finger's pad frame (x along the pad, y the
 // finger's closing direction towards the object, z across the pad), as pad_dome_<side>.xml

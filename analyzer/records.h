@@ -41,6 +41,9 @@ struct LabelledExample {
   bool slipped = false;  // unstable because the object slipped (outside the torque model)
   std::string grasp_id;                             // for reports
   double direction_deg = 0.0;                       // slide direction θ (slide only) [deg]
+  // The statics model's margin of this example (1/λ* of the weight, μ_t/μ* of a slide);
+  // NaN when the pairing's model was another.
+  double statics_margin = std::numeric_limits<double>::quiet_NaN();
 };
 
 // Whether a critical load's onset was seen, or the ramp held (or failed) throughout.
@@ -65,6 +68,11 @@ struct CriticalLoad {
   Censoring censoring = Censoring::kNone;
   bool slipped = false;  // the onset was a slip of the grasp, not a rotation
   GraspFeatures features;
+  int sign = 1;                 // couple about sign·axis
+  double value = 0.0;           // the ramp's value at onset: multiple of m·g (weight) or N·m (couple)
+  // The statics model's prediction of that value (λ*); NaN when the pairing's model was another
+  // or the ramp was a diagonal.
+  double predicted = std::numeric_limits<double>::quiet_NaN();
 };
 
 // The table friction at which one slide direction failed (validator `critical`).

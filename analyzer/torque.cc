@@ -5,6 +5,8 @@
 #include <numbers>
 #include <utility>
 
+#include "analyzer/statics_model.h"
+
 namespace graspscore {
 namespace {
 
@@ -45,9 +47,12 @@ const char* TorqueModelName(TorqueModel model) {
     case TorqueModel::kThesis: return "thesis";
     case TorqueModel::kTable: return "table";
     case TorqueModel::kContact: return "contact";
+    case TorqueModel::kStatics: return "statics";
   }
   return "?";
 }
+
+const char* TorqueModelChoices() { return "thesis, table, contact or statics"; }
 
 std::optional<TorqueModel> ParseTorqueModel(std::string_view name) {
   for (TorqueModel m : kTorqueModels)
@@ -142,6 +147,7 @@ std::vector<double> SlideDirections(int K) {
 }
 
 LiftResult AnalyzeLift(const TorqueScene& scene, const Pose& X_OG, const GraspLoadPoint& g) {
+  if (scene.model == TorqueModel::kStatics) return StaticsLift(scene, X_OG, g);
   const Pose X_WG = scene.X_WO * X_OG;
   LiftResult r;
   r.tau_G = LiftTorque_G(X_WG.linear(), X_WG * g.pivot_G, scene.X_WO * scene.p_OC, scene.mass_kg);
@@ -152,6 +158,7 @@ LiftResult AnalyzeLift(const TorqueScene& scene, const Pose& X_OG, const GraspLo
 
 SlideDirection AnalyzeSlideDirection(const TorqueScene& scene, const Pose& X_OG,
                                      const GraspLoadPoint& g, double theta_rad) {
+  if (scene.model == TorqueModel::kStatics) return StaticsSlideDirection(scene, X_OG, g, theta_rad);
   const Pose X_WG = scene.X_WO * X_OG;
   const Eigen::Vector3d p_WP = X_WG * g.pivot_G, p_WC = scene.X_WO * scene.p_OC;
   const Eigen::Vector3d limits = GraspLimits(scene.model, scene.params, g.features);

@@ -135,12 +135,14 @@ struct TorqueScene {
   TorqueModel model = TorqueModel::kThesis;
   ModelParams params;
   SupportRegion support;                   // the object's support on the table (in W)
+  PadContact pad;                          // the scene's pad contact parameters (statics model)
 };
 
 // What an analysis knows of one grasp besides its pose.
 struct GraspLoadPoint {
   Eigen::Vector3d pivot_G = Eigen::Vector3d::Zero();  // [m]
   GraspFeatures features;
+  ContactSet contact_set;  // the statics model's contacts (empty for the others)
 };
 
 // Lift analysis of a grasp X_OG in the scene.

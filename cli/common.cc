@@ -64,7 +64,7 @@ GripperSpec LoadGripperArg(const std::string& gripper_path, const std::string& l
 std::optional<TorqueModel> ParseModelArg(const std::string& name) {
   if (name.empty()) return std::nullopt;
   const auto m = ParseTorqueModel(name);
-  if (!m) ThrowInput("--model", "", "expected thesis, table or contact, got \"" + name + "\"");
+  if (!m) ThrowInput("--model", "", std::string("expected ") + TorqueModelChoices() + ", got \"" + name + "\"");
   return m;
 }
 

@@ -60,7 +60,7 @@ std::vector<Grasp> LoadGraspArg(const GraspFileArgs& args, const GripperSpec& gr
 // Help text of --gripper: the built-in grippers, a spec file or a gripper URDF.
 std::string GripperHelp();
 
-// --model: "thesis", "table" or "contact"; nullopt for "" (the gripper spec's model).
+// --model: "thesis", "table", "contact" or "statics"; nullopt for "" (the gripper spec's model).
 std::optional<TorqueModel> ParseModelArg(const std::string& name);
 
 // InputError naming --out when `out` is one of `inputs` (the files a command reads; "" skipped).

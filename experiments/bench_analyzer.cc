@@ -40,7 +40,7 @@ TorqueScene Scene(TorqueModel model) {
 void BM_TorqueAnalysis100k(benchmark::State& state) {
   const auto grasps = RandomGrasps(100000);
   const TorqueScene scene = Scene(static_cast<TorqueModel>(state.range(0)));
-  const GraspLoadPoint at{Eigen::Vector3d(0.005, 0, 0), {100.0, 0.8, 0.04}};
+  const GraspLoadPoint at{Eigen::Vector3d(0.005, 0, 0), {100.0, 0.8, 0.04}, {}};
   for (auto _ : state) {
     double sum = 0;
     for (const Grasp& g : grasps) {

@@ -285,20 +285,9 @@ const FieldList<SceneOptions>& SceneFields() {
   return fields;
 }
 
-// The pad's numeric options.
-const FieldList<PadContact>& PadFields() {
-  static const FieldList<PadContact> fields = {
-      {"patch_radius_m", &PadContact::patch_radius_m, {0, 0.1, false, "m"}},
-      {"rolling_friction_m", &PadContact::rolling_friction_m, {0, 0.1, false, "m"}},
-  };
-  return fields;
-}
-
 void CheckOptions(const SceneOptions& o) {
   const std::string where = "scene options";
-  if (o.pad.condim != 3 && o.pad.condim != 4 && o.pad.condim != 6)
-    ThrowInput(where, "pad.condim", "must be 3, 4 or 6, got " + std::to_string(o.pad.condim));
-  CheckFields(o.pad, PadFields(), where + ": pad");
+  CheckPadContact(o.pad, where);
   CheckFields(o, SceneFields(), where);
 }
 
@@ -317,33 +306,14 @@ SceneOptions SceneOptionsFromJson(const nlohmann::json& j, const std::string& wh
   if (!j.is_object()) ThrowInput(where, "", "expected a JSON object, got " + j.dump());
   for (const auto& [k, v] : j.items())
     if (k != "pad" && !IsField(SceneFields(), k)) ThrowInput(where, k, "unknown scene option");
-  if (j.contains("pad")) {
-    const nlohmann::json& p = j["pad"];
-    const std::string pw = where + ": pad";
-    if (!p.is_object()) ThrowInput(where, "pad", "expected a JSON object, got " + p.dump());
-    for (const auto& [k, v] : p.items())
-      if (k != "model" && k != "condim" && k != "multiccd" && !IsField(PadFields(), k))
-        ThrowInput(where, "pad." + k, "unknown pad option");
-    if (p.contains("model")) {
-      if (!p["model"].is_string()) ThrowInput(where, "pad.model", "expected a string");
-      o.pad.model = PadModelFromName(p["model"].get<std::string>(), where, "pad.model");
-    }
-    o.pad.condim = static_cast<int>(Number(p, "condim", pw, o.pad.condim));
-    ReadFields(p, PadFields(), pw, o.pad);
-    if (p.contains("multiccd")) {
-      if (!p["multiccd"].is_boolean()) ThrowInput(where, "pad.multiccd", "expected true or false");
-      o.pad.multiccd = p["multiccd"].get<bool>();
-    }
-  }
+  if (j.contains("pad")) ReadPadContact(j["pad"], where, o.pad);
   ReadFields(j, SceneFields(), where, o);
   CheckOptions(o);
   return o;
 }
 
 nlohmann::json SceneOptionsToJson(const SceneOptions& o) {
-  nlohmann::json pad = {{"model", PadModelName(o.pad.model)}, {"condim", o.pad.condim}, {"multiccd", o.pad.multiccd}};
-  WriteFields(o.pad, PadFields(), pad);
-  nlohmann::json j = {{"pad", std::move(pad)}};
+  nlohmann::json j = {{"pad", PadContactToJson(o.pad)}};
   WriteFields(o, SceneFields(), j);
   return j;
 }

@@ -106,6 +106,7 @@ PipelineResult RunPipeline(const ObjectModel& object, const PipelineOptions& o, 
   ao.table_friction = o.scene.table_friction;
   ao.slide_directions = o.tests.slide_directions;
   ao.model = o.model;
+  ao.pad = o.scene.pad;
   log("analyze " + std::to_string(grasps.size()) + " grasps (model " +
       TorqueModelName(o.model.value_or(o.gripper.model)) + ", " + std::to_string(ao.slide_directions) +
       " slide directions)");

@@ -18,7 +18,7 @@ namespace {
 std::optional<TorqueModel> ModelOf(const std::optional<std::string>& name) {
   if (!name) return std::nullopt;
   const auto m = ParseTorqueModel(*name);
-  if (!m) ThrowInput("model", "", "expected thesis, table or contact, got \"" + *name + "\"");
+  if (!m) ThrowInput("model", "", std::string("expected ") + TorqueModelChoices() + ", got \"" + *name + "\"");
   return m;
 }
 

@@ -121,12 +121,31 @@ CalibrationData DataOf(const std::vector<ObjectRun>& runs, const Limits& prior) 
   return data;
 }
 
+// The statics model's derived per-axis limits (the largest pure couple about each axis of G),
+// their medians over every grasp whose contacts were found [N·m].
+nlohmann::json StaticsLimitMedians(const std::vector<ObjectRun>& runs, const GripperSpec& gripper) {
+  std::array<std::vector<double>, 3> per_axis;
+  for (const ObjectRun& r : runs)
+    for (const GraspAnalysis& g : Reanalyze(r.analysis, TorqueModel::kStatics, gripper.params).grasps)
+      if (g.contacts.set.found)
+        for (size_t a = 0; a < 3; ++a) per_axis[a].push_back(g.tau_max_G[static_cast<Eigen::Index>(a)]);
+  nlohmann::json j = nlohmann::json::array();
+  for (std::vector<double>& v : per_axis) j.push_back(v.empty() ? nlohmann::json() : nlohmann::json(Quantile(v, 0.5)));
+  return j;
+}
+
 nlohmann::json HeldOutOf(const Calibration& c) {
   const CrossValidation& cv = c.cross_validation;
   nlohmann::json j = nlohmann::json::object();
   for (TestKind t : {TestKind::kLift, TestKind::kHold, TestKind::kSlide}) {
     const size_t i = static_cast<size_t>(t);
+    const auto ci = [&](const AgreementReport& r, double (*stat)(const ConfusionMatrix&)) {
+      const std::array<double, 2> iv = ObjectBootstrapInterval(r, t, stat);
+      return nlohmann::json::array({FiniteOrNull(iv[0]), FiniteOrNull(iv[1])});
+    };
     j[TestKindName(t)] = {{"balanced_accuracy", FiniteOrNull(BalancedAccuracy(cv.after.by_test[i]))},
+                          {"ci90", ci(cv.after, BalancedAccuracy)},
+                          {"precision_recommended_ci90", ci(cv.after_recommended, PrecisionStable)},
                           {"balanced_accuracy_prior", FiniteOrNull(BalancedAccuracy(cv.before.by_test[i]))},
                           {"precision_recommended", FiniteOrNull(PrecisionStable(cv.after_recommended.by_test[i]))},
                           {"precision_recommended_prior",
@@ -300,11 +319,13 @@ nlohmann::json RunCalibrationExperiment(const CalibrationExperimentOptions& o) {
   const TorqueModel default_model = o.model.value_or(gripper.model);
   nlohmann::json models = nlohmann::json::object(), held_out = nlohmann::json::object();
   std::map<TorqueModel, Calibration> fits;
+  nlohmann::json critical_prediction = nlohmann::json::object();
   for (TorqueModel m : kTorqueModels) {
     if (o.progress) o.progress(std::string("calibrating the ") + TorqueModelName(m) + " model");
     const Limits prior = PriorOf(gripper, m);
     const CalibrationData data = DataOf(runs, prior);
     const Calibration c = Calibrate(data, prior, cp);
+    if (m == TorqueModel::kStatics) critical_prediction = CriticalPredictionToJson(data);
     nlohmann::json limits = LimitsToJson(c, std::string("graspscore experiment calibration (") + TorqueModelName(m) +
                                                 " model, " + std::to_string(runs.size()) + " objects)");
     WriteJsonFile((dir / (std::string("limits_") + TorqueModelName(m) + ".json")).string(), limits);
@@ -354,6 +375,8 @@ nlohmann::json RunCalibrationExperiment(const CalibrationExperimentOptions& o) {
         {"held_out", held_out},
         {"tau_max_calibrated_Nm", tau_cal},
         {"tau_max_probe_Nm", tau_probe},
+        {"tau_max_statics_median_Nm", StaticsLimitMedians(runs, gripper)},
+        {"critical_prediction", critical_prediction},
         {"identified", identified},
         {"pad_model", PadModelName(o.scene.pad.model)},
         {"wall_s", wall_s}}},

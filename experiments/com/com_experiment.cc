@@ -270,6 +270,7 @@ ThreeAnalyses AnalyseThreeWays(const ObjectModel& object, const ObjectEstimates&
   AnalysisOptions ao;
   ao.table_friction = r.scene->options.table_friction;
   ao.slide_directions = o.slide_directions;
+  ao.pad = r.scene->options.pad;
   ComEstimateReport e;
   e.estimator = estimator;
   e.source = "experiment com";

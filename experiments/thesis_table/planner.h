@@ -29,7 +29,7 @@ struct PlannerOptions {
   std::vector<double> slide_distances_m = {0.06, 0.08, 0.10, 0.12, 0.15, 0.18, 0.21, 0.25, 0.30};
   ApproachParams approach;           // the validator's approach (ValidatorParams::Approach())
   double lift_height_m = 0.10;       // the validator's lift: the lifted object and hand must clear the clutter [m]
-  AnalysisOptions analysis{0.5, 8, true, std::nullopt};  // table friction, K slide directions (kept)
+  AnalysisOptions analysis{0.5, 8, true, std::nullopt, {}};  // table friction, K slide directions (kept), model, pad
 };
 
 // The grasps of an object where it rests, proposed and analysed there.

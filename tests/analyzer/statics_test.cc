@@ -5,9 +5,13 @@
 #include <cmath>
 #include <numbers>
 
+#include "analyzer/analysis.h"
 #include "analyzer/contact_set.h"
+#include "analyzer/json_util.h"
+#include "analyzer/object_io.h"
 #include "analyzer/gripper.h"
 #include "analyzer/mass_properties.h"
+#include "tests/analyzer/test_util.h"
 
 namespace graspscore {
 namespace {
@@ -166,6 +170,47 @@ TEST(Statics, ASlideJamsOnlyWhenTheFrictionTipsTheLeadingEdgeIntoTheTableAndTheG
   EXPECT_TRUE(SlideStaticsAt(set, Eigen::Vector3d::Zero(), Params(), weight, table).jam_geometry);
   // The critical friction lies at or above the wedge r/h = 0.4.
   EXPECT_GE(CriticalTableFriction(set, Eigen::Vector3d::Zero(), Params(), weight, table), 0.4 - 0.01);
+}
+
+// From above, closing across the hammer's 32 mm handle (G's x down, y along W's y).
+Grasp HammerGrasp(const std::string& id, double x_O) {
+  Grasp g;
+  g.id = id;
+  g.X_OG.linear().col(0) = Eigen::Vector3d(0, 0, -1);
+  g.X_OG.linear().col(1) = Eigen::Vector3d(0, 1, 0);
+  g.X_OG.linear().col(2) = Eigen::Vector3d(1, 0, 0);  // x × y
+  g.X_OG.translation() = Eigen::Vector3d(x_O, 0, 0.034);
+  g.width_m = 0.032;
+  return g;
+}
+
+// The thesis' observation, from the contacts' statics alone: held at the free end of its
+// handle the hammer's weight about the closing axis (≈ 0.25 N·m) is beyond what the two
+// domes' torsion holds, while near its CoM it lifts; the analysis file keeps the contact set
+// and gives the same margins when read back.
+TEST(StaticsModel, TheHammerLiftsNearItsComAndNotFromTheEndOfItsHandle) {
+  const ObjectModel hammer = LoadObject("hammer", std::nullopt);
+  AnalysisOptions options;
+  options.model = TorqueModel::kStatics;
+  options.slide_directions = 4;
+  const Analysis a = AnalyzeGrasps(hammer, DefaultGripperSpec(), {HammerGrasp("end", 0.03), HammerGrasp("com", 0.255)},
+                                   options);
+  ASSERT_TRUE(a.grasps[0].contacts.set.found);
+  EXPECT_FALSE(a.grasps[0].lift.stable);
+  EXPECT_GT(a.grasps[0].lift.margin, 1.5);
+  EXPECT_TRUE(a.grasps[1].lift.stable);
+  // The derived closing-axis limit is the pads' torsion, 2·F·(2/3)·μ_hammer·a, or more.
+  const double torsion = 2 * 100.0 * (2.0 / 3.0) * hammer.friction * 0.001;
+  EXPECT_GT(a.grasps[0].tau_max_G.y(), 0.98 * torsion);
+  const auto dir = testing::TempDir("statics_model");
+  WriteJsonFile((dir / "a.json").string(), AnalysisToJson(a));
+  const Analysis back = ReadAnalysis((dir / "a.json").string());
+  ASSERT_EQ(back.grasps.size(), 2u);
+  for (size_t i = 0; i < 2; ++i) {
+    EXPECT_EQ(back.grasps[i].contacts.set.contacts.size(), a.grasps[i].contacts.set.contacts.size());
+    EXPECT_NEAR(back.grasps[i].lift.margin, a.grasps[i].lift.margin, 1e-6 * a.grasps[i].lift.margin);
+    EXPECT_NEAR(back.grasps[i].slide.margin, a.grasps[i].slide.margin, 1e-6 * (1 + a.grasps[i].slide.margin));
+  }
 }
 
 }  // namespace

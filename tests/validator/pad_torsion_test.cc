@@ -2,6 +2,8 @@
 // table away (a minimal version of the torque probe), against the contact model's physics.
 #include <gtest/gtest.h>
 
+#include "analyzer/contact_set.h"
+#include "analyzer/statics.h"
 #include "tests/mjcf/sim_test_util.h"
 #include "validator/rollout.h"
 
@@ -70,6 +72,37 @@ TEST_F(PadTorsionTest, FlatGridPadHoldsMuchMoreAboutTheClosingAxis) {
   SceneOptions grid;
   grid.pad.model = PadModel::kGrid;
   EXPECT_GT(OnsetTorque(grid, 0.8, 1, 2.0), 1.0);  // > 1 N·m, against 0.107 for the dome
+}
+
+// The statics analysis reads the scene's own pad description (analyzer/pad.h): change the
+// patch radius or condim and its closing-axis limit moves with the simulated one.
+TEST_F(PadTorsionTest, TheStaticsClosingAxisLimitFollowsTheScenesPatchRadiusAndCondim) {
+  const ObjectModel box = BoxObject({0.03, 0.02, 0.03}, 0.2, 0.8);
+  const Pose X_OG = TopDownGrasp({0, 0, 0.002});
+  const ContactSet set = FindContactSet(box, DefaultGripperSpec(), X_OG, 0.06);
+  ASSERT_TRUE(set.found);
+  Eigen::Vector3d pivot = Eigen::Vector3d::Zero();
+  for (const FingerContact& c : set.contacts) pivot += c.p_G / static_cast<double>(set.contacts.size());
+  const auto predicted = [&](const SceneOptions& o) {
+    StaticsParams p;
+    p.friction = 0.8;
+    p.pad = o.pad;
+    double lo = 1e9;
+    for (double sign : {1.0, -1.0})
+      lo = std::min(lo, CriticalLoadFactor(set, pivot, p, {}, {Eigen::Vector3d::Zero(), {0, sign, 0}}, 10).lambda);
+    return lo;
+  };
+  for (double radius : {0.001, 0.003}) {
+    SceneOptions o;
+    o.pad.patch_radius_m = radius;
+    const double measured = OnsetTorque(o, 0.8, 1, 0.1);
+    EXPECT_GT(measured, 0.85 * predicted(o)) << "a " << radius;
+    EXPECT_LT(measured, 1.25 * predicted(o)) << "a " << radius;
+  }
+  SceneOptions sliding_only;
+  sliding_only.pad.condim = 3;
+  EXPECT_LT(predicted(sliding_only), 1e-6);
+  EXPECT_LT(OnsetTorque(sliding_only, 0.8, 1, 0.1), 0.2 * predicted(SceneOptions{}));
 }
 
 }  // namespace
