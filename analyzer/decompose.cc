@@ -1,6 +1,7 @@
 #include "analyzer/decompose.h"
 
 #include <HACD/hacdHACD.h>
+#include <HACD/hacdICHull.h>
 
 #include <cctype>
 #include <cstdint>
@@ -113,6 +114,30 @@ std::vector<TriangleMesh> DecomposeMesh(const TriangleMesh& mesh, const Decompos
   }
   if (parts.empty()) ThrowInput(where, "mesh", "HACD found no part with a volume");
   return parts;
+}
+
+TriangleMesh ConvexHull(const std::vector<Eigen::Vector3d>& points, const std::string& where) {
+  if (points.size() < 4) ThrowInput(where, "mesh", "needs at least 4 vertices for a hull, got " + std::to_string(points.size()));
+  HACD::ICHull hull;
+  std::vector<HACD::Vec3<HACD::Real>> in;
+  in.reserve(points.size());
+  for (const Eigen::Vector3d& p : points) in.emplace_back(p.x(), p.y(), p.z());
+  if (!hull.AddPoints(in.data(), in.size()) || hull.Process() != HACD::ICHullErrorOK || hull.IsFlat())
+    ThrowInput(where, "mesh", "its vertices enclose no volume (coplanar or collinear)");
+  HACD::TMMesh& m = hull.GetMesh();
+  std::vector<HACD::Vec3<HACD::Real>> p(m.GetNVertices());
+  std::vector<HACD::Vec3<long>> t(m.GetNTriangles());
+  m.GetIFS(p.data(), t.data());
+  TriangleMesh out;
+  for (const auto& v : p) out.vertices.emplace_back(v.X(), v.Y(), v.Z());
+  for (const auto& f : t) out.faces.emplace_back(static_cast<int>(f.X()), static_cast<int>(f.Y()), static_cast<int>(f.Z()));
+  double volume6 = 0;  // six times the signed volume: negative when the faces point inwards
+  for (const Eigen::Vector3i& f : out.faces)
+    volume6 += out.vertices[f[0]].dot(out.vertices[f[1]].cross(out.vertices[f[2]]));
+  if (!(std::abs(volume6) > 0)) ThrowInput(where, "mesh", "its vertices enclose no volume");
+  if (volume6 < 0)
+    for (Eigen::Vector3i& f : out.faces) std::swap(f[1], f[2]);
+  return out;
 }
 
 std::vector<std::string> DecomposeObject(ObjectModel& object, const DecompositionParams& params,

@@ -22,6 +22,11 @@ struct DecompositionParams {
 std::vector<TriangleMesh> DecomposeMesh(const TriangleMesh& mesh, const DecompositionParams& params,
                                         const std::string& where);
 
+// The convex hull of `points` (HACD's incremental hull) as a closed triangle mesh with outward
+// faces. InputError (naming `where`) for fewer than 4 points or points without a volume
+// (coplanar, collinear).
+TriangleMesh ConvexHull(const std::vector<Eigen::Vector3d>& points, const std::string& where);
+
 // Replaces each mesh part of the object by its convex parts, keeping the mass properties and
 // the resting pose (those of the mesh as given). The parts are cached in `cache_dir` as an OBJ
 // (one `o` group per part) named after the object and a hash of the mesh and the parameters,

@@ -35,6 +35,12 @@ inline constexpr Range kRatePerS{0, 100, false, "/s"};        // speeds [m/s], r
 inline constexpr Range kAngleRad{0, 3.1416, false, "rad"};    // thresholds, noise
 inline constexpr Range kDistanceM{0, 100, false, "m"};        // protocol distances, tolerances
 inline constexpr Range kWeightMultiple{0, 1e4, false, "× m·g"};
+// Gripper descriptions (URDF): beyond these a number does not describe a table-top gripper.
+inline constexpr Range kGripperLengthM{0, 1, true, "m"};       // element sizes, finger travel
+inline constexpr Range kGripperPositionM{-1, 1, false, "m"};   // origins, centres of mass, vertices (link frames)
+inline constexpr Range kMeshScale{0, 1000, true, ""};          // a mesh's scale factors (0.001: mm to m)
+inline constexpr Range kDirection{-1000, 1000, false, ""};     // components of an axis (then normalised)
+inline constexpr Range kFingerPalmGapM{0, 0.2, false, "m"};    // between a finger's and the palm's geometry
 }  // namespace ranges
 
 // "(0, 1000] kg".

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -15,6 +16,8 @@ namespace graspscore {
 struct GripperUrdfOptions {
   std::string palm_link;                         // the link the fingers slide on ("": the root link)
   std::optional<Eigen::Vector3d> approach_axis;  // G's +x in the palm frame (default: towards the pads)
+  bool strict_inertia = false;                   // refuse an invalid inertia instead of taking the geometry's
+  std::function<void(const std::string&)> warn;  // where warnings go (default: stderr)
 };
 
 // Imports a parallel gripper from a URDF (mjcf/README.md, "Grippers from URDF"):
@@ -27,7 +30,16 @@ struct GripperUrdfOptions {
 // - the pads: each finger's collision element nearest the closing plane; the pad models
 //   (dome, box, grid) are sized to it;
 // - collision boxes, cylinders and spheres as they are (links fixed to the palm or a finger
-//   included); a mesh by its bounding box; masses and inertias from <inertial> (required);
+//   included); a mesh as its convex hull; masses and inertias from <inertial> (required); an
+//   inertia that is no rigid body's (not positive definite, all zero, the triangle inequality
+//   violated) is the link's collision geometry's at the stated mass, with a warning
+//   (options.strict_inertia: refused);
+// - every number through the range table (analyzer/ranges.h: sizes, origins, vertices, scales,
+//   axes, travel, effort, masses, inertias), each finger's geometry within kFingerPalmGapM of
+//   the palm's, the pads facing each other;
+// - the visuals drawn in renders (geom group kVisualGroup), the collision geometry hidden there
+//   for the links they draw; a visual mesh file that is missing: a warning, that link's
+//   collision geometry drawn;
 // - the simulation settings (solver, contacts, the coupling, the force-limited actuator) are
 //   fetch_gripper.xml's;
 // - torque-model parameters, clustering and ranking: the shipped Fetch's, marked as not
@@ -40,8 +52,9 @@ std::vector<std::string> BuiltinGripperNames();
 
 // Any --gripper input: "" or a built-in name, a graspscore.gripper/1 file (one with "urdf"
 // imports that URDF, beside the file, with the options in "urdf_import", and its other fields
-// replace the imported ones), or a URDF (by its .urdf extension).
-GripperSpec LoadGripper(const std::string& arg);
+// replace the imported ones), or a URDF (by its .urdf extension). `import`'s strict_inertia and
+// warn apply to a URDF's import (a spec's urdf_import gives the palm link and approach axis).
+GripperSpec LoadGripper(const std::string& arg, const GripperUrdfOptions& import = {});
 
 // Writes the spec (<dir>/<name>_gripper.json) and, for an imported gripper, its MJCF files
 // beside it, so that LoadGripper of the written spec gives the same gripper. Returns the
