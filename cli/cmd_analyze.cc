@@ -19,6 +19,7 @@ struct AnalyzeArgs {
   std::optional<double> mass_kg;
   GraspFileArgs grasps;
   std::string gripper;
+  bool strict_inertia = false;
   std::string limits;
   double table_friction = 0.5;
   int slide_directions = 16;
@@ -69,7 +70,7 @@ void AddComOptions(CLI::App* cmd, AnalyzeArgs& args) {
 int RunAnalyze(const AnalyzeArgs& args) {
   CheckOutNotAnInput(args.out, {args.object, args.grasps.path, args.gripper, args.limits, args.cloud.cloud,
                                 args.cloud.views, args.cloud.weights});
-  const GripperSpec gripper = LoadGripperArg(args.gripper, args.limits);
+  const GripperSpec gripper = LoadGripperArg(args.gripper, args.limits, args.strict_inertia);
   const ObjectModel object = LoadObjectArg(args.object, args.mass_kg, args.object_file, OutputFolder(args.out));
   const std::vector<Grasp> grasps = LoadGraspArg(args.grasps, gripper);
   AnalysisOptions options;
@@ -114,7 +115,7 @@ void AddAnalyze(CLI::App& app, Runner& run) {
       ->check(RangeCheck(ranges::kMassKg));
   AddObjectFileOptions(cmd, args->object_file);
   AddGraspFileOptions(cmd, args->grasps);
-  cmd->add_option("--gripper", args->gripper, GripperHelp());
+  AddGripperOption(cmd, args->gripper, args->strict_inertia, GripperHelp());
   cmd->add_option("--limits", args->limits, "graspscore.limits/1 file from `graspscore calibrate`");
   cmd->add_option("--table-friction", args->table_friction,
                   "friction coefficient between object and table (default 0.5)")

@@ -22,6 +22,7 @@ struct CalibrateArgs {
   int folds = 5;
   std::string prior;
   std::string gripper;
+  bool strict_inertia = false;
   std::string model;
   double recall_floor = 0.5;
   int bootstrap = 100;
@@ -54,7 +55,7 @@ int RunCalibrate(const CalibrateArgs& args) {
   o.rollouts = args.rollouts;
   o.prior = args.prior;
   if (!args.gripper.empty()) {
-    o.prior_limits = LimitsOf(LoadGripperArg(args.gripper, ""));
+    o.prior_limits = LimitsOf(LoadGripperArg(args.gripper, "", args.strict_inertia));
     o.prior_limits_source = "the gripper " + args.gripper;
   }
   o.model = ParseModelArg(args.model);
@@ -108,7 +109,7 @@ void AddCalibrate(CLI::App& app, Runner& run) {
   cmd->add_option("--prior", args->prior,
                   "starting limits: a graspscore.limits/1 or graspscore.gripper/1 file "
                   "(default: the limits of the first analysis)");
-  cmd->add_option("--gripper", args->gripper, GripperHelp() + "; its limits are the prior (instead of --prior)");
+  AddGripperOption(cmd, args->gripper, args->strict_inertia, GripperHelp() + "; its limits are the prior (instead of --prior)");
   cmd->add_option("--recall-floor", args->recall_floor,
                   "margin threshold: least recall of stable examples among recommended "
                   "(default 0.5)")

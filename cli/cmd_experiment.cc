@@ -29,6 +29,7 @@ struct CalibrationArgs {
   double recall_floor = 0.5;
   int bootstrap = 100;
   std::string gripper;
+  bool strict_inertia = false;
   std::string model;
   std::string pad_model;
   std::string scene;
@@ -52,7 +53,7 @@ int RunCalibration(const CalibrationArgs& args) {
   o.folds = args.folds;
   o.calibration.recall_floor = args.recall_floor;
   o.calibration.bootstrap = args.bootstrap;
-  o.gripper = LoadGripperArg(args.gripper, "");
+  o.gripper = LoadGripperArg(args.gripper, "", args.strict_inertia);
   o.model = ParseModelArg(args.model);
   if (!args.scene.empty()) o.scene = SceneOptionsFromJson(ReadJsonFile(args.scene), args.scene);
   if (!args.pad_model.empty()) o.scene.pad.model = PadModelFromName(args.pad_model, "--pad-model", "");
@@ -90,6 +91,7 @@ struct ThesisTableArgs {
   int count = PlannerOptions{}.count;
   bool no_render = false;
   std::string gripper;
+  bool strict_inertia = false;
   std::string scene;
   std::string params;
 };
@@ -103,7 +105,7 @@ int RunThesisTableCommand(const ThesisTableArgs& args, const std::string& comman
   o.setup.seed = args.seed;
   o.setup.planner.count = args.count;
   o.setup.planner.seed = args.seed;
-  o.setup.gripper = LoadGripperArg(args.gripper, "");
+  o.setup.gripper = LoadGripperArg(args.gripper, "", args.strict_inertia);
   if (!args.scene.empty()) o.setup.scene = SceneOptionsFromJson(ReadJsonFile(args.scene), args.scene);
   if (!args.params.empty()) o.setup.validator = ValidatorParamsFromJson(ReadJsonFile(args.params), args.params);
   o.setup.planner.approach = o.setup.validator.Approach();
@@ -153,7 +155,7 @@ void AddThesisTable(CLI::App* cmd, Runner& run) {
   t->add_option("--count", args->count, "grasps the planner proposes per object (default " + std::to_string(args->count) + ")")
       ->check(CLI::Range(1, 100000));
   t->add_flag("--no-render", args->no_render, "skip the filmstrips and index.html");
-  t->add_option("--gripper", args->gripper, GripperHelp());
+  AddGripperOption(t, args->gripper, args->strict_inertia, GripperHelp());
   t->add_option("--scene", args->scene, "scene options JSON (see mjcf/README.md)");
   t->add_option("--params", args->params, "validator parameters JSON (see validator/README.md)");
   t->callback([args, &run, t] {
@@ -279,8 +281,7 @@ void AddExperiment(CLI::App& app, Runner& run) {
       ->check(RangeCheck(ranges::kUnit));
   cal->add_option("--bootstrap", args->bootstrap, "bootstrap resamples of the fitted parameters (default 100)")
       ->check(CLI::Range(0, 100000));
-  cal->add_option("--gripper", args->gripper,
-                  GripperHelp() + "; its model is the default and its parameters are every model's prior");
+  AddGripperOption(cal, args->gripper, args->strict_inertia, GripperHelp() + "; its model is the default and its parameters are every model's prior");
   cal->add_option("--model", args->model,
                   "the model whose fit is written to DIR/limits.json and named the default in the summary; every "
                   "model is evaluated (" + ModelHelp() + ")");

@@ -13,12 +13,13 @@ namespace {
 
 struct GripperArgs {
   std::string gripper;
+  bool strict_inertia = false;
   std::string out;
 };
 
 int RunGripper(const GripperArgs& args) {
   CheckOutNotAnInput(args.out, {args.gripper});
-  const GripperSpec spec = LoadGripperArg(args.gripper, "");
+  const GripperSpec spec = LoadGripperArg(args.gripper, "", args.strict_inertia);
   const std::string path = WriteGripperFiles(spec, args.out);
   std::cout << spec.name << ": opening 0–" << FormatNumber(spec.max_opening_m * 1000) << " mm, grip "
             << FormatNumber(spec.grip_force_N) << " N, pads " << FormatNumber(spec.pad_length_m * 1000) << " × "
@@ -39,7 +40,7 @@ void AddGripper(CLI::App& app, Runner& run) {
       "link) with two prismatic finger joints, G's axes and origin from the fingers and pads (stated in the "
       "spec's frame.note), the pad models sized to its pads, the Fetch's simulation settings. The written "
       "spec loads with --gripper DIR/<name>_gripper.json; edit its grip force or limits there.");
-  cmd->add_option("gripper", args->gripper, GripperHelp())->required();
+  AddGripperOption(cmd, args->gripper, args->strict_inertia, GripperHelp(), "gripper")->required();
   cmd->add_option("--out", args->out, "folder to write the spec and its MJCF files into")->required();
   cmd->callback([args, &run] { run = [args] { return RunGripper(*args); }; });
 }

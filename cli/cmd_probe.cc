@@ -27,6 +27,7 @@ struct ProbeArgs {
   int grasps = 5;
   double box_friction = 0.8;
   std::string gripper;
+  bool strict_inertia = false;
   std::optional<double> grip_force_N;
   std::string pad_model;
   std::optional<int> condim;
@@ -45,7 +46,7 @@ int RunProbe(const ProbeArgs& args) {
   std::vector<std::string> inputs = args.objects;
   inputs.insert(inputs.end(), {args.gripper, args.scene, args.params, args.validator_params});
   CheckOutNotAnInput(args.out, inputs);
-  GripperSpec gripper = LoadGripperArg(args.gripper, "");
+  GripperSpec gripper = LoadGripperArg(args.gripper, "", args.strict_inertia);
   if (args.grip_force_N) {
     if (!(*args.grip_force_N > 0))
       ThrowInput("--grip-force", "", "must be > 0 N, got " + FormatNumber(*args.grip_force_N));
@@ -156,7 +157,7 @@ void AddProbe(CLI::App& app, Runner& run) {
       ->check(CLI::Range(1, 10000));
   cmd->add_option("--box-friction", args->box_friction, "pad friction of the --widths boxes (default 0.8)")
       ->check(RangeCheck(ranges::kFriction));
-  cmd->add_option("--gripper", args->gripper, GripperHelp());
+  AddGripperOption(cmd, args->gripper, args->strict_inertia, GripperHelp());
   cmd->add_option("--grip-force", args->grip_force_N, "squeeze force [N] (default: the gripper spec's)")
       ->check(RangeCheck(ranges::kForceN));
   cmd->add_option("--pad-model", args->pad_model, "pad contact model: dome, box or grid (default: the scene's)")

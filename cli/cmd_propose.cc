@@ -19,13 +19,14 @@ struct ProposeArgs {
   std::string object;
   std::optional<double> mass_kg;
   std::string gripper;
+  bool strict_inertia = false;
   ProposerParams params;
   std::string out;
 };
 
 int RunPropose(const ProposeArgs& args) {
   CheckOutNotAnInput(args.out, {args.object, args.gripper});
-  const GripperSpec gripper = LoadGripperArg(args.gripper, "");
+  const GripperSpec gripper = LoadGripperArg(args.gripper, "", args.strict_inertia);
   const ObjectModel object = LoadObjectArg(args.object, args.mass_kg, args.object_file, OutputFolder(args.out));
   const Proposal proposal = ProposeGrasps(object, gripper, args.params);
   WriteGrasps(args.out, ProposalGrasps(proposal), object.name);
@@ -65,7 +66,7 @@ void AddPropose(CLI::App& app, Runner& run) {
   cmd->add_option("--max-samples", args->params.max_surface_samples,
                   "surface points drawn at most (default 20000)")
       ->check(CLI::Range(1, 100000000));
-  cmd->add_option("--gripper", args->gripper, GripperHelp());
+  AddGripperOption(cmd, args->gripper, args->strict_inertia, GripperHelp());
   cmd->add_option("--out", args->out, "grasp set to write (graspscore.grasps/1)")->required();
   cmd->callback([args, &run] { run = [args] { return RunPropose(*args); }; });
 }

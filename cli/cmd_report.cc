@@ -25,6 +25,7 @@ struct ReportArgs {
   std::string object;
   std::optional<double> mass_kg;
   std::string gripper;
+  bool strict_inertia = false;
   std::string params;
   std::string scene;
   std::string pad_model;
@@ -46,6 +47,7 @@ int RunReport(const ReportArgs& args) {
   o.object = args.object;
   o.mass_kg = args.mass_kg;
   o.gripper = args.gripper;
+  o.strict_inertia = args.strict_inertia;
   o.params = args.params;
   o.scene = args.scene;
   o.pad_model = args.pad_model;
@@ -81,8 +83,7 @@ void AddReport(CLI::App& app, Runner& run) {
                   ObjectHelp() + "; needed to draw an object that is not built in");
   cmd->add_option("--mass", args->mass_kg, "object mass [kg] (for a bare mesh)")
       ->check(RangeCheck(ranges::kMassKg));
-  cmd->add_option("--gripper", args->gripper,
-                  GripperHelp() + "; the gripper drawn");
+  AddGripperOption(cmd, args->gripper, args->strict_inertia, GripperHelp() + "; the gripper drawn");
   cmd->add_option("--params", args->params, "validator parameters JSON of the rollouts (filmstrips)");
   cmd->add_option("--scene", args->scene, "scene options JSON of the rollouts (filmstrips)");
   cmd->add_option("--pad-model", args->pad_model, "pad contact model of the rollouts: dome, box or grid")

@@ -19,6 +19,7 @@ struct RunArgs {
   std::string object = "hammer";
   std::optional<double> mass_kg;
   std::string gripper;
+  bool strict_inertia = false;
   std::string limits;
   std::string model;
   std::string pad_model = "dome";
@@ -35,7 +36,7 @@ struct RunArgs {
 
 int RunRun(const RunArgs& args) {
   PipelineOptions o;
-  o.gripper = LoadGripperArg(args.gripper, args.limits);
+  o.gripper = LoadGripperArg(args.gripper, args.limits, args.strict_inertia);
   o.model = ParseModelArg(args.model);
   o.count = args.count;
   o.seed = args.seed;
@@ -92,7 +93,7 @@ void AddRun(CLI::App& app, Runner& run) {
   cmd->add_option("--mass", args->mass_kg, "object mass [kg] (required for a bare mesh)")
       ->check(RangeCheck(ranges::kMassKg));
   AddObjectFileOptions(cmd, args->object_file);
-  cmd->add_option("--gripper", args->gripper, GripperHelp());
+  AddGripperOption(cmd, args->gripper, args->strict_inertia, GripperHelp());
   cmd->add_option("--limits", args->limits, "graspscore.limits/1 file to analyse with");
   cmd->add_option("--model", args->model, ModelHelp());
   cmd->add_option("--pad-model", args->pad_model, "pad contact model: dome (default), box or grid");

@@ -23,6 +23,7 @@ struct ValidateArgs {
   std::optional<double> mass_kg;
   GraspFileArgs grasps;
   std::string gripper;
+  bool strict_inertia = false;
   std::string tests = "lift,hold,slide";  // critical and diagonals on request
   int slide_directions = 8;
   int threads = 0;
@@ -37,7 +38,7 @@ struct ValidateArgs {
 
 int RunValidate(const ValidateArgs& args) {
   CheckOutNotAnInput(args.out, {args.object, args.grasps.path, args.gripper, args.params, args.scene});
-  const GripperSpec gripper = LoadGripperArg(args.gripper, "");
+  const GripperSpec gripper = LoadGripperArg(args.gripper, "", args.strict_inertia);
   const ObjectModel object = LoadObjectArg(args.object, args.mass_kg, args.object_file, OutputFolder(args.out));
   const std::vector<Grasp> grasps = LoadGraspArg(args.grasps, gripper);
   const std::vector<TestSpec> tests = MakeTests(ParseTests(args.tests, args.slide_directions, "--tests"));
@@ -119,7 +120,7 @@ void AddValidate(CLI::App& app, Runner& run) {
       ->check(RangeCheck(ranges::kMassKg));
   AddObjectFileOptions(cmd, args->object_file);
   AddGraspFileOptions(cmd, args->grasps);
-  cmd->add_option("--gripper", args->gripper, GripperHelp());
+  AddGripperOption(cmd, args->gripper, args->strict_inertia, GripperHelp());
   cmd->add_option("--tests", args->tests, "comma-separated tests: lift, hold, slide, critical (the critical loads), diagonals (critical with the 12 diagonal couples); default lift,hold,slide");
   cmd->add_option("--slide-directions", args->slide_directions,
                   "number K of slide directions θ_k = 2πk/K in the world frame (default 8)")

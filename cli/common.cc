@@ -55,10 +55,21 @@ void AddObjectFileOptions(CLI::App* cmd, ObjectFileArgs& args) {
       ->check(CLI::Range(4, 1000));
 }
 
-GripperSpec LoadGripperArg(const std::string& gripper_path, const std::string& limits_path) {
-  GripperSpec spec = LoadGripper(gripper_path);
+GripperSpec LoadGripperArg(const std::string& gripper_path, const std::string& limits_path, bool strict_inertia) {
+  GripperUrdfOptions import;
+  import.strict_inertia = strict_inertia;
+  GripperSpec spec = LoadGripper(gripper_path, import);
   if (!limits_path.empty()) ApplyLimits(limits_path, spec);
   return spec;
+}
+
+CLI::Option* AddGripperOption(CLI::App* cmd, std::string& gripper, bool& strict_inertia, const std::string& help,
+                              const std::string& name) {
+  CLI::Option* option = cmd->add_option(name, gripper, help);
+  cmd->add_flag("--strict-inertia", strict_inertia,
+                "refuse a gripper URDF link whose inertia is no rigid body's (not positive definite, all zero) instead "
+                "of taking it from the link's collision geometry at its stated mass (mjcf/README.md, 'Grippers from URDF')");
+  return option;
 }
 
 std::optional<TorqueModel> ParseModelArg(const std::string& name) {

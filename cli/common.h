@@ -36,9 +36,15 @@ ObjectModel LoadObjectArg(const std::string& spec, std::optional<double> mass_kg
 // The folder an output file goes into ("." for a bare name).
 std::string OutputFolder(const std::string& out_file);
 
-// Loads --gripper (LoadGripper: fetch by default, panda, a spec, a URDF) and applies --limits
-// when given.
-GripperSpec LoadGripperArg(const std::string& gripper_path, const std::string& limits_path);
+// Loads --gripper (LoadGripper: fetch by default, panda, a spec, a URDF; a URDF's invalid
+// inertias refused with strict_inertia, else taken from its geometry with a warning on stderr)
+// and applies --limits when given.
+GripperSpec LoadGripperArg(const std::string& gripper_path, const std::string& limits_path, bool strict_inertia = false);
+
+// The gripper's options, declared in this one place: `name` (--gripper, or a positional) and
+// --strict-inertia. Returns the gripper's option.
+CLI::Option* AddGripperOption(CLI::App* cmd, std::string& gripper, bool& strict_inertia, const std::string& help,
+                              const std::string& name = "--gripper");
 
 // Help text listing the built-in objects.
 std::string ObjectHelp();

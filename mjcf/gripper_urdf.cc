@@ -316,7 +316,8 @@ void CheckFingersNearPalm(const std::vector<Finger>& fingers, const std::vector<
 }
 
 // G in the palm frame: +y the first finger's axis, +x the approach, origin between the pads.
-Pose FrameOf(const std::vector<Finger>& fingers, const GripperUrdfOptions& options, const std::string& path) {
+Pose FrameOf(const std::vector<Finger>& fingers, const std::vector<Element>& palm, const GripperUrdfOptions& options,
+             const std::string& path) {
   const Eigen::Vector3d y = fingers[0].axis_P;
   const Element& pad_plus = fingers[0].geometry.elements[fingers[0].pad];
   const Element& pad_minus = fingers[1].geometry.elements[fingers[1].pad];
@@ -329,10 +330,14 @@ Pose FrameOf(const std::vector<Finger>& fingers, const GripperUrdfOptions& optio
       ThrowInput(path, "approach axis", "must be perpendicular to the fingers' axis (" + FormatNumber(y.x()) + ", " +
                                             FormatNumber(y.y()) + ", " + FormatNumber(y.z()) + ")");
   } else {
-    const Eigen::Vector3d c = 0.5 * (BoundsIn(Pose::Identity(), pad_plus).Centre() + BoundsIn(Pose::Identity(), pad_minus).Centre());
+    // From the palm's geometry (its origin when it has none) towards the pads: a description's
+    // palm frame often sits at the grasp centre (the Fetch's gripper_link).
+    const Eigen::Vector3d from = palm.empty() ? Eigen::Vector3d::Zero() : BoundsIn(Pose::Identity(), palm).Centre();
+    const Eigen::Vector3d c =
+        0.5 * (BoundsIn(Pose::Identity(), pad_plus).Centre() + BoundsIn(Pose::Identity(), pad_minus).Centre()) - from;
     x = c - c.dot(y) * y;
     if (!(x.norm() > 1e-3))
-      ThrowInput(path, "approach axis", "the pads lie at the palm's origin: give the approach axis");
+      ThrowInput(path, "approach axis", "the pads lie at the palm's centre: give the approach axis");
     x.normalize();
   }
   Pose X_PG = Pose::Identity();
@@ -624,7 +629,7 @@ GripperSpec ImportGripperUrdf(const std::string& path, const GripperUrdfOptions&
   const std::vector<Element>& palm_elements = palm_geometry.elements;
   const std::vector<Finger> fingers = FingersOf(im, *palm);
   CheckFingersNearPalm(fingers, palm_elements, path);
-  const Pose X_PG = FrameOf(fingers, options, path);
+  const Pose X_PG = FrameOf(fingers, palm_elements, options, path);
   const Pose X_GP = X_PG.inverse();
 
   GripperSpec spec = DefaultGripperSpec();

@@ -5,6 +5,7 @@
 
 #include <cctype>
 #include <filesystem>
+#include <iostream>
 #include <mutex>
 #include <optional>
 
@@ -132,6 +133,11 @@ urdf::ModelInterfaceSharedPtr ReadUrdfModel(const std::string& path, std::string
 
 namespace {
 
+// A visual's mesh file is missing (the simulation never uses it).
+struct MissingVisualMesh : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
 // The parts of one URDF geometry at X_OC: a primitive as it is, a mesh file as one part per
 // mesh of the file (each `o` group of an OBJ), scaled; density 1000 (scaled to the total mass
 // later). A visual's parts are coloured: a mesh in its file's colour, else the <material>'s.
@@ -168,9 +174,11 @@ std::vector<Part> PartsOf(const urdf::GeometrySharedPtr& geometry, const Pose& X
   const auto& mesh = static_cast<const urdf::Mesh&>(*geometry);
   const std::filesystem::path file = ResolveUrdfMesh(mesh.filename, dir);
   std::error_code ec;
-  if (!std::filesystem::is_regular_file(file, ec))
-    ThrowInput(where, field + ".geometry.mesh.filename",
-               "no such mesh file: " + file.string() + " (from \"" + mesh.filename + "\")");
+  if (!std::filesystem::is_regular_file(file, ec)) {
+    const std::string what = "no such mesh file: " + file.string() + " (from \"" + mesh.filename + "\")";
+    if (!visual) ThrowInput(where, field + ".geometry.mesh.filename", what);
+    throw MissingVisualMesh(InputMessage(where, field + ".geometry.mesh.filename", what));
+  }
   const Eigen::Vector3d scale(mesh.scale.x, mesh.scale.y, mesh.scale.z);
   if (!(scale.array() > 0).all()) ThrowInput(where, field + ".geometry.mesh.scale", "must be > 0 on every axis");
   std::vector<Part> parts;
@@ -204,7 +212,8 @@ std::vector<Part> PartsOf(const urdf::GeometrySharedPtr& geometry, const Pose& X
 
 }  // namespace
 
-ObjectModel LoadUrdfObject(const std::string& path, std::optional<double> mass_kg) {
+ObjectModel LoadUrdfObject(const std::string& path, std::optional<double> mass_kg,
+                           const std::function<void(const std::string&)>& warn) {
   std::string xml;
   const urdf::ModelInterfaceSharedPtr model = ReadUrdfModel(path, &xml);
   if (model->links_.size() != 1)
@@ -237,13 +246,22 @@ ObjectModel LoadUrdfObject(const std::string& path, std::optional<double> mass_k
                            dir, where, field))
       object.parts.push_back(std::move(p));
   }
-  // What renders draw: the visual geometry, in its material's colour unless its mesh file has one.
+  // What renders draw: the visual geometry, in its material's colour unless its mesh file has one;
+  // with a visual mesh missing, the collision geometry (with a warning).
   for (size_t v = 0; v < link->visual_array.size(); ++v) {
     const urdf::Visual& vis = *link->visual_array[v];
     const std::string field = "visual[" + std::to_string(v) + "]";
-    for (Part& p : PartsOf(vis.geometry, UrdfPose(vis.origin), vis.name.empty() ? "visual" + std::to_string(v) : vis.name,
-                           dir, where, field, true, vis.material))
-      object.visuals.push_back(std::move(p));
+    try {
+      for (Part& p : PartsOf(vis.geometry, UrdfPose(vis.origin), vis.name.empty() ? "visual" + std::to_string(v) : vis.name,
+                             dir, where, field, true, vis.material))
+        object.visuals.push_back(std::move(p));
+    } catch (const MissingVisualMesh& e) {
+      const std::string w = std::string(e.what()) + "; the collision geometry is drawn instead";
+      if (warn) warn(w);
+      else std::cerr << "graspscore: warning: " << w << '\n';
+      object.visuals.clear();
+      break;
+    }
   }
 
   std::optional<double> mass = mass_kg;

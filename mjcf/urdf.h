@@ -2,6 +2,7 @@
 // one loader of every object input.
 #pragma once
 
+#include <functional>
 #include <optional>
 #include <string>
 
@@ -14,8 +15,11 @@ namespace graspscore {
 // OBJ) one convex part. The mass is the URDF's <inertial> mass unless mass_kg is given; the
 // centre of mass and inertia are computed from the collision geometry at uniform density
 // (the URDF's inertia and CoM origin are not used; mjcf/README.md says why). The friction is
-// a pybullet <contact><lateral_friction> when present. Throws InputError naming the file.
-ObjectModel LoadUrdfObject(const std::string& path, std::optional<double> mass_kg);
+// a pybullet <contact><lateral_friction> when present. A visual mesh file that is missing is a
+// warning (to `warn`, default stderr) and the collision geometry is drawn. Throws InputError
+// naming the file.
+ObjectModel LoadUrdfObject(const std::string& path, std::optional<double> mass_kg,
+                           const std::function<void(const std::string&)>& warn = nullptr);
 
 // Any object input: a URDF (by its .urdf extension) through LoadUrdfObject, else LoadObject
 // (built-in name, graspscore.object/1 JSON, mesh file).

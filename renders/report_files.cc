@@ -59,7 +59,10 @@ ReportSummary WriteReportFromFiles(const ReportFilesOptions& args) {
   if (object && args.report.images) {
     const std::vector<std::string> builtins = BuiltinGripperNames();
     const bool builtin = std::find(builtins.begin(), builtins.end(), analysis.gripper.name) != builtins.end();
-    GripperSpec gripper = LoadGripper(args.gripper.empty() && builtin ? analysis.gripper.name : args.gripper);
+    GripperUrdfOptions import;
+    import.strict_inertia = args.strict_inertia;
+    import.warn = args.warn;
+    GripperSpec gripper = LoadGripper(args.gripper.empty() && builtin ? analysis.gripper.name : args.gripper, import);
     gripper.params = analysis.gripper.params;
     gripper.model = analysis.gripper.model;
     gripper.tau_max_source = analysis.gripper.tau_max_source;

@@ -17,6 +17,7 @@ struct ReportFilesOptions {
   std::string object;                 // the object drawn ("": the analysis' built-in object)
   std::optional<double> mass_kg;      // the object's mass (mesh files)
   std::string gripper;                // --gripper for the geometry ("": the analysis' built-in gripper, else the Fetch)
+  bool strict_inertia = false;        // a URDF gripper's invalid inertia refused (--strict-inertia)
   std::string params;                 // validator parameters JSON ("": defaults)
   std::string scene;                  // scene options JSON ("": defaults, the analysis' table friction)
   std::string pad_model;              // "dome", "box", "grid" ("": the scene's)

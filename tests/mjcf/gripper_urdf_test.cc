@@ -346,6 +346,9 @@ TEST_F(GripperUrdfTest, AZeroPalmInertiaIsTakenFromItsCollisionMeshAndAMissingMa
 TEST_F(GripperUrdfTest, ACollisionMeshIsSimulatedAsItsConvexHullInsideTheFeasibilityBox) {
   std::vector<std::string> warnings;
   const GripperSpec s = ImportKeepingWarnings(FetchLikeUrdf(Dir("hull")), warnings);
+  // The palm frame sits at the grasp centre (as the Fetch's gripper_link does): the approach
+  // runs from the palm's geometry towards the pads, the palm's +x.
+  EXPECT_TRUE(s.frame.X_LG.linear().col(0).isApprox(Eigen::Vector3d::UnitX(), 1e-9)) << s.frame.X_LG.linear();
   const Scene scene = BuildScene(testing::BoxObject({0.02, 0.02, 0.02}, 0.1, 0.8), s, SceneOptions{});
   const mjModel* m = scene.model.get();
   const int palm_body = mj_name2id(m, mjOBJ_BODY, "gripper_link");

@@ -233,6 +233,34 @@ TEST_F(UrdfTest, ALongFrictionValueIsAnInputError) {
 
 // Regression (experiments/fuzz): TinyXML, under urdfdom, read past the end of its buffer on
 // invalid UTF-8 in an element name; such a file is refused before it reaches the parser.
+// A description whose visual mesh is not shipped with it (package:// to a mesh that is not
+// there) loads: a warning names the file, the link and the mesh, and the collision geometry is
+// what renders draw (the object has no visuals; its parts are in the drawn group 0). Before,
+// the object was refused although the simulation never uses its visual.
+TEST_F(UrdfTest, AMissingVisualMeshIsAWarningAndTheCollisionGeometryIsDrawn) {
+  const fs::path dir = testing::TempDir("urdf_missing_visual");
+  testing::WriteText(dir / "cubes.obj", TwoCubesObj());
+  std::string text = Urdf("cubes.obj");
+  text.insert(text.find("<collision>"),
+              R"(<visual><geometry><mesh filename="package://cubes_description/meshes/cubes.dae"/></geometry><material name="red"><color rgba="0.9 0.1 0.1 1"/></material></visual>
+    )");
+  const std::string path = testing::WriteText(dir / "cubes.urdf", text);
+  std::vector<std::string> warnings;
+  const ObjectModel o = LoadUrdfObject(path, std::nullopt, [&](const std::string& w) { warnings.push_back(w); });
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_NE(warnings[0].find(path + ": link 'baseLink'"), std::string::npos) << warnings[0];
+  EXPECT_NE(warnings[0].find("visual[0].geometry.mesh.filename: no such mesh file"), std::string::npos) << warnings[0];
+  EXPECT_NE(warnings[0].find("cubes.dae"), std::string::npos) << warnings[0];
+  EXPECT_NE(warnings[0].find("collision geometry is drawn"), std::string::npos) << warnings[0];
+  EXPECT_TRUE(o.visuals.empty());
+  ASSERT_EQ(o.parts.size(), 2u);
+  const Scene s = BuildScene(o, DefaultGripperSpec(), SceneOptions{});
+  for (int g = 0; g < s.model->ngeom; ++g)
+    if (s.model->geom_bodyid[g] == s.ids.object_body) {
+      EXPECT_EQ(s.model->geom_group[g], 0);
+    }
+}
+
 TEST_F(UrdfTest, InvalidUtf8IsRefusedBeforeParsing) {
   const fs::path dir = testing::TempDir("urdf_utf8");
   const std::string path = testing::WriteText(

@@ -11,6 +11,7 @@
 #include "analyzer/analysis.h"
 #include "analyzer/gripper.h"
 #include "analyzer/object_io.h"
+#include "mjcf/gripper_urdf.h"
 #include "mjcf/mj_util.h"
 #include "mjcf/scene.h"
 #include "mjcf/urdf.h"
@@ -300,6 +301,60 @@ TEST(RenderVisualsTest, AVisualMeshIsDrawnWithItsTextureWhereTheObjSaysSo) {
   const auto c = TopOfBlockFromAbove(block, RenderSettings{});
   EXPECT_GT(c[0], 2 * c[1]) << int(c[0]) << "," << int(c[1]) << "," << int(c[2]);
   EXPECT_GT(c[0], 2 * c[2]) << int(c[0]) << "," << int(c[1]) << "," << int(c[2]);
+  std::filesystem::remove_all(dir);
+}
+
+// A gripper URDF whose palm (a 4 × 10 × 2 cm box) is drawn by a blue visual box, its fingers
+// by their collision boxes (no visuals).
+std::string BluePalmGripperUrdf() {
+  const auto finger = [](const std::string& name, int sign) {
+    const std::string x = std::to_string(sign * 0.005);
+    return "<link name=\"" + name + "\"><inertial><mass value=\"0.02\"/><inertia ixx=\"1e-6\" iyy=\"1e-6\" izz=\"1e-6\" ixy=\"0\" ixz=\"0\" iyz=\"0\"/></inertial>"
+           "<collision><origin xyz=\"" + x + " 0 0.015\"/><geometry><box size=\"0.01 0.02 0.03\"/></geometry></collision></link>"
+           "<joint name=\"" + name + "_joint\" type=\"prismatic\"><parent link=\"palm\"/><child link=\"" + name +
+           "\"/><origin xyz=\"0 0 0.05\"/><axis xyz=\"" + std::to_string(sign) + " 0 0\"/>"
+           "<limit lower=\"0\" upper=\"0.03\" effort=\"40\" velocity=\"0.1\"/></joint>";
+  };
+  return "<robot name=\"bluepalm\"><material name=\"blue\"><color rgba=\"0.1 0.2 0.9 1\"/></material>"
+         "<link name=\"palm\"><inertial><mass value=\"0.5\"/><inertia ixx=\"1e-4\" iyy=\"1e-4\" izz=\"1e-4\" ixy=\"0\" ixz=\"0\" iyz=\"0\"/></inertial>"
+         "<visual><origin xyz=\"0 0 0.01\"/><geometry><box size=\"0.04 0.1 0.02\"/></geometry><material name=\"blue\"/></visual>"
+         "<collision><origin xyz=\"0 0 0.01\"/><geometry><box size=\"0.04 0.1 0.02\"/></geometry></collision></link>" +
+         finger("left", 1) + finger("right", -1) + "</robot>";
+}
+
+// A gripper imported from a URDF is drawn with its visual geometry (the palm's blue box) where
+// its palm projects; asked for the collision parts, with its collision geometry (the gripper's
+// grey) instead.
+TEST(RenderVisualsTest, AUrdfGripperIsDrawnWithItsVisualUnlessTheCollisionPartsAreAsked) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "graspscore_render_gripper_visuals";
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "bluepalm.urdf") << BluePalmGripperUrdf();
+  const GripperSpec gripper = ImportGripperUrdf((dir / "bluepalm.urdf").string());
+  const ObjectModel block = LoadObject("can", std::nullopt);
+  const Scene scene = BuildScene(block, gripper, SceneOptions{});
+  const DataPtr data = MakeData(scene.model.get());
+  for (int i = 0; i < scene.model->nq; ++i) data->qpos[i] = scene.qpos_settled[static_cast<size_t>(i)];
+  const Eigen::Vector3d p_WG(0.5, 0.5, 0.4);  // G at rest in the world's axes, away from the object
+  for (int k = 0; k < 3; ++k) data->qpos[scene.ids.hand_qpos + k] = p_WG[k];
+  data->qpos[scene.ids.hand_qpos + 3] = 1;
+  for (int k = 4; k < 7; ++k) data->qpos[scene.ids.hand_qpos + k] = 0;
+  mj_forward(scene.model.get(), data.get());
+  const Eigen::Vector3d p_W = p_WG + gripper.frame.X_LG.inverse() * Eigen::Vector3d(0, 0, 0.01);  // the palm's centre
+  for (bool collision_parts : {false, true}) {
+    RenderSettings settings;
+    settings.collision_parts = collision_parts;
+    FreeCamera camera;
+    camera.lookat_W = p_W;
+    camera.distance_m = 0.4;
+    camera.elevation_deg = -89;
+    RenderContext context(settings);
+    const auto c = PixelAt(context.Render(scene.model.get(), data.get(), camera), ProjectToPixel(camera, settings, p_W));
+    if (collision_parts) {
+      EXPECT_LT(std::abs(int(c[2]) - int(c[0])), 25) << int(c[0]) << "," << int(c[1]) << "," << int(c[2]);
+    } else {
+      EXPECT_GT(c[2], 3 * c[0]) << int(c[0]) << "," << int(c[1]) << "," << int(c[2]);
+    }
+  }
   std::filesystem::remove_all(dir);
 }
 
