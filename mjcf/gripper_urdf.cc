@@ -175,7 +175,11 @@ Element ElementOf(const urdf::Collision& c, const Import& im, const std::string&
 std::optional<Visual> VisualOf(const urdf::Visual& v, const Import& im, const std::string& where) {
   if (!v.geometry) ThrowInput(where, "geometry", "missing");
   Visual out;
-  if (v.material) out.rgba = {v.material->color.r, v.material->color.g, v.material->color.b, v.material->color.a};
+  if (v.material) {
+    const urdf::Color& c = v.material->color;
+    out.rgba = {c.r, c.g, c.b, c.a};
+    for (int k = 0; k < 4; ++k) CheckRange(out.rgba[k], ranges::kUnit, where, "material.color.rgba[" + std::to_string(k) + "]");
+  }
   out.shape = PrimitiveOf(*v.geometry, where);
   if (v.geometry->type == urdf::Geometry::MESH) {
     const auto& mesh = static_cast<const urdf::Mesh&>(*v.geometry);
