@@ -508,5 +508,43 @@ TEST(Cli, AnalyzeWithACloudEstimatesTheCoMAndTheReportShowsIt) {
   std::filesystem::remove_all(dir);
 }
 
+// A two-finger gripper URDF as descriptions carry it: each finger's inertia is
+// fetch_description's (0.002, 0, 0), which no rigid body has; `effort` is the finger joints'.
+std::string FlawedGripperUrdf(const std::string& effort) {
+  const auto finger = [&](const std::string& name, int sign) {
+    return "<link name=\"" + name + "\"><inertial><mass value=\"0.02\"/><inertia ixx=\"0.002\" iyy=\"0\" izz=\"0\" ixy=\"0\" "
+           "ixz=\"0\" iyz=\"0\"/></inertial><collision><origin xyz=\"" + std::to_string(sign * 0.005) +
+           " 0 0.015\"/><geometry><box size=\"0.01 0.02 0.03\"/></geometry></collision></link><joint name=\"" + name +
+           "_joint\" type=\"prismatic\"><parent link=\"palm\"/><child link=\"" + name + "\"/><origin xyz=\"0 0 0.05\"/><axis xyz=\"" +
+           std::to_string(sign) + " 0 0\"/><limit lower=\"0\" upper=\"0.05\" effort=\"" + effort + "\" velocity=\"0.1\"/></joint>";
+  };
+  return "<?xml version=\"1.0\"?>\n<robot name=\"flawed\"><link name=\"palm\"><inertial><mass value=\"0.5\"/><inertia ixx=\"1e-4\" "
+         "iyy=\"1e-4\" izz=\"1e-4\" ixy=\"0\" ixz=\"0\" iyz=\"0\"/></inertial><collision><origin xyz=\"0 0 0.01\"/><geometry><box "
+         "size=\"0.04 0.1 0.02\"/></geometry></collision></link>" + finger("left", 1) + finger("right", -1) + "</robot>\n";
+}
+
+// A gripper URDF's numbers go through the range table (an effort of 1e300 N exits 2 naming the
+// joint, the field and the value, where it used to give limits of 1.6e298 N·m and exit 0); an
+// inertia that is no rigid body's is a warning naming the link and the analysis runs, and
+// --strict-inertia refuses it.
+TEST(Cli, GripperUrdfNumbersAreCheckedAndInvalidInertiasRepairedUnlessStrict) {
+  const auto d = Dir("gripper_urdf");
+  const std::string grasps = Write(d / "g.json", kGrasps);
+  const std::string flawed = Write(d / "flawed.urdf", FlawedGripperUrdf("40"));
+  const std::string huge = Write(d / "huge.urdf", FlawedGripperUrdf("1e300"));
+  const std::string common = "analyze --object can --grasps " + grasps + " --out " + (d / "a.json").string() + " --gripper ";
+  const Result ok = RunCli(common + flawed);
+  EXPECT_EQ(ok.code, 0) << ok.output;
+  EXPECT_NE(ok.output.find("warning: " + flawed + ": link 'left'"), std::string::npos) << ok.output;
+  EXPECT_NE(ok.output.find("collision geometry"), std::string::npos) << ok.output;
+  const Result strict = RunCli(common + flawed + " --strict-inertia");
+  EXPECT_EQ(strict.code, 2) << strict.output;
+  EXPECT_NE(strict.output.find(flawed + ": link 'left': inertial.inertia"), std::string::npos) << strict.output;
+  const Result absurd = RunCli(common + huge);
+  EXPECT_EQ(absurd.code, 2) << absurd.output;
+  EXPECT_NE(absurd.output.find(huge + ": joint 'left_joint': limit.effort"), std::string::npos) << absurd.output;
+  EXPECT_NE(absurd.output.find("1e+300"), std::string::npos) << absurd.output;
+}
+
 }  // namespace
 }  // namespace graspscore
