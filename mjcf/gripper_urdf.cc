@@ -107,7 +107,7 @@ Pose CheckedPose(const urdf::Pose& p, const std::string& where, const std::strin
 }
 
 // A mesh file of a URDF geometry: its meshes, scaled (scale and vertices checked); nullopt
-// when the file is missing and `missing_ok`.
+// when a visual's file is missing (a collision's: InputError).
 std::optional<std::vector<VisualMesh>> MeshesOf(const urdf::Mesh& mesh, const Import& im, const std::string& where,
                                                 bool visual) {
   const std::filesystem::path file = ResolveUrdfMesh(mesh.filename, im.dir);
@@ -428,7 +428,7 @@ MassProperties LinkMassProperties(const Import& im, const urdf::Link& link, cons
     const Eigen::Vector3d e_G = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(m.inertia_kgm2).eigenvalues();
     const Eigen::Vector3d c_L = X_GL.inverse() * m.com_m;
     im.Warn(std::string(e.what()) + "; took the inertia of its collision geometry (" + std::to_string(elements.size()) +
-            " elements at uniform density) at its stated " + FormatNumber(g.props_O.mass_kg) + " kg: principal moments " +
+            (elements.size() == 1 ? " element" : " elements") + " at uniform density) at its stated " + FormatNumber(g.props_O.mass_kg) + " kg: principal moments " +
             AxisText(e_G * 1e6) + " × 1e-6 kg·m² about its centroid " + AxisText(c_L) + " m in the link (--strict-inertia refuses instead)");
     CheckInertia(m.inertia_kgm2, where, "the collision geometry's inertia");
     return m;

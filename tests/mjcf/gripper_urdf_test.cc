@@ -469,5 +469,33 @@ TEST_F(GripperUrdfTest, AMeshFingerIsItsHullCutBackBehindThePadLikeABoxFinger) {
   EXPECT_NEAR(phi.y() - plo.y(), 0.014 - plo.y(), 1e-6);
 }
 
+// A visual mesh that is an open surface (one flat square, as exported shells of real
+// descriptions can be) is drawn: visuals carry no mass, so MuJoCo needs no volume of them.
+TEST_F(GripperUrdfTest, AVisualMeshThatIsAnOpenSurfaceIsDrawnOnThePalm) {
+  const std::string dir = Dir("open_visual");
+  std::filesystem::create_directories(dir + "/meshes");
+  std::ofstream(dir + "/meshes/gripper_link.STL")
+      << "solid a\nfacet normal 0 0 1\nouter loop\nvertex -0.1 -0.05 0\nvertex -0.05 -0.05 0\nvertex -0.05 0.05 0\nendloop\n"
+         "endfacet\nfacet normal 0 0 1\nouter loop\nvertex -0.1 -0.05 0\nvertex -0.05 0.05 0\nvertex -0.1 0.05 0\nendloop\n"
+         "endfacet\nendsolid a\n";
+  std::vector<std::string> warnings;
+  const GripperSpec s = ImportKeepingWarnings(FetchLikeUrdf(dir), warnings);
+  for (const std::string& w : warnings) EXPECT_EQ(w.find("visual["), std::string::npos) << w;
+  const Scene scene = BuildScene(testing::BoxObject({0.02, 0.02, 0.02}, 0.1, 0.8), s, SceneOptions{});
+  const mjModel* m = scene.model.get();
+  int palm_visuals = 0;
+  for (int g = 0; g < m->ngeom; ++g)
+    if (m->geom_bodyid[g] == scene.ids.gripper_body) {
+      if (m->geom_contype[g] == 0) {
+        ++palm_visuals;
+        EXPECT_EQ(m->geom_type[g], mjGEOM_MESH);
+        EXPECT_EQ(m->geom_group[g], kVisualGroup);
+      } else {
+        EXPECT_EQ(m->geom_group[g], kCollisionPartsGroup);  // drawn by its visual: hidden
+      }
+    }
+  EXPECT_EQ(palm_visuals, 1);
+}
+
 }  // namespace
 }  // namespace graspscore
