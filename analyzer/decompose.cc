@@ -1,9 +1,14 @@
 #include "analyzer/decompose.h"
 
 #include <HACD/hacdHACD.h>
-#include <HACD/hacdICHull.h>
+
+extern "C" {
+#include <libqhull_r/qhull_ra.h>
+}
 
 #include <cctype>
+#include <cstdio>
+#include <map>
 #include <cstdint>
 #include <filesystem>
 #include <sstream>
@@ -118,25 +123,40 @@ std::vector<TriangleMesh> DecomposeMesh(const TriangleMesh& mesh, const Decompos
 
 TriangleMesh ConvexHull(const std::vector<Eigen::Vector3d>& points, const std::string& where) {
   if (points.size() < 4) ThrowInput(where, "mesh", "needs at least 4 vertices for a hull, got " + std::to_string(points.size()));
-  HACD::ICHull hull;
-  std::vector<HACD::Vec3<HACD::Real>> in;
-  in.reserve(points.size());
-  for (const Eigen::Vector3d& p : points) in.emplace_back(p.x(), p.y(), p.z());
-  if (!hull.AddPoints(in.data(), in.size()) || hull.Process() != HACD::ICHullErrorOK || hull.IsFlat())
-    ThrowInput(where, "mesh", "its vertices enclose no volume (coplanar or collinear)");
-  HACD::TMMesh& m = hull.GetMesh();
-  std::vector<HACD::Vec3<HACD::Real>> p(m.GetNVertices());
-  std::vector<HACD::Vec3<long>> t(m.GetNTriangles());
-  m.GetIFS(p.data(), t.data());
+  std::vector<coordT> xyz;
+  xyz.reserve(3 * points.size());
+  for (const Eigen::Vector3d& p : points) xyz.insert(xyz.end(), {p.x(), p.y(), p.z()});
+  qhT qh_storage;
+  qhT* qh = &qh_storage;
+  qh_zero(qh, nullptr);
+  FILE* quiet = std::fopen("/dev/null", "w");  // qhull's messages (a flat set) become our error
+  char options[] = "qhull Qt";                  // triangulated facets
+  const int failed = qh_new_qhull(qh, 3, static_cast<int>(points.size()), xyz.data(), False, options, nullptr, quiet);
   TriangleMesh out;
-  for (const auto& v : p) out.vertices.emplace_back(v.X(), v.Y(), v.Z());
-  for (const auto& f : t) out.faces.emplace_back(static_cast<int>(f.X()), static_cast<int>(f.Y()), static_cast<int>(f.Z()));
-  double volume6 = 0;  // six times the signed volume: negative when the faces point inwards
-  for (const Eigen::Vector3i& f : out.faces)
-    volume6 += out.vertices[f[0]].dot(out.vertices[f[1]].cross(out.vertices[f[2]]));
-  if (!(std::abs(volume6) > 0)) ThrowInput(where, "mesh", "its vertices enclose no volume");
-  if (volume6 < 0)
-    for (Eigen::Vector3i& f : out.faces) std::swap(f[1], f[2]);
+  if (!failed) {
+    std::map<int, int> index;  // input point → hull vertex
+    facetT* facet;
+    FORALLfacets {
+      std::vector<int> tri;
+      vertexT *vertex, **vertexp;
+      FOREACHvertex_(facet->vertices) {
+        const int id = qh_pointid(qh, vertex->point);
+        const auto [it, added] = index.emplace(id, static_cast<int>(out.vertices.size()));
+        if (added) out.vertices.push_back(points[static_cast<size_t>(id)]);
+        tri.push_back(it->second);
+      }
+      if (tri.size() != 3) continue;
+      const Eigen::Vector3d n(facet->normal[0], facet->normal[1], facet->normal[2]);
+      const Eigen::Vector3d &a = out.vertices[tri[0]], &b = out.vertices[tri[1]], &c = out.vertices[tri[2]];
+      if ((b - a).cross(c - a).dot(n) < 0) std::swap(tri[1], tri[2]);  // outward, as qhull's normal
+      out.faces.emplace_back(tri[0], tri[1], tri[2]);
+    }
+  }
+  qh_freeqhull(qh, !qh_ALL);
+  int curlong = 0, totlong = 0;
+  qh_memfreeshort(qh, &curlong, &totlong);
+  if (quiet != nullptr) std::fclose(quiet);
+  if (failed || out.faces.size() < 4) ThrowInput(where, "mesh", "its vertices enclose no volume (coplanar or collinear)");
   return out;
 }
 

@@ -22,9 +22,9 @@ struct DecompositionParams {
 std::vector<TriangleMesh> DecomposeMesh(const TriangleMesh& mesh, const DecompositionParams& params,
                                         const std::string& where);
 
-// The convex hull of `points` (HACD's incremental hull) as a closed triangle mesh with outward
-// faces. InputError (naming `where`) for fewer than 4 points or points without a volume
-// (coplanar, collinear).
+// The convex hull of `points` (qhull) as a closed triangle mesh with outward faces, its vertices
+// points of the input. InputError (naming `where`) for fewer than 4 points or points without a
+// volume (coplanar, collinear).
 TriangleMesh ConvexHull(const std::vector<Eigen::Vector3d>& points, const std::string& where);
 
 // Replaces each mesh part of the object by its convex parts, keeping the mass properties and

@@ -82,5 +82,24 @@ TEST(Decompose, AnObjectKeepsItsMassPropertiesAndCachesItsParts) {
   std::filesystem::remove_all(dir);
 }
 
+// The hull of a 3 cm cube's corners with points inside and on its faces is the cube: its 8
+// corners, 12 outward triangles, the cube's volume. A flat set has no hull.
+TEST(ConvexHull, IsTheClosedOutwardHullOfThePointsAndRefusesAFlatSet) {
+  std::vector<Eigen::Vector3d> points;
+  for (int k = 0; k < 8; ++k) points.emplace_back(k & 1 ? 0.03 : 0.0, k & 2 ? 0.03 : 0.0, k & 4 ? 0.03 : 0.0);
+  points.emplace_back(0.015, 0.015, 0.015);  // inside
+  points.emplace_back(0.01, 0.02, 0.0);      // on a face
+  const TriangleMesh hull = ConvexHull(points, "cube");
+  EXPECT_EQ(hull.vertices.size(), 8u);
+  EXPECT_EQ(hull.faces.size(), 12u);
+  double volume = 0;  // signed: positive for outward faces
+  for (const Eigen::Vector3i& f : hull.faces)
+    volume += hull.vertices[f[0]].dot(hull.vertices[f[1]].cross(hull.vertices[f[2]])) / 6;
+  EXPECT_NEAR(volume, 0.03 * 0.03 * 0.03, 1e-12);
+  const std::vector<Eigen::Vector3d> flat = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}, {0.5, 0.5, 0}};
+  EXPECT_THROW(ConvexHull(flat, "flat"), InputError);
+  EXPECT_THROW(ConvexHull({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, "three"), InputError);
+}
+
 }  // namespace
 }  // namespace graspscore
