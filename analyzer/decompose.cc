@@ -2,7 +2,13 @@
 
 #include <HACD/hacdHACD.h>
 
+extern "C" {
+#include <libqhull_r/qhull_ra.h>
+}
+
 #include <cctype>
+#include <cstdio>
+#include <map>
 #include <cstdint>
 #include <filesystem>
 #include <sstream>
@@ -113,6 +119,45 @@ std::vector<TriangleMesh> DecomposeMesh(const TriangleMesh& mesh, const Decompos
   }
   if (parts.empty()) ThrowInput(where, "mesh", "HACD found no part with a volume");
   return parts;
+}
+
+TriangleMesh ConvexHull(const std::vector<Eigen::Vector3d>& points, const std::string& where) {
+  if (points.size() < 4) ThrowInput(where, "mesh", "needs at least 4 vertices for a hull, got " + std::to_string(points.size()));
+  std::vector<coordT> xyz;
+  xyz.reserve(3 * points.size());
+  for (const Eigen::Vector3d& p : points) xyz.insert(xyz.end(), {p.x(), p.y(), p.z()});
+  qhT qh_storage;
+  qhT* qh = &qh_storage;
+  qh_zero(qh, nullptr);
+  FILE* quiet = std::fopen("/dev/null", "w");  // qhull's messages (a flat set) become our error
+  char options[] = "qhull Qt";                  // triangulated facets
+  const int failed = qh_new_qhull(qh, 3, static_cast<int>(points.size()), xyz.data(), False, options, nullptr, quiet);
+  TriangleMesh out;
+  if (!failed) {
+    std::map<int, int> index;  // input point → hull vertex
+    facetT* facet;
+    FORALLfacets {
+      std::vector<int> tri;
+      vertexT *vertex, **vertexp;
+      FOREACHvertex_(facet->vertices) {
+        const int id = qh_pointid(qh, vertex->point);
+        const auto [it, added] = index.emplace(id, static_cast<int>(out.vertices.size()));
+        if (added) out.vertices.push_back(points[static_cast<size_t>(id)]);
+        tri.push_back(it->second);
+      }
+      if (tri.size() != 3) continue;
+      const Eigen::Vector3d n(facet->normal[0], facet->normal[1], facet->normal[2]);
+      const Eigen::Vector3d &a = out.vertices[tri[0]], &b = out.vertices[tri[1]], &c = out.vertices[tri[2]];
+      if ((b - a).cross(c - a).dot(n) < 0) std::swap(tri[1], tri[2]);  // outward, as qhull's normal
+      out.faces.emplace_back(tri[0], tri[1], tri[2]);
+    }
+  }
+  qh_freeqhull(qh, !qh_ALL);
+  int curlong = 0, totlong = 0;
+  qh_memfreeshort(qh, &curlong, &totlong);
+  if (quiet != nullptr) std::fclose(quiet);
+  if (failed || out.faces.size() < 4) ThrowInput(where, "mesh", "its vertices enclose no volume (coplanar or collinear)");
+  return out;
 }
 
 std::vector<std::string> DecomposeObject(ObjectModel& object, const DecompositionParams& params,
