@@ -77,17 +77,20 @@ std::vector<int> ClusterGrasps(const std::vector<Grasp>& grasps, const Clusterin
 
 namespace {
 
-// Ranks cluster representatives by margin(g); writes rank and recommended via the setters: the
-// first recommended_count eligible ones within the threshold are recommended.
+// Ranks cluster representatives (each cluster's grasp of least margin(g) among those whose contacts
+// were found: a grasp that holds nothing is never ranked) by margin(g); writes rank and recommended
+// via the setters: the first recommended_count eligible ones within the threshold are recommended.
 template <typename MarginOf, typename Eligible, typename SetRank>
 void RankBy(std::vector<GraspAnalysis>& grasps, int num_clusters, int recommended_count,
             double margin_threshold, MarginOf margin_of, Eligible eligible, SetRank set_rank) {
   std::vector<int> best(static_cast<size_t>(num_clusters), -1);
   for (size_t i = 0; i < grasps.size(); ++i) {
+    if (!grasps[i].contacts.found) continue;
     int& b = best[static_cast<size_t>(grasps[i].cluster)];
     if (b < 0 || margin_of(grasps[i]) < margin_of(grasps[static_cast<size_t>(b)]))
       b = static_cast<int>(i);
   }
+  std::erase(best, -1);
   std::stable_sort(best.begin(), best.end(), [&](int a, int b) {
     return margin_of(grasps[static_cast<size_t>(a)]) < margin_of(grasps[static_cast<size_t>(b)]);
   });

@@ -94,9 +94,10 @@ double GraspAngleDistance(const Eigen::Matrix3d& R_OA, const Eigen::Matrix3d& R_
 // within the position and angle thresholds, else starts a new one. Returns cluster indices.
 std::vector<int> ClusterGrasps(const std::vector<Grasp>& grasps, const ClusteringParams& params);
 
-// Ranks each cluster's best member by margin (ties by input order) and marks the first
-// recommended_count with margin ≤ margin_threshold (and, for lift and slide, p_stable ≥
-// min_probability) as recommended; fills cluster/rank fields.
+// Ranks each cluster's best member whose contacts were found by margin (ties by input order) and
+// marks the first recommended_count with margin ≤ margin_threshold (and, for lift and slide,
+// p_stable ≥ min_probability) as recommended; fills cluster/rank fields. A grasp whose contacts
+// were not found is never ranked nor recommended.
 void RankAndRecommend(std::vector<GraspAnalysis>& grasps, const GripperSpec& gripper, double min_probability = 0.0);
 
 // Full analysis of a grasp set on an object resting at object.X_WO.

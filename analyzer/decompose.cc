@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <sstream>
 
+#include "analyzer/command_files.h"
 #include "analyzer/error.h"
 #include "analyzer/json_util.h"
 #include "analyzer/mass_properties.h"
@@ -133,6 +134,7 @@ std::vector<std::string> DecomposeObject(ObjectModel& object, const Decompositio
     if (!cache_dir.empty()) {
       CreateOutputDir(cache_dir, "cache");
       cache = (std::filesystem::path(cache_dir) / (FileSafe(object.name) + "_" + std::to_string(i) + ".hacd-" + HashOf(p.mesh, params) + ".obj")).string();
+      ClaimOutput(cache, "cache");  // the command's own file, read back when there
       std::error_code ec;
       if (std::filesystem::is_regular_file(cache, ec)) hulls = ReadMeshFile(cache);
     }

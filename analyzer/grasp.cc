@@ -13,18 +13,31 @@
 
 namespace graspscore {
 
-void CheckGrasp(const Grasp& g, const GripperSpec* gripper, const std::string& where,
-                const std::string& field_prefix) {
-  const std::string field = field_prefix + ".width";
-  if (!std::isfinite(g.width_m)) ThrowInput(where, field, "must be finite, got " + FormatNumber(g.width_m));
-  if (g.width_m < 0) ThrowInput(where, field, "must be ≥ 0, got " + FormatNumber(g.width_m));
-  for (int i = 0; i < 3; ++i)
-    CheckRange(g.X_OG.translation()[i], ranges::kPositionM, where,
-               field_prefix + ".X_OG[" + std::to_string(i) + "][3]");
-  if (gripper != nullptr && g.width_m > gripper->max_opening_m + 1e-9)
+void CheckGraspWidth(double width_m, const GripperSpec* gripper, const std::string& where, const std::string& field) {
+  if (!std::isfinite(width_m)) ThrowInput(where, field, "must be finite, got " + FormatNumber(width_m));
+  if (width_m < 0) ThrowInput(where, field, "must be ≥ 0, got " + FormatNumber(width_m));
+  if (gripper != nullptr && width_m > gripper->max_opening_m + 1e-9)
     ThrowInput(where, field,
                "beyond the gripper's opening (" + FormatNumber(gripper->max_opening_m) +
-                   " m of " + gripper->name + "), got " + FormatNumber(g.width_m));
+                   " m of " + gripper->name + "), got " + FormatNumber(width_m));
+}
+
+void CheckGraspTranslation(const Pose& X_OG, const std::string& where, const std::string& field) {
+  for (int i = 0; i < 3; ++i)
+    CheckRange(X_OG.translation()[i], ranges::kPositionM, where, field + "[" + std::to_string(i) + "][3]");
+}
+
+std::optional<size_t> FirstRepeatedId(const std::vector<Grasp>& grasps) {
+  std::set<std::string> ids;
+  for (size_t i = 0; i < grasps.size(); ++i)
+    if (!ids.insert(grasps[i].id).second) return i;
+  return std::nullopt;
+}
+
+void CheckGrasp(const Grasp& g, const GripperSpec* gripper, const std::string& where,
+                const std::string& field_prefix) {
+  CheckGraspWidth(g.width_m, gripper, where, field_prefix + ".width");
+  CheckGraspTranslation(g.X_OG, where, field_prefix + ".X_OG");
 }
 
 std::vector<Grasp> ReadGrasps(const std::string& path, const GripperSpec* gripper, const std::string& frame) {
@@ -48,7 +61,6 @@ std::vector<Grasp> ReadGrasps(const std::string& path, const GripperSpec* grippe
   if (!arr.is_array()) ThrowInput(path, "grasps", "expected an array");
   std::vector<Grasp> grasps;
   grasps.reserve(arr.size());
-  std::set<std::string> ids;
   for (size_t i = 0; i < arr.size(); ++i) {
     const std::string prefix = "grasps[" + std::to_string(i) + "]";
     const nlohmann::json& e = arr[i];
@@ -62,7 +74,6 @@ std::vector<Grasp> ReadGrasps(const std::string& path, const GripperSpec* grippe
     } else {
       g.id = std::to_string(i);
     }
-    if (!ids.insert(g.id).second) ThrowInput(path, prefix + ".id", "duplicate id \"" + g.id + "\"");
     g.X_OG = PoseFromJson(Require(e, "X_OG", path, prefix), path, prefix + ".X_OG");
     Require(e, "width", path, prefix);
     g.width_m = Number(e, "width", path + ": " + prefix, 0.0);
@@ -70,6 +81,8 @@ std::vector<Grasp> ReadGrasps(const std::string& path, const GripperSpec* grippe
     CheckGrasp(g, gripper, path, prefix);
     grasps.push_back(std::move(g));
   }
+  if (const auto i = FirstRepeatedId(grasps))
+    ThrowInput(path, "grasps[" + std::to_string(*i) + "].id", "duplicate id \"" + grasps[*i].id + "\"");
   return grasps;
 }
 

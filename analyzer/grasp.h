@@ -27,9 +27,21 @@ struct Grasp {
 std::vector<Grasp> ReadGrasps(const std::string& path, const GripperSpec* gripper = nullptr,
                               const std::string& frame = "");
 
-// Checks one grasp (pose already checked on construction): width ≥ 0, finite, within opening.
+// Checks one grasp (pose already checked on construction): width ≥ 0, finite, within opening
+// (CheckGraspWidth, field "<prefix>.width"); translation in range (CheckGraspTranslation,
+// "<prefix>.X_OG").
 void CheckGrasp(const Grasp& g, const GripperSpec* gripper, const std::string& where,
                 const std::string& field_prefix);
+
+// Checks a grasp width [m]: finite, ≥ 0 and within the gripper's opening when one is given.
+void CheckGraspWidth(double width_m, const GripperSpec* gripper, const std::string& where, const std::string& field);
+
+// Checks each coordinate of a grasp pose's translation against ranges::kPositionM (fields
+// "<field>[i][3]").
+void CheckGraspTranslation(const Pose& X_OG, const std::string& where, const std::string& field);
+
+// Index of the first grasp whose id an earlier one has; nullopt when the ids all differ.
+std::optional<size_t> FirstRepeatedId(const std::vector<Grasp>& grasps);
 
 // Writes a graspscore.grasps/1 file (frame "object").
 void WriteGrasps(const std::string& path, const std::vector<Grasp>& grasps,

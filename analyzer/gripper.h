@@ -52,6 +52,8 @@ struct GripperSpec {
   ClusteringParams clustering;
   RankingParams ranking;
   std::string mjcf;                         // MJCF file of this gripper: beside the spec, else in <data>/mjcf
+  std::vector<std::string> files;           // the files it was read from, where recorded (the Python
+                                            // module's load_gripper): inputs of every command using it
   std::map<std::string, std::string> mjcf_files;  // an imported gripper's MJCF in memory (name → text);
                                                   // when set, mjcf names its main file here
   GripperFrame frame;                       // G on the gripper's model

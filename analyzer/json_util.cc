@@ -11,6 +11,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "analyzer/command_files.h"
 #include "analyzer/error.h"
 
 namespace graspscore {
@@ -86,6 +87,7 @@ void CheckRegularFile(const std::string& path) {
   if (ec || !fs::exists(st)) ThrowInput(path, "", "no such file");
   if (fs::is_directory(st)) ThrowInput(path, "", "is a directory, expected a file");
   if (!fs::is_regular_file(st)) ThrowInput(path, "", "is not a regular file");
+  RecordInput(path);
 }
 
 std::string ReadTextFile(const std::string& path) {
@@ -145,6 +147,7 @@ OutputFile ResolveOutputFile(const std::string& path, const std::string& flag) {
   const fs::path parent = target.parent_path().empty() ? fs::path(".") : target.parent_path();
   if (!fs::is_directory(fs::status(parent, ec)))
     ThrowInput(flag, "", shown + ": the folder " + parent.string() + " does not exist");
+  ClaimOutput(path, flag);
   return {target.string(), false};
 }
 
@@ -169,8 +172,8 @@ void WriteFileAtomically(const std::string& path, std::string_view content, cons
   }
 }
 
-void WriteJsonFile(const std::string& path, const json& j) {
-  WriteFileAtomically(path, Dumped(j, 1) + '\n');
+void WriteJsonFile(const std::string& path, const json& j, const std::string& flag) {
+  WriteFileAtomically(path, Dumped(j, 1) + '\n', flag);
 }
 
 void CreateOutputDir(const std::string& path, const std::string& flag) {

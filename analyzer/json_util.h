@@ -12,7 +12,8 @@ namespace graspscore {
 
 // ---- Input files -----------------------------------------------------------------------
 
-// Throws InputError naming the path when it is missing, a directory or not a regular file.
+// Throws InputError naming the path when it is missing, a directory or not a regular file;
+// records it as an input of the running command (analyzer/command_files.h).
 void CheckRegularFile(const std::string& path);
 
 // The whole of a regular file as text; InputError naming it otherwise.
@@ -32,8 +33,8 @@ void ForEachJsonLine(const std::string& path, PartialLine partial,
 // ---- Output files ----------------------------------------------------------------------
 
 // Where an output named `path` is written: a symlink's final target; "" paths, directories,
-// pipes, sockets and block devices, and a missing parent folder are InputErrors naming `flag`
-// (e.g. "--out"). `in_place` is set for character devices (/dev/null), which are written
+// pipes, sockets and block devices, a missing parent folder and an input of the running command
+// (analyzer/command_files.h) are InputErrors naming `flag` (e.g. "--out"). `in_place` is set for character devices (/dev/null), which are written
 // directly rather than through a temporary file.
 struct OutputFile {
   std::string path;
@@ -48,7 +49,7 @@ void WriteFileAtomically(const std::string& path, std::string_view content,
                          const std::string& flag = "--out");
 
 // Writes JSON to a file (pretty, indent 1) with WriteFileAtomically.
-void WriteJsonFile(const std::string& path, const nlohmann::json& j);
+void WriteJsonFile(const std::string& path, const nlohmann::json& j, const std::string& flag = "--out");
 
 // Creates an output folder (and its parents); InputError naming `flag` and the path when it is
 // "", exists as something else, or cannot be created.

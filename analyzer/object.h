@@ -74,6 +74,8 @@ struct ObjectModel {
   MassSource mass_source = MassSource::kGeometry;   // what props_O came from
   std::optional<GivenMassProperties> given;          // what the file states (used unless geometry is asked for)
   Pose X_WO = Pose::Identity();       // resting pose on the table (lowest point on z = 0)
+  std::vector<std::string> files;     // the files it was read from, where recorded (the Python module's
+                                      // load_object): inputs of every command that uses it
 };
 
 }  // namespace graspscore

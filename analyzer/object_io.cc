@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 #include <numbers>
 
+#include "analyzer/command_files.h"
 #include "analyzer/error.h"
 #include "analyzer/ranges.h"
 #include "analyzer/gripper.h"
@@ -137,6 +138,7 @@ template <typename Visit>
 void VisitMeshes(const std::string& path, Assimp::Importer& importer, unsigned flags, Visit visit) {
   std::error_code ec;
   if (!fs::is_regular_file(path, ec)) ThrowInput(path, "", "cannot open file");
+  RecordInput(path);
   const aiScene* scene = importer.ReadFile(path, flags | aiProcess_Triangulate | aiProcess_JoinIdenticalVertices);
   if (scene == nullptr || (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE) != 0 || scene->mRootNode == nullptr)
     ThrowInput(path, "", std::string("cannot read mesh file: ") + importer.GetErrorString());

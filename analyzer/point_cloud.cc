@@ -7,6 +7,7 @@
 #include <locale>
 #include <sstream>
 
+#include "analyzer/command_files.h"
 #include "analyzer/error.h"
 #include "analyzer/json_util.h"
 #include "analyzer/numpy_io.h"
@@ -151,6 +152,7 @@ std::vector<Eigen::Vector3d> ReadNumpyCloud(const std::string& path) {
 std::vector<Eigen::Vector3d> ReadPointCloud(const std::string& path) {
   if (std::filesystem::is_directory(path)) ThrowInput(path, "file", "is a directory");
   if (!std::filesystem::exists(path)) ThrowInput(path, "file", "no such file");
+  RecordInput(path);
   const std::string ext = std::filesystem::path(path).extension().string();
   std::vector<Eigen::Vector3d> points;
   if (ext == ".ply") points = ReadPly(path);

@@ -35,6 +35,9 @@ inline constexpr Range kRatePerS{0, 100, false, "/s"};        // speeds [m/s], r
 inline constexpr Range kAngleRad{0, 3.1416, false, "rad"};    // thresholds, noise
 inline constexpr Range kDistanceM{0, 100, false, "m"};        // protocol distances, tolerances
 inline constexpr Range kWeightMultiple{0, 1e4, false, "× m·g"};
+inline constexpr Range kSlideDirections{1, 3600, false, ""};  // K of the slide directions 2πk/K (whole)
+inline constexpr Range kProposalCount{1, 1e6, false, ""};     // grasps the proposer is asked for (whole)
+inline constexpr Range kProposerFriction{0.001, 100, false, ""};  // μ of the proposer's friction cone
 }  // namespace ranges
 
 // "(0, 1000] kg".

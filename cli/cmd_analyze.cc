@@ -31,7 +31,7 @@ struct AnalyzeArgs {
 
 // The estimated CoM the analysis uses instead of the model's, when --cloud or --com is given.
 std::optional<ComEstimateReport> ComEstimateArg(const AnalyzeArgs& args, const ObjectModel& object) {
-  if (!args.cloud.cloud.empty()) return EstimateFromCloud(args.cloud, object.X_WO);
+  if (!args.cloud.cloud.empty()) return EstimateFromCloud(args.cloud, object);
   if (args.com_W.empty()) return std::nullopt;
   ComEstimateReport e;
   e.source = "--com";
@@ -67,8 +67,6 @@ void AddComOptions(CLI::App* cmd, AnalyzeArgs& args) {
 }
 
 int RunAnalyze(const AnalyzeArgs& args) {
-  CheckOutNotAnInput(args.out, {args.object, args.grasps.path, args.gripper, args.limits, args.cloud.cloud,
-                                args.cloud.views, args.cloud.weights});
   const GripperSpec gripper = LoadGripperArg(args.gripper, args.limits);
   const ObjectModel object = LoadObjectArg(args.object, args.mass_kg, args.object_file, OutputFolder(args.out));
   const std::vector<Grasp> grasps = LoadGraspArg(args.grasps, gripper);
@@ -121,7 +119,7 @@ void AddAnalyze(CLI::App& app, Runner& run) {
       ->check(RangeCheck(ranges::kFriction));
   cmd->add_option("--slide-directions", args->slide_directions,
                   "number K of slide directions 2πk/K (default 16)")
-      ->check(CLI::Range(1, 3600));
+      ->check(RangeCheck(ranges::kSlideDirections));
   cmd->add_flag("--per-direction", args->per_direction, "write τ_G of every slide direction");
   cmd->add_option("--model", args->model, ModelHelp());
   AddComOptions(cmd, *args);

@@ -48,7 +48,6 @@ int RunCalibrate(const CalibrateArgs& args) {
     ThrowInput("--rollouts", "",
                "expected one rollouts file per --analysis (" + std::to_string(args.analyses.size()) +
                    "), got " + std::to_string(args.rollouts.size()));
-  for (const auto& in : {args.analyses, args.rollouts}) CheckOutNotAnInput(args.out, in);
   CalibrateFilesOptions o;
   o.analyses = args.analyses;
   o.rollouts = args.rollouts;

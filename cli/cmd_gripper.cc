@@ -17,7 +17,6 @@ struct GripperArgs {
 };
 
 int RunGripper(const GripperArgs& args) {
-  CheckOutNotAnInput(args.out, {args.gripper});
   const GripperSpec spec = LoadGripperArg(args.gripper, "");
   const std::string path = WriteGripperFiles(spec, args.out);
   std::cout << spec.name << ": opening 0–" << FormatNumber(spec.max_opening_m * 1000) << " mm, grip "

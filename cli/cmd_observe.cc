@@ -4,6 +4,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 
+#include "analyzer/command_files.h"
 #include "analyzer/json_util.h"
 #include "analyzer/numpy_io.h"
 #include "analyzer/point_cloud.h"
@@ -34,14 +35,14 @@ nlohmann::json ViewToJson(const ObservedView& v) {
 }
 
 int RunObserve(ObserveArgs args) {
-  CheckOutNotAnInput(args.out, {args.object});
   args.observe.height_min_m = args.heights[0], args.observe.height_max_m = args.heights[1];
   args.observe.distance_min_m = args.distances[0], args.observe.distance_max_m = args.distances[1];
   const ObjectModel object = LoadObjectArg(args.object, args.mass_kg, args.object_file, args.out);
   CreateOutputDir(args.out);
+  const std::string dir = args.out + "/";
+  for (const char* name : {"cloud.ply", "cloud.npy", "views.json"}) ClaimOutput(dir + name, "--out");
   const Scene scene = BuildScene(object, DefaultGripperSpec(), SceneOptions{});
   const Observation o = Observe(scene, args.observe);
-  const std::string dir = args.out + "/";
   WritePly(dir + "cloud.ply", o.points_W, "graspscore observe: object points in W [m]");
   WriteNpy(dir + "cloud.npy", o.points_W);
   nlohmann::json views = nlohmann::json::array();

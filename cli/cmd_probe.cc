@@ -8,6 +8,7 @@
 #include <sstream>
 #include <thread>
 
+#include "analyzer/command_files.h"
 #include "analyzer/error.h"
 #include "analyzer/json_util.h"
 #include "analyzer/object_io.h"
@@ -42,9 +43,6 @@ struct ProbeArgs {
 };
 
 int RunProbe(const ProbeArgs& args) {
-  std::vector<std::string> inputs = args.objects;
-  inputs.insert(inputs.end(), {args.gripper, args.scene, args.params, args.validator_params});
-  CheckOutNotAnInput(args.out, inputs);
   GripperSpec gripper = LoadGripperArg(args.gripper, "");
   if (args.grip_force_N) {
     if (!(*args.grip_force_N > 0))
@@ -93,6 +91,7 @@ int RunProbe(const ProbeArgs& args) {
     std::vector<Grasp> grasps = ProposalGrasps(ProposeGrasps(object, gripper, pp));
     targets.push_back({std::move(scene), std::move(grasps)});
   }
+  ClaimOutput(args.out, "--out");  // every input is read: refuse one of them before the long probe
 
   const bool terminal = StderrIsTerminal();
   std::vector<GraspProbe> probes;

@@ -24,7 +24,6 @@ struct ProposeArgs {
 };
 
 int RunPropose(const ProposeArgs& args) {
-  CheckOutNotAnInput(args.out, {args.object, args.gripper});
   const GripperSpec gripper = LoadGripperArg(args.gripper, "");
   const ObjectModel object = LoadObjectArg(args.object, args.mass_kg, args.object_file, OutputFolder(args.out));
   const Proposal proposal = ProposeGrasps(object, gripper, args.params);
@@ -55,13 +54,13 @@ void AddPropose(CLI::App& app, Runner& run) {
       ->check(RangeCheck(ranges::kMassKg));
   AddObjectFileOptions(cmd, args->object_file);
   cmd->add_option("--count", args->params.count, "number of grasps wanted (default 100)")
-      ->check(CLI::Range(1, 1000000));
+      ->check(RangeCheck(ranges::kProposalCount));
   cmd->add_option("--seed", args->params.seed, "random seed (default 1)")
       ->check(SeedCheck());
   cmd->add_option("--friction", args->params.friction,
                   "pad-object friction coefficient mu; contact normals must lie within atan(mu) "
                   "of the closing line (default 0.5)")
-      ->check(RangeCheck({0.001, 100, false, ""}));
+      ->check(RangeCheck(ranges::kProposerFriction));
   cmd->add_option("--max-samples", args->params.max_surface_samples,
                   "surface points drawn at most (default 20000)")
       ->check(CLI::Range(1, 100000000));

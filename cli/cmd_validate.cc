@@ -36,7 +36,6 @@ struct ValidateArgs {
 };
 
 int RunValidate(const ValidateArgs& args) {
-  CheckOutNotAnInput(args.out, {args.object, args.grasps.path, args.gripper, args.params, args.scene});
   const GripperSpec gripper = LoadGripperArg(args.gripper, "");
   const ObjectModel object = LoadObjectArg(args.object, args.mass_kg, args.object_file, OutputFolder(args.out));
   const std::vector<Grasp> grasps = LoadGraspArg(args.grasps, gripper);
@@ -123,7 +122,7 @@ void AddValidate(CLI::App& app, Runner& run) {
   cmd->add_option("--tests", args->tests, "comma-separated tests: lift, hold, slide, critical (the critical loads), diagonals (critical with the 12 diagonal couples); default lift,hold,slide");
   cmd->add_option("--slide-directions", args->slide_directions,
                   "number K of slide directions θ_k = 2πk/K in the world frame (default 8)")
-      ->check(CLI::Range(1, 3600));
+      ->check(RangeCheck(ranges::kSlideDirections));
   cmd->add_option("--threads", args->threads,
                   "worker threads (default: all cores); results do not depend on it")
       ->check(CLI::Range(1, 1024));

@@ -8,6 +8,7 @@
 #include "analyzer/json_util.h"
 #include "analyzer/numpy_io.h"
 #include "analyzer/object_io.h"
+#include "analyzer/seed.h"
 #include "mjcf/gripper_urdf.h"
 #include "mjcf/urdf.h"
 
@@ -68,10 +69,6 @@ std::optional<TorqueModel> ParseModelArg(const std::string& name) {
   return m;
 }
 
-void CheckOutNotAnInput(const std::string& out, const std::vector<std::string>& inputs) {
-  for (const std::string& in : inputs) CheckNotSameFile(out, in, "--out");
-}
-
 namespace {
 
 // `text` as a double when all of it is one.
@@ -98,9 +95,7 @@ CLI::Validator RangeCheck(const Range& r) {
 CLI::Validator SeedCheck() {
   return CLI::Validator(
       [](std::string& text) -> std::string {
-        const bool digits = !text.empty() && text.size() <= 19 &&
-                            text.find_first_not_of("0123456789") == std::string::npos;
-        if (!digits) return "expected a whole number in [0, 9223372036854775807], got \"" + text + "\"";
+        if (!ParseSeed(text)) return "expected " + SeedRangeText() + ", got \"" + text + "\"";
         return "";
       },
       "seed ≥ 0");

@@ -63,9 +63,6 @@ std::string GripperHelp();
 // --model: "thesis", "table" or "contact"; nullopt for "" (the gripper spec's model).
 std::optional<TorqueModel> ParseModelArg(const std::string& name);
 
-// InputError naming --out when `out` is one of `inputs` (the files a command reads; "" skipped).
-void CheckOutNotAnInput(const std::string& out, const std::vector<std::string>& inputs);
-
 // A CLI11 check that a number lies in `r` (analyzer/ranges.h): a value that is not a number,
 // NaN, ±∞ or out of range fails with the range and the value.
 CLI::Validator RangeCheck(const Range& r);

@@ -9,6 +9,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 
+#include "analyzer/command_files.h"
 #include "analyzer/error.h"
 #include "cli/command.h"
 #include "validator/mpi_batch.h"
@@ -74,5 +75,6 @@ int main(int argc, char** argv) {
     const int code = app.exit(e);
     return code == 0 ? 0 : 2;
   }
+  const CommandFiles files;  // the command's inputs, which no output may overwrite
   return RunCommand(run);
 }

@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "analyzer/com_estimate.h"
+#include "analyzer/command_files.h"
 #include "analyzer/error.h"
 #include "analyzer/gripper.h"
 #include "analyzer/seed.h"
@@ -136,6 +137,7 @@ int LearnedComEstimator::Parameters() const {
 
 LearnedComEstimator LearnedComEstimator::Load(const std::string& path) {
   if (!std::filesystem::is_regular_file(path)) ThrowInput(path, "weights", "no such file");
+  RecordInput(path);
   LearnedComEstimator e;
   try {
     torch::load(e.impl_->net, path);
@@ -146,7 +148,10 @@ LearnedComEstimator LearnedComEstimator::Load(const std::string& path) {
   return e;
 }
 
-void LearnedComEstimator::Save(const std::string& path) const { torch::save(impl_->net, path); }
+void LearnedComEstimator::Save(const std::string& path) const {
+  ClaimOutput(path, "--out");
+  torch::save(impl_->net, path);
+}
 
 Eigen::Vector3d LearnedComEstimator::Estimate(const std::vector<Eigen::Vector3d>& cloud_W,
                                               const std::string& where) const {

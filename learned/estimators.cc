@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
+#include "analyzer/com_error.h"
 #include "analyzer/com_estimate.h"
 #include "analyzer/error.h"
 #include "analyzer/gripper.h"
@@ -53,8 +54,33 @@ Eigen::Vector3d EstimateCom(const std::string& name, const std::vector<Eigen::Ve
   ThrowInput(where, "estimator", "'" + name + "' (trivial, geometric or learned)");
 }
 
-ComEstimateReport EstimateFromCloud(const CloudComArgs& args, const Pose& X_WO_analysis) {
+namespace {
+
+// The views file of a cloud: the pose the object was seen at (checked against the object) and
+// its true CoM when the observation knew it; nullopt when there is none.
+struct SeenObject {
+  Pose X_WO;
+  std::optional<Eigen::Vector3d> true_com_W;
+};
+std::optional<SeenObject> ReadViews(const CloudComArgs& args, const ObjectModel& object) {
+  const fs::path beside = fs::path(args.cloud).parent_path() / "views.json";
+  const std::string views = !args.views.empty() ? args.views : fs::is_regular_file(beside) ? beside.string() : "";
+  if (views.empty()) return std::nullopt;
+  const nlohmann::json v = ReadJsonFile(views);
+  CheckSchema(v, "graspscore.observation/1", views);
+  SeenObject seen;
+  seen.X_WO = PoseFromJson(Require(v, "X_WO", views), views, "X_WO");
+  CheckObservationOfObject(RequiredString(v, "object", views), seen.X_WO, object, views);
+  if (v.contains("true_com_W")) seen.true_com_W = Vec3FromJson(v["true_com_W"], views, "true_com_W");
+  return seen;
+}
+
+}  // namespace
+
+ComEstimateReport EstimateFromCloud(const CloudComArgs& args, const ObjectModel& object) {
   const std::vector<Eigen::Vector3d> cloud = ReadPointCloud(args.cloud);
+  const std::optional<SeenObject> seen = ReadViews(args, object);
+  CheckCloudOnObject(cloud, object, seen ? seen->X_WO : object.X_WO, args.cloud);
   const ComEstimators shipped = args.estimator.empty() || !args.sigma_m ? ShippedComEstimators() : ComEstimators{};
   ComEstimateReport e;
   e.source = args.cloud;
@@ -70,17 +96,11 @@ ComEstimateReport EstimateFromCloud(const CloudComArgs& args, const Pose& X_WO_a
   e.samples = args.samples;
   e.seed = args.seed;
   e.min_probability = args.min_probability;
-  const fs::path beside = fs::path(args.cloud).parent_path() / "views.json";
-  const std::string views = !args.views.empty() ? args.views : fs::is_regular_file(beside) ? beside.string() : "";
-  if (views.empty()) return e;
-  const nlohmann::json v = ReadJsonFile(views);
-  if (v.value("schema", "") != "graspscore.observation/1")
-    ThrowInput(views, "schema", "expected graspscore.observation/1, got " + v.value("schema", std::string("none")));
-  const Pose X_WO_seen = PoseFromJson(v.at("X_WO"), views, "X_WO");
-  const Pose moved = X_WO_analysis * X_WO_seen.inverse();
+  if (!seen) return e;
+  const Pose moved = object.X_WO * seen->X_WO.inverse();
   e.com_W = moved * e.com_W;
   e.X_W_cloud = moved;
-  if (v.contains("true_com_W")) e.true_com_W = moved * Vec3FromJson(v["true_com_W"], views, "true_com_W");
+  if (seen->true_com_W) e.true_com_W = moved * *seen->true_com_W;
   return e;
 }
 

@@ -57,7 +57,9 @@ struct CloudComArgs {
 
 // Estimates the CoM from the cloud. When a views file is there, the cloud's W is that of the
 // object at the views' X_WO: the estimate (and the views' true CoM) are moved with the object to
-// X_WO_analysis, where the analysis has it.
-ComEstimateReport EstimateFromCloud(const CloudComArgs& args, const Pose& X_WO_analysis);
+// object.X_WO, where the analysis has it. The views file must be of this object resting on the
+// table (CheckObservationOfObject) and the cloud on it as seen (CheckCloudOnObject): InputError
+// naming the file, the field and the value otherwise.
+ComEstimateReport EstimateFromCloud(const CloudComArgs& args, const ObjectModel& object);
 
 }  // namespace graspscore

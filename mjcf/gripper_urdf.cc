@@ -7,6 +7,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "analyzer/command_files.h"
 #include "analyzer/error.h"
 #include "analyzer/json_util.h"
 #include "analyzer/object_io.h"
@@ -454,9 +455,12 @@ GripperSpec LoadGripper(const std::string& arg) {
 std::string WriteGripperFiles(const GripperSpec& spec, const std::string& dir) {
   CreateOutputDir(dir);
   nlohmann::json j = GripperSpecToJson(spec);
-  for (const auto& [name, text] : spec.mjcf_files) WriteFileAtomically((std::filesystem::path(dir) / name).string(), text);
+  const auto in_dir = [&](const std::string& name) { return (std::filesystem::path(dir) / name).string(); };
+  const std::string path = in_dir(SafeName(spec.name) + "_gripper.json");
+  ClaimOutput(path, "--out");  // all of them before any is written: an input is refused, nothing left half-written
+  for (const auto& [name, text] : spec.mjcf_files) ClaimOutput(in_dir(name), "--out");
+  for (const auto& [name, text] : spec.mjcf_files) WriteFileAtomically(in_dir(name), text);
   j["mjcf"] = std::filesystem::path(spec.mjcf).filename().string();
-  const std::string path = (std::filesystem::path(dir) / (SafeName(spec.name) + "_gripper.json")).string();
   WriteJsonFile(path, j);
   return path;
 }

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
+#include "analyzer/command_files.h"
 #include "analyzer/error.h"
 #include "analyzer/json_util.h"
 
@@ -76,6 +77,9 @@ PipelineResult RunPipeline(const ObjectModel& object, const PipelineOptions& o, 
   CreateOutputDir(out_dir);
   const fs::path dir(out_dir);
   const auto path = [&](const char* name) { return (dir / name).string(); };
+  // The folder's files are this run's (a resumed run reads them back); none may be an input.
+  for (const char* name : {"grasps.json", "analysis.json", "rollouts.jsonl", "limits.json"})
+    ClaimOutput(path(name), "--out");
   const auto log = [&](const std::string& s) {
     if (o.log) o.log(s);
   };

@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <unordered_set>
 
+#include "analyzer/command_files.h"
 #include "analyzer/error.h"
 
 namespace graspscore {
@@ -62,6 +63,7 @@ void WritePng(const std::string& path, const Image& image) {
     throw std::logic_error("WritePng: image of " + std::to_string(image.width) + "x" +
                            std::to_string(image.height) + " has " +
                            std::to_string(image.rgb.size()) + " bytes");
+  ClaimOutput(path, "--out");
   FilePtr file(std::fopen(path.c_str(), "wb"));
   if (!file) ThrowInput(path, "", std::string("cannot write the image: ") + std::strerror(errno));
   std::string error;
@@ -93,6 +95,7 @@ void WritePng(const std::string& path, const Image& image) {
 }
 
 Image ReadPng(const std::string& path) {
+  RecordInput(path);
   FilePtr file(std::fopen(path.c_str(), "rb"));
   if (!file) ThrowInput(path, "", std::string("cannot open the image: ") + std::strerror(errno));
   unsigned char signature[8] = {};

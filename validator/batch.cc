@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "analyzer/command_files.h"
 #include "analyzer/error.h"
 #include "analyzer/json_util.h"
 #include "analyzer/parallel.h"
@@ -232,22 +233,73 @@ BatchSummary RunBatch(const Scene& scene, const ValidatorParams& params,
   return summary;
 }
 
-nlohmann::json RolloutsHeader(const Scene& scene) {
+nlohmann::json RolloutsHeader(const Scene& scene, const ValidatorParams& params, std::uint64_t seed) {
+  const GripperSpec& g = scene.gripper;
   return {{"schema", "graspscore.rollout/1"},
           {"object", scene.object.name},
           {"pad_model", PadModelName(scene.options.pad.model)},
           {"mass_properties", MassSourceName(scene.object.mass_source)},
-          {"settle", SettleToJson(scene.settle)}};
+          {"settle", SettleToJson(scene.settle)},
+          {"gripper", {{"name", g.name}, {"grip_force_N", g.grip_force_N}, {"max_opening_m", g.max_opening_m}}},
+          {"protocol",
+           {{"validator", ValidatorParamsToJson(params)}, {"scene", SceneOptionsToJson(scene.options)}, {"seed", seed}}}};
+}
+
+namespace {
+
+// The header fields a resumed file must share with the run resuming it.
+constexpr const char* kResumeFields[] = {"object", "pad_model", "mass_properties", "gripper", "protocol"};
+
+// InputError naming the first field of `was` (a file's header) that differs from `now`.
+void CheckSameHeader(const nlohmann::json& was, const nlohmann::json& now, const std::string& where) {
+  for (const char* key : kResumeFields) {
+    if (!was.contains(key))
+      ThrowInput(where, key, "missing in this header (a file written before headers named it, now " + Shown(now[key]) +
+                                 "): its rollouts cannot be checked against this run; write a new file");
+    if (was[key] == now[key]) continue;
+    std::string field = key;
+    nlohmann::json a = was[key], b = now[key];
+    for (const nlohmann::json& op : nlohmann::json::diff(was[key], now[key])) {  // the first differing leaf
+      const nlohmann::json::json_pointer at(op.at("path").get<std::string>());
+      field += at.to_string();
+      a = was[key].contains(at) ? was[key][at] : nlohmann::json("missing");
+      b = now[key].contains(at) ? now[key][at] : nlohmann::json("missing");
+      break;
+    }
+    ThrowInput(where, field, "the file's rollouts were run with " + Shown(a) + ", this run has " + Shown(b) +
+                                 ": resume only the same run, or write a new file");
+  }
+}
+
+}  // namespace
+
+std::set<std::string> ResumeKeys(const std::string& path, const nlohmann::json& header) {
+  ClaimOutput(path, "--out");
+  std::set<std::string> keys;
+  if (!std::filesystem::exists(path)) return keys;
+  bool headed = false;
+  ForEachJsonLine(path, PartialLine::kRemoveFromFile, [&](const nlohmann::json& j, int, const std::string& where) {
+    if (!headed) {
+      if (!j.contains("schema") || j.contains("grasp_id"))
+        ThrowInput(where, "schema", "no header line before the records: its rollouts cannot be checked against this run");
+      CheckSameHeader(j, header, where);
+      headed = true;
+      return;
+    }
+    if (auto key = KeyOfLine(j, where)) keys.insert(*key);
+  });
+  return keys;
 }
 
 BatchSummary RunBatchToFile(const Scene& scene, const ValidatorParams& params,
                             const std::vector<Grasp>& grasps, BatchOptions options,
                             const std::string& path, bool resume,
                             const std::function<void(const RolloutResult&)>& also) {
+  const nlohmann::json header = RolloutsHeader(scene, params, options.seed);
   const bool append = resume && std::filesystem::exists(path);
-  if (append) options.skip = ReadDoneKeys(path);
+  if (append) options.skip = ResumeKeys(path, header);
   JsonLinesWriter writer(path, append);
-  if (!append || std::filesystem::file_size(path) == 0) writer.Write(RolloutsHeader(scene));
+  if (!append || std::filesystem::file_size(path) == 0) writer.Write(header);
   const RecordContext context{scene.object.name, PadModelName(scene.options.pad.model), options.seed};
   return RunBatch(scene, params, grasps, options, [&](const RolloutResult& r) {
     writer.Write(RolloutToJson(r, context));

@@ -86,9 +86,16 @@ std::vector<RolloutRecord> RolloutRecords(const std::vector<RolloutResult>& resu
 // InputErrors naming the file and line. A missing file gives an empty set.
 std::set<std::string> ReadDoneKeys(const std::string& path);
 
+// The header line of a rollouts file: schema, object, pad model, mass properties, how the object
+// settled, the gripper (name, grip force, opening) and the protocol its records were run under
+// (validator parameters, scene options, seed).
+nlohmann::json RolloutsHeader(const Scene& scene, const ValidatorParams& params, std::uint64_t seed);
 
-// The header line of a rollouts file: schema, object, pad model, how the object settled.
-nlohmann::json RolloutsHeader(const Scene& scene);
+// For resuming into `path`: claims it as the command's output (analyzer/command_files.h), checks
+// that its header line has `header`'s object, pad model, mass properties, gripper and protocol
+// (InputError naming the file, the field and both values otherwise, or when there is no header)
+// and returns ReadDoneKeys. A missing or empty file gives an empty set.
+std::set<std::string> ResumeKeys(const std::string& path, const nlohmann::json& header);
 
 // Runs the batch into a rollouts file: a header line (schema, object, pad model, how the
 // object settled) when the file is new or empty, then every record as it finishes. With

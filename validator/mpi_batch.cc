@@ -42,10 +42,10 @@ std::string ReceiveText(int source) {
 }
 
 // Rank 0's RecordKeys of the file, on every rank.
-std::set<std::string> SharedDoneKeys(const std::string& path, bool resume) {
+std::set<std::string> SharedDoneKeys(const std::string& path, bool resume, const nlohmann::json& header) {
   std::string joined;
   if (g_rank == 0 && resume && std::filesystem::exists(path))
-    for (const std::string& k : ReadDoneKeys(path)) joined += k + '\n';
+    for (const std::string& k : ResumeKeys(path, header)) joined += k + '\n';
   long long n = static_cast<long long>(joined.size());
   MPI_Bcast(&n, 1, MPI_LONG_LONG, 0, MPI_COMM_WORLD);
   joined.resize(static_cast<size_t>(n));
@@ -160,7 +160,8 @@ BatchSummary RunBatchToFileOnRanks(const Scene& scene, const ValidatorParams& pa
       if (also) also(RolloutToJson(r, context));
     });
   }
-  options.skip = SharedDoneKeys(path, resume);
+  const nlohmann::json header = RolloutsHeader(scene, params, options.seed);
+  options.skip = SharedDoneKeys(path, resume, header);
   options.progress = nullptr;
   BatchSummary summary;
   const auto run_mine = [&](const Emit& emit) { summary = RunMine(scene, params, Mine(grasps), options, emit); };
@@ -170,7 +171,7 @@ BatchSummary RunBatchToFileOnRanks(const Scene& scene, const ValidatorParams& pa
   }
   const bool append = resume && std::filesystem::exists(path);
   JsonLinesWriter writer(path, append);
-  if (!append || std::filesystem::file_size(path) == 0) writer.Write(RolloutsHeader(scene));
+  if (!append || std::filesystem::file_size(path) == 0) writer.Write(header);
   std::int64_t written = 0;
   RunOnRanks(grasps.size(), run_mine, [&](const std::string& lines) {
     std::istringstream in(lines);

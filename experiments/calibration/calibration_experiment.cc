@@ -243,13 +243,6 @@ nlohmann::json PerGraspRatio(const CalibrationData& data, const Limits& limits) 
   return j;
 }
 
-void WriteText(const fs::path& path, const std::string& text) {
-  std::FILE* f = std::fopen(path.string().c_str(), "wb");
-  if (f == nullptr) ThrowInput(path.string(), "", "cannot open for writing");
-  const bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size();
-  if (std::fclose(f) != 0 || !ok) ThrowInput(path.string(), "", "write failed");
-}
-
 }  // namespace
 
 std::vector<std::string> ResolveObjects(const std::vector<std::string>& given) {
@@ -364,7 +357,7 @@ nlohmann::json RunCalibrationExperiment(const CalibrationExperimentOptions& o) {
       {"rollouts_run_now", rollouts_now},
       {"rollouts_wall_s", rollouts_wall_s}};
   WriteJsonFile((dir / "calibration.json").string(), result);
-  WriteText(dir / "calibration.md", CalibrationMarkdown(result));
+  WriteFileAtomically((dir / "calibration.md").string(), CalibrationMarkdown(result));
   return result;
 }
 

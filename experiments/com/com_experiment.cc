@@ -12,6 +12,7 @@
 
 #include "analyzer/com_error.h"
 #include "analyzer/com_estimate.h"
+#include "analyzer/command_files.h"
 #include "analyzer/error.h"
 #include "analyzer/gripper.h"
 #include "analyzer/json_util.h"
@@ -126,6 +127,7 @@ void WriteSamples(const std::vector<ComNetSample>& samples, const nlohmann::json
 // The clouds of an earlier run with the same settings, or none.
 std::vector<ComNetSample> ReadSamples(const nlohmann::json& settings, const std::string& dir) {
   const std::string json = dir + "/com_samples.json", npy = dir + "/com_samples.npy";
+  for (const std::string& f : {json, npy}) ClaimOutput(f, "--out");  // the experiment's own cache
   if (!fs::is_regular_file(json) || !fs::is_regular_file(npy)) return {};
   const nlohmann::json j = ReadJsonFile(json);
   if (j.value("settings", nlohmann::json()) != settings) return {};

@@ -9,6 +9,7 @@
 
 #include "analyzer/error.h"
 #include "analyzer/json_util.h"
+#include "tests/analyzer/bar_test_util.h"
 #include "tests/analyzer/test_util.h"
 
 namespace graspscore {
@@ -40,6 +41,19 @@ GripperSpec Spec() {
 
 Grasp At(const std::string& id, const Pose& X_OG) { return Grasp{id, X_OG, 0.04, 0.0, std::nullopt}; }
 
+// A 1 kg bar, 0.40 × 0.03 × 0.03 m along x with its CoM at O, resting on the table.
+ObjectModel Bar() { return testing::Bar(0.40); }
+
+// From above, closing across the bar along y, `x_m` along it from its CoM.
+Grasp FromAbove(const std::string& id, double x_m) {
+  Pose X = Pose::Identity();
+  X.linear().col(0) = -Eigen::Vector3d::UnitZ();  // approach down
+  X.linear().col(1) = Eigen::Vector3d::UnitY();   // closing across the bar
+  X.linear().col(2) = X.linear().col(0).cross(X.linear().col(1));
+  X.translation() = Eigen::Vector3d(x_m, 0, 0);
+  return At(id, X);
+}
+
 TEST(GraspAngleDistance, TreatsFingerSwapAsTheSameGrasp) {
   const Eigen::Matrix3d R = MakePose({1, 2, 3}, 0.7, {0, 0, 0}).linear();
   const Eigen::Matrix3d flip = Eigen::AngleAxisd(kPi, Eigen::Vector3d::UnitX()).toRotationMatrix();
@@ -66,12 +80,11 @@ TEST(ClusterGrasps, GroupsNearbyPosesAndSeparatesFarOnes) {
 }
 
 TEST(AnalyzeGrasps, RanksClusterRepresentativesByMarginAndCapsRecommendations) {
-  const ObjectModel obj = PointObject();
-  // Level grasps (G ∥ O), offset along x_O: lift torque about y grows with the offset.
+  const ObjectModel obj = Bar();
+  // Grasps across the bar, offset along it: the lift torque about the closing axis y grows with the offset.
   std::vector<Grasp> grasps;
   const double offsets[] = {0.15, 0.0, 0.05, 0.005, 0.10};
-  for (int i = 0; i < 5; ++i)
-    grasps.push_back(At("g" + std::to_string(i), MakePose({0, 0, 1}, 0, {-offsets[i], 0, 0})));
+  for (int i = 0; i < 5; ++i) grasps.push_back(FromAbove("g" + std::to_string(i), -offsets[i]));
   const Analysis a = AnalyzeGrasps(obj, Spec(), grasps, AnalysisOptions{});
   // g1 (0) and g3 (0.005) share a cluster; g1 is its best member.
   EXPECT_EQ(a.grasps[1].cluster, a.grasps[3].cluster);
@@ -87,6 +100,22 @@ TEST(AnalyzeGrasps, RanksClusterRepresentativesByMarginAndCapsRecommendations) {
   EXPECT_NEAR(a.grasps[2].lift.margin, 0.05 * 9.81 / 0.2, 1e-12);
   EXPECT_FALSE(a.grasps[2].lift.stable);
   EXPECT_TRUE(a.grasps[1].lift.stable);
+}
+
+// A grasp whose pads meet nothing is never ranked nor recommended, however small its margin (its
+// load is computed about G's origin, as if it held the object there).
+TEST(AnalyzeGrasps, AGraspWhoseContactsWereNotFoundIsNeverRecommended) {
+  const ObjectModel obj = Bar();
+  Grasp above = FromAbove("above", 0.0);
+  above.X_OG.translation().z() = 0.5;  // half a metre over the bar's CoM: nothing between the pads
+  const Analysis a = AnalyzeGrasps(obj, Spec(), {above, FromAbove("held", 0.05)}, AnalysisOptions{});
+  EXPECT_FALSE(a.grasps[0].contacts.found);
+  EXPECT_LT(a.grasps[0].lift.margin, a.grasps[1].lift.margin);  // it would rank first
+  EXPECT_EQ(a.grasps[0].rank_lift, 0);
+  EXPECT_FALSE(a.grasps[0].recommended_lift);
+  EXPECT_FALSE(a.grasps[0].recommended_slide);
+  EXPECT_TRUE(a.grasps[1].contacts.found);
+  EXPECT_EQ(a.grasps[1].rank_lift, 1);
 }
 
 TEST(AnalyzeGrasps, IsDeterministic) {

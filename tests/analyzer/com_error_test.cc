@@ -8,24 +8,14 @@
 #include "analyzer/error.h"
 #include "analyzer/json_util.h"
 #include "analyzer/object_io.h"
+#include "tests/analyzer/bar_test_util.h"
 #include "tests/analyzer/test_util.h"
 
 namespace graspscore {
 namespace {
 
 // A 1 kg bar, 0.30 × 0.03 × 0.03 m, along x, resting on the table.
-ObjectModel Bar() {
-  ObjectModel o;
-  o.name = "bar";
-  Part p;
-  p.name = "bar";
-  p.shape = Shape::kBox;
-  p.size_m = Eigen::Vector3d(0.15, 0.015, 0.015);
-  p.density_kgm3 = 1000;
-  o.parts = {p};
-  FinishObject(o, 1.0, "bar");
-  return o;
-}
+ObjectModel Bar() { return testing::Bar(0.30); }
 
 // Constant limits: about the closing axis 0.2 N·m, which the bar's weight reaches 20.4 mm from its CoM.
 GripperSpec Gripper() {
@@ -128,6 +118,53 @@ TEST(ComError, AbsurdEstimatesAreInputErrorsNamingTheOption) {
   e = AtTheTrueCom(bar, 0.005);
   e.samples = 0;
   EXPECT_NE(testing::ErrorOf([&] { AnalyzeWithEstimatedCom(bar, Gripper(), kGrasps, {}, e); }).find("com-samples"),
+            std::string::npos);
+}
+
+// The bar is 0.30 × 0.03 × 0.03 m with its CoM 15 mm above the table: a CoM 40 mm beyond its end
+// is kept (the margin is 50 mm), 60 mm beyond or under the table is refused naming where it is.
+TEST(ComError, ACoMOffTheObjectOrUnderTheTableIsRefused) {
+  const ObjectModel bar = Bar();
+  const Eigen::Vector3d c = bar.X_WO * bar.props_O.com_m;
+  const auto error_at = [&](const Eigen::Vector3d& d) {
+    ComEstimateReport e = AtTheTrueCom(bar, 0.0);
+    e.com_W = c + d;
+    return testing::ErrorOf([&] { AnalyzeWithEstimatedCom(bar, Gripper(), kGrasps, {}, e); });
+  };
+  EXPECT_EQ(error_at({0.15 + 0.04, 0, 0}), "");
+  EXPECT_NE(error_at({0.15 + 0.06, 0, 0}).find("lies outside bar"), std::string::npos);
+  EXPECT_NE(error_at({0, 0, -0.04}).find("under the table"), std::string::npos);
+  const std::string high = error_at({0, 0, 3.0});  // a cloud seen 5 m up put it at z = 3.19 m
+  EXPECT_NE(high.find("3015.0 mm in W lies outside bar"), std::string::npos) << high;
+}
+
+// A cloud is used only when it has enough points, none under the table, and nearly all on the
+// object as it was seen; an observation only when it names the object and rests it on the table.
+TEST(ComError, CloudsAndObservationsAreCheckedAgainstTheObject) {
+  const ObjectModel bar = Bar();
+  std::vector<Eigen::Vector3d> cloud;
+  for (int i = 0; i < 40; ++i) cloud.push_back(bar.X_WO * Eigen::Vector3d(-0.14 + 0.007 * i, 0, 0.015));
+  EXPECT_EQ(testing::ErrorOf([&] { CheckCloudOnObject(cloud, bar, bar.X_WO, "c.ply"); }), "");
+  const std::vector<Eigen::Vector3d> few(cloud.begin(), cloud.begin() + 19);
+  EXPECT_NE(testing::ErrorOf([&] { CheckCloudOnObject(few, bar, bar.X_WO, "c.ply"); }).find("c.ply: points: 19"),
+            std::string::npos);
+  std::vector<Eigen::Vector3d> stray = cloud;
+  stray[0].x() += 1.0;  // one of 40 off the object: tolerated
+  EXPECT_EQ(testing::ErrorOf([&] { CheckCloudOnObject(stray, bar, bar.X_WO, "c.ply"); }), "");
+  for (int i = 1; i < 3; ++i) stray[static_cast<std::size_t>(i)].x() += 1.0;  // 3 of 40: not
+  EXPECT_NE(testing::ErrorOf([&] { CheckCloudOnObject(stray, bar, bar.X_WO, "c.ply"); }).find("3 of 40"), std::string::npos);
+  std::vector<Eigen::Vector3d> under = cloud;
+  under[5].z() = -0.02;
+  EXPECT_NE(testing::ErrorOf([&] { CheckCloudOnObject(under, bar, bar.X_WO, "c.ply"); }).find("point 5"), std::string::npos);
+  Pose far = bar.X_WO;
+  far.translation().x() += 9.0;
+  EXPECT_NE(testing::ErrorOf([&] { CheckCloudOnObject(cloud, bar, far, "c.ply"); }).find("lie outside bar"), std::string::npos);
+  EXPECT_EQ(testing::ErrorOf([&] { CheckObservationOfObject("bar", far, bar, "v.json"); }), "");
+  EXPECT_NE(testing::ErrorOf([&] { CheckObservationOfObject("can", bar.X_WO, bar, "v.json"); }).find("v.json: object"),
+            std::string::npos);
+  Pose lifted = bar.X_WO;
+  lifted.translation().z() += 0.5;
+  EXPECT_NE(testing::ErrorOf([&] { CheckObservationOfObject("bar", lifted, bar, "v.json"); }).find("v.json: X_WO"),
             std::string::npos);
 }
 

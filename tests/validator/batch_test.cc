@@ -139,6 +139,39 @@ TEST_F(HammerBatchTest, ResumeAfterAKilledRunGivesTheSameFile) {
   EXPECT_EQ(ReadRollouts(full).size(), 12u);
 }
 
+// Resuming checks the file's header against the run: another object, pad model, gripper or
+// protocol is refused naming the field and both values; the same run gets its keys.
+TEST_F(HammerBatchTest, ResumeKeysRefuseAnotherRunsHeader) {
+  const auto dir = testing::TempDir("validator_resume_header");
+  const nlohmann::json header = RolloutsHeader(*scene_, ValidatorParams{}, 0);
+  EXPECT_EQ(header["object"], "hammer");
+  EXPECT_EQ(header["gripper"]["name"], "fetch");
+  const std::string path = testing::WriteText(
+      dir / "r.jsonl", header.dump() + "\n{\"grasp_id\": \"h0\", \"test\": \"lift\", \"object\": \"hammer\"}\n");
+  EXPECT_EQ(ResumeKeys(path, header).size(), 1u);
+  const auto refused = [&](const std::string& pointer, const nlohmann::json& value) {
+    nlohmann::json other = header;
+    other[nlohmann::json::json_pointer(pointer)] = value;
+    return testing::ErrorOf([&] { ResumeKeys(path, other); });
+  };
+  std::string e = refused("/object", "can");
+  EXPECT_NE(e.find("object: the file's rollouts were run with \"hammer\", this run has \"can\""), std::string::npos) << e;
+  e = refused("/pad_model", "box");
+  EXPECT_NE(e.find("\"dome\""), std::string::npos) << e;
+  e = refused("/gripper/name", "panda");
+  EXPECT_NE(e.find("gripper/name"), std::string::npos) << e;
+  e = refused("/protocol/validator/lift_height_m", 0.5);
+  EXPECT_NE(e.find("protocol/validator/lift_height_m"), std::string::npos) << e;
+  EXPECT_NE(e.find("0.5"), std::string::npos) << e;
+  // A file written before headers named the gripper and protocol cannot be checked.
+  nlohmann::json old = header;
+  old.erase("protocol");
+  const std::string before = testing::WriteText(dir / "old.jsonl", old.dump() + "\n");
+  e = testing::ErrorOf([&] { ResumeKeys(before, header); });
+  EXPECT_NE(e.find("protocol: missing"), std::string::npos) << e;
+  EXPECT_TRUE(ResumeKeys((dir / "absent.jsonl").string(), header).empty());
+}
+
 TEST(RecordTest, KeysAndJsonFields) {
   RolloutResult r;
   r.grasp_id = "g1";

@@ -1,0 +1,48 @@
+// Running the graspscore command in the end-to-end tests.
+#pragma once
+
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+namespace graspscore::testing {
+
+struct Result {
+  int code;
+  std::string output;  // stdout and stderr together
+};
+
+// Runs the graspscore command with `args` (after the shell commands `before`, e.g. a ulimit).
+inline Result RunCli(const std::string& args, const std::string& before = "") {
+  const std::string cmd = before + std::string(GRASPSCORE_EXE) + " " + args + " 2>&1";
+  FILE* pipe = popen(cmd.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf{};
+  while (pipe != nullptr && fgets(buf.data(), buf.size(), pipe) != nullptr) out += buf.data();
+  const int status = pipe != nullptr ? pclose(pipe) : -1;
+  return {WEXITSTATUS(status), out};
+}
+
+inline std::filesystem::path Dir(const std::string& name) {
+  auto d = std::filesystem::temp_directory_path() / ("graspscore_cli_" + name);
+  std::filesystem::remove_all(d);
+  std::filesystem::create_directories(d);
+  return d;
+}
+
+inline std::string Write(const std::filesystem::path& p, const std::string& text) {
+  std::ofstream(p) << text;
+  return p.string();
+}
+
+// The whole of a file ("" when it cannot be read).
+inline std::string Slurp(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+}  // namespace graspscore::testing
