@@ -7,8 +7,10 @@
 
 #include "analyzer/analysis.h"
 #include "analyzer/calibrate_files.h"
+#include "analyzer/command_files.h"
 #include "analyzer/error.h"
 #include "analyzer/json_util.h"
+#include "analyzer/ranges.h"
 #include "analyzer/torque.h"
 #include "python/convert.h"
 
@@ -40,27 +42,30 @@ py::array_t<double> PerGrasp3(const Analysis& a, F f) {
   return RowsToArray(rows);
 }
 
-Analysis Analyze(const ObjectModel& object, const py::array& poses, const std::vector<double>& widths,
+Analysis Analyze(const ObjectModel& object, const py::object& poses, const std::vector<double>& widths,
                  const std::vector<std::string>& ids, const std::optional<GripperSpec>& gripper,
                  const std::optional<std::string>& model, double table_friction, int slide_directions,
                  bool per_direction) {
-  const std::vector<Grasp> grasps = GraspsFrom(poses, widths, ids);
+  const GripperSpec g = gripper ? *gripper : DefaultGripperSpec();
+  const std::vector<Grasp> grasps = GraspsFrom(poses, widths, ids, g);
+  CheckSlideDirections(slide_directions);
+  CheckRange(table_friction, ranges::kFriction, "table_friction", "");
   AnalysisOptions o;
   o.table_friction = table_friction;
   o.slide_directions = slide_directions;
   o.per_direction = per_direction;
   o.model = ModelOf(model);
-  const GripperSpec g = gripper ? *gripper : DefaultGripperSpec();
   py::gil_scoped_release release;
   return AnalyzeGrasps(object, g, grasps, o);
 }
 
 // Seconds AnalyzeGrasps itself takes on these poses (the overhead benchmark's reference).
-double AnalyzeSeconds(const ObjectModel& object, const py::array& poses, int slide_directions) {
-  const std::vector<Grasp> grasps = GraspsFrom(poses, {}, {});
+double AnalyzeSeconds(const ObjectModel& object, const py::object& poses, int slide_directions) {
+  const GripperSpec g = DefaultGripperSpec();
+  const std::vector<Grasp> grasps = GraspsFrom(poses, {}, {}, g);
+  CheckSlideDirections(slide_directions);
   AnalysisOptions o;
   o.slide_directions = slide_directions;
-  const GripperSpec g = DefaultGripperSpec();
   py::gil_scoped_release release;
   const auto t0 = std::chrono::steady_clock::now();
   const Analysis a = AnalyzeGrasps(object, g, grasps, o);
@@ -72,6 +77,7 @@ double AnalyzeSeconds(const ObjectModel& object, const py::array& poses, int sli
 py::object Calibrate(const std::vector<std::string>& analyses, const std::vector<std::string>& rollouts,
                      const std::optional<std::string>& model, const std::string& prior, int folds, int bootstrap,
                      double recall_floor, bool exclude_slipped, const std::optional<std::string>& out) {
+  const CommandFiles files;  // the files read are inputs that `out` may not be
   CalibrateFilesOptions o;
   o.analyses = analyses;
   o.rollouts = rollouts;
@@ -86,11 +92,7 @@ py::object Calibrate(const std::vector<std::string>& analyses, const std::vector
     py::gil_scoped_release release;
     r = CalibrateFiles(o);
   }
-  if (out) {
-    for (const auto& in : {analyses, rollouts})
-      for (const std::string& f : in) CheckNotSameFile(*out, f, "out");
-    WriteJsonFile(*out, r.limits);
-  }
+  if (out) WriteJsonFile(*out, r.limits, "out");
   return ToPython(r.limits);
 }
 

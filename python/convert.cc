@@ -3,8 +3,11 @@
 #include <cmath>
 #include <cstdio>
 
+#include "analyzer/command_files.h"
 #include "analyzer/error.h"
 #include "analyzer/json_util.h"
+#include "analyzer/ranges.h"
+#include "analyzer/seed.h"
 
 namespace graspscore::python {
 
@@ -12,14 +15,20 @@ py::object ToPython(const nlohmann::json& j) {
   return py::module_::import("json").attr("loads")(j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
 }
 
-nlohmann::json FromPython(const py::handle& o) {
-  return nlohmann::json::parse(py::module_::import("json").attr("dumps")(o).cast<std::string>());
+nlohmann::json FromPython(const py::handle& o, const std::string& what) {
+  std::string text;
+  try {
+    text = py::module_::import("json").attr("dumps")(o, py::arg("allow_nan") = false).cast<std::string>();
+  } catch (const py::error_already_set& e) {  // NaN or ±inf, or not JSON at all
+    ThrowInput(what, "", std::string("expected finite numbers, strings, lists and dicts: ") + e.what());
+  }
+  return nlohmann::json::parse(text);
 }
 
-std::vector<Pose> PosesFromArray(const py::array& poses, const std::string& what) {
+std::vector<Pose> PosesFromArray(const py::object& poses, const std::string& what) {
   const auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(poses);
   if (!a || a.ndim() != 3 || a.shape(1) != 4 || a.shape(2) != 4)
-    ThrowInput(what, "", "expected an (N, 4, 4) array of poses");
+    ThrowInput(what, "", "expected an (N, 4, 4) array of poses (a NumPy array or nested lists of numbers)");
   const auto v = a.unchecked<3>();
   std::vector<Pose> out(static_cast<size_t>(a.shape(0)));
   for (py::ssize_t n = 0; n < a.shape(0); ++n) {
@@ -56,8 +65,8 @@ py::array_t<double> RowsToArray(const std::vector<Eigen::Vector3d>& rows) {
   return a;
 }
 
-std::vector<Grasp> GraspsFrom(const py::array& poses_OG, const std::vector<double>& widths,
-                              const std::vector<std::string>& ids) {
+std::vector<Grasp> GraspsFrom(const py::object& poses_OG, const std::vector<double>& widths,
+                              const std::vector<std::string>& ids, const GripperSpec& gripper) {
   const std::vector<Pose> poses = PosesFromArray(poses_OG, "poses");
   if (!widths.empty() && widths.size() != poses.size())
     ThrowInput("widths", "", "expected " + std::to_string(poses.size()) + " widths, got " + std::to_string(widths.size()));
@@ -69,10 +78,29 @@ std::vector<Grasp> GraspsFrom(const py::array& poses_OG, const std::vector<doubl
     grasps[i].id = ids.empty() ? "g" + std::string(n.size() < 4 ? 4 - n.size() : 0, '0') + n : ids[i];
     grasps[i].X_OG = poses[i];
     grasps[i].width_m = widths.empty() ? 0.0 : widths[i];
-    if (!std::isfinite(grasps[i].width_m) || grasps[i].width_m < 0 || grasps[i].width_m > 10)
-      ThrowInput("widths[" + std::to_string(i) + "]", "", "must be in [0, 10] m, got " + FormatNumber(grasps[i].width_m));
+    CheckGraspWidth(grasps[i].width_m, &gripper, "widths[" + std::to_string(i) + "]", "");
+    CheckGraspTranslation(grasps[i].X_OG, "poses", "[" + std::to_string(i) + "]");
   }
+  if (const auto i = FirstRepeatedId(grasps))
+    ThrowInput("ids[" + std::to_string(*i) + "]", "", "duplicate id \"" + grasps[*i].id + "\"");
   return grasps;
+}
+
+std::uint64_t SeedFrom(const py::handle& seed, const std::string& what) {
+  const bool whole = py::isinstance<py::int_>(seed) && !py::isinstance<py::bool_>(seed);
+  const std::optional<std::uint64_t> value = whole ? ParseSeed(py::str(seed).cast<std::string>()) : std::nullopt;
+  if (!value) ThrowInput(what, "", "expected " + SeedRangeText() + ", got " + py::repr(seed).cast<std::string>());
+  return *value;
+}
+
+void CheckSlideDirections(int slide_directions) {
+  CheckRange(slide_directions, ranges::kSlideDirections, "slide_directions", "");
+}
+
+void RecordInputs(const ObjectModel& object, const std::optional<GripperSpec>& gripper) {
+  for (const std::string& f : object.files) RecordInput(f);
+  if (gripper)
+    for (const std::string& f : gripper->files) RecordInput(f);
 }
 
 }  // namespace graspscore::python

@@ -3,10 +3,12 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include "analyzer/command_files.h"
 #include "analyzer/error.h"
 #include "analyzer/gripper.h"
 #include "analyzer/object_io.h"
 #include "analyzer/proposer.h"
+#include "analyzer/ranges.h"
 #include "analyzer/torque.h"
 #include "mjcf/gripper_urdf.h"
 #include "mjcf/urdf.h"
@@ -20,17 +22,20 @@ py::array_t<double> Matrix(const Pose& X) { return PosesToArray({X}).squeeze(); 
 py::array_t<double> Vector(const Eigen::Vector3d& v) { return RowsToArray({v}).squeeze(); }
 
 GripperSpec LoadGripperWithLimits(const std::optional<std::string>& spec, const std::optional<std::string>& limits) {
+  const CommandFiles files;
   GripperSpec g = LoadGripper(spec ? *spec : "");
   if (limits) ApplyLimits(*limits, g);
+  g.files = RecordedInputs();  // what a later call's outputs may not overwrite
   return g;
 }
 
 py::dict Propose(const ObjectModel& object, const std::optional<GripperSpec>& gripper, int count,
-                 std::uint64_t seed, double friction) {
+                 const py::object& seed, double friction) {
   const GripperSpec g = gripper ? *gripper : DefaultGripperSpec();
   ProposerParams pp;
-  pp.count = count;
-  pp.seed = seed;
+  pp.count = static_cast<int>(CheckRange(count, ranges::kProposalCount, "count", ""));
+  pp.seed = SeedFrom(seed, "seed");
+  CheckRange(friction, ranges::kProposerFriction, "friction", "");
   pp.friction = friction;
   Proposal proposal;
   {
@@ -78,8 +83,10 @@ void AddObjects(py::module_& m) {
       [](const std::string& spec, std::optional<double> mass_kg, const std::string& mass_properties) {
         if (mass_properties != "file" && mass_properties != "geometry")
           ThrowInput("mass_properties", "", "expected \"file\" or \"geometry\", got \"" + mass_properties + "\"");
+        const CommandFiles files;
         ObjectModel o = LoadAnyObject(spec, mass_kg);
         if (mass_properties == "geometry") UseGeometryMassProperties(o);
+        o.files = RecordedInputs();  // what a later call's outputs may not overwrite
         return o;
       },
       py::arg("spec"), py::arg("mass_kg") = py::none(), py::arg("mass_properties") = "file",

@@ -3,6 +3,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include "analyzer/command_files.h"
 #include "analyzer/error.h"
 #include "analyzer/json_util.h"
 #include "analyzer/ranges.h"
@@ -26,15 +27,19 @@ Scene SceneFor(const ObjectModel& object, const std::optional<GripperSpec>& grip
 }
 
 ValidatorParams ParamsOf(const py::object& params) {
-  return params.is_none() ? ValidatorParams{} : ValidatorParamsFromJson(FromPython(params), "params");
+  return params.is_none() ? ValidatorParams{} : ValidatorParamsFromJson(FromPython(params, "params"), "params");
 }
 
-py::list Validate(const ObjectModel& object, const py::array& poses, const std::vector<double>& widths,
+py::list Validate(const ObjectModel& object, const py::object& poses, const std::vector<double>& widths,
                   const std::vector<std::string>& ids, const std::optional<GripperSpec>& gripper,
-                  const std::string& tests, int slide_directions, int threads, std::uint64_t seed,
+                  const std::string& tests, int slide_directions, int threads, const py::object& seed_arg,
                   const std::optional<std::string>& out, bool resume, const std::string& pad_model,
                   double table_friction, const py::object& params) {
-  const std::vector<Grasp> grasps = GraspsFrom(poses, widths, ids);
+  const CommandFiles files;
+  RecordInputs(object, gripper);
+  const std::vector<Grasp> grasps = GraspsFrom(poses, widths, ids, gripper ? *gripper : DefaultGripperSpec());
+  CheckSlideDirections(slide_directions);
+  const std::uint64_t seed = SeedFrom(seed_arg, "seed");
   if (threads < 1) ThrowInput("threads", "", "must be ≥ 1, got " + std::to_string(threads));
   const ValidatorParams vp = ParamsOf(params);
   BatchOptions bo;
@@ -55,16 +60,18 @@ py::list Validate(const ObjectModel& object, const py::array& poses, const std::
   return ToPython(records);
 }
 
-py::dict Probe(const ObjectModel& object, const py::array& poses, const std::vector<double>& widths,
+py::dict Probe(const ObjectModel& object, const py::object& poses, const std::vector<double>& widths,
                const std::vector<std::string>& ids, const std::optional<GripperSpec>& gripper, int threads,
-               std::uint64_t seed, const std::string& pad_model, const py::object& params) {
-  const std::vector<Grasp> grasps = GraspsFrom(poses, widths, ids);
+               const py::object& seed_arg, const std::string& pad_model, const py::object& params) {
+  const std::vector<Grasp> grasps = GraspsFrom(poses, widths, ids, gripper ? *gripper : DefaultGripperSpec());
+  const std::uint64_t seed = SeedFrom(seed_arg, "seed");
+  if (threads < 1) ThrowInput("threads", "", "must be ≥ 1, got " + std::to_string(threads));
   const ValidatorParams vp = ParamsOf(params);
   std::vector<GraspProbe> probes;
   {
     py::gil_scoped_release release;
     const Scene scene = SceneFor(object, gripper, pad_model, 0.5);
-    ProbeGrasps(scene, vp, ProbeParams{}, grasps, std::max(1, threads), seed, {},
+    ProbeGrasps(scene, vp, ProbeParams{}, grasps, threads, seed, {},
                 [&](const GraspProbe& p) { probes.push_back(p); });
   }
   nlohmann::json list = nlohmann::json::array();
@@ -77,6 +84,7 @@ py::dict Probe(const ObjectModel& object, const py::array& poses, const std::vec
 
 py::dict Report(const std::string& analysis, const std::string& out, const std::string& rollouts,
                 const std::string& limits, const std::string& object, bool images) {
+  const CommandFiles files;
   ReportFilesOptions o;
   o.analysis = analysis;
   o.rollouts = rollouts;

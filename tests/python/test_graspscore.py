@@ -176,3 +176,49 @@ def test_probe_measures_a_limit_about_every_axis(hammer):
     for axis in "xyz":
         assert r["summary"][axis]["n"] >= 1
         assert math.isfinite(r["summary"][axis]["median_Nm"])
+
+
+BLOCK = ('{"schema": "graspscore.object/1", "name": "block", "mass_kg": 0.2, '
+         '"parts": [{"name": "b", "type": "box", "size": [0.02, 0.02, 0.03], "pos": [0, 0, 0.03], "density": 1000}]}')
+
+
+def test_no_output_overwrites_the_file_an_object_was_loaded_from(tmp_path):
+    src = tmp_path / "can.json"
+    src.write_text(BLOCK)
+    obj = gs.load_object(str(src))
+    poses = np.stack([top_down(0.0, 0.03)])
+    (tmp_path / "link.jsonl").symlink_to(src)
+    for out in (src, tmp_path / "link.jsonl", tmp_path / "." / "can.json"):
+        with pytest.raises(gs.InputError, match="can.json") as e:
+            gs.validate(obj, poses, widths=[0.04], tests="lift", out=str(out))
+        assert str(out) in str(e.value)
+    assert src.read_text() == BLOCK
+    records = gs.validate(obj, poses, widths=[0.04], tests="lift", out=str(tmp_path / "r.jsonl"))
+    assert len(records) == 1
+
+
+def test_arguments_the_command_line_refuses_are_input_errors_naming_them(hammer):
+    poses = np.stack([top_down(0.25, 0.034)])
+    for k in (0, -1, 10**9):
+        with pytest.raises(gs.InputError, match="slide_directions"):
+            gs.analyze(hammer, poses, slide_directions=k)
+        with pytest.raises(gs.InputError, match="slide_directions"):
+            gs.validate(hammer, poses, slide_directions=k)
+    far = poses.copy()
+    far[0, 0, 3] = 1e300
+    with pytest.raises(gs.InputError, match=r"poses: \[0\]\[0\]\[3\]"):
+        gs.analyze(hammer, far)
+    with pytest.raises(gs.InputError, match=r"widths\[0\]: beyond the gripper's opening"):
+        gs.analyze(hammer, poses, widths=[5.0])
+    with pytest.raises(gs.InputError, match=r"ids\[1\]: duplicate id"):
+        gs.analyze(hammer, np.concatenate([poses, poses]), ids=["a", "a"])
+    with pytest.raises(gs.InputError, match="params"):
+        gs.validate(hammer, poses, params={"lift_height_m": float("nan")})
+    for seed in (-1, 2**63, 1.5, "1"):
+        with pytest.raises(gs.InputError, match="seed"):
+            gs.propose(hammer, count=2, seed=seed)
+    with pytest.raises(gs.InputError, match="count"):
+        gs.propose(hammer, count=0)
+    # What the stub says it takes (ArrayLike), it takes: nested lists are poses too.
+    assert len(gs.analyze(hammer, poses.tolist())) == 1
+    assert len(gs.analyze(hammer, [top_down(0.25, 0.034)])) == 1
