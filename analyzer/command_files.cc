@@ -79,8 +79,8 @@ void ClaimOutput(const std::string& path, const std::string& flag) {
   if (exists) {
     const auto it = r.inputs.find(id);
     if (it != r.inputs.end())
-      ThrowInput(flag, "", "\"" + path + "\" is the same file as the input \"" + it->second +
-                               "\" of this command; choose another output");
+      ThrowInput(flag, "", "\"" + path + "\" is an input of this command (the same file as \"" + it->second +
+                               "\", which it reads); choose another output");
     r.output_ids.insert(id);
   }
   r.output_paths.insert(Canonical(path));

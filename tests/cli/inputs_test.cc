@@ -24,7 +24,7 @@ using testing::Slurp;
 using testing::Write;
 
 // What the commands say of an output that is one of their inputs.
-constexpr const char* kInput = "is the same file as the input";
+constexpr const char* kInput = "is an input of this command";
 
 // True when the command exited with 2 and its output names both `a` and `b`.
 ::testing::AssertionResult RefusedNaming(const Result& r, const std::string& a, const std::string& b) {
