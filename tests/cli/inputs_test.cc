@@ -190,5 +190,15 @@ TEST(Inputs, AGraspWhoseContactsWereNotFoundIsNeverRecommended) {
   fs::remove_all(d);
 }
 
+// A seed is a whole number in [0, 2^63 − 1] for every flag, as for the Python module (ParseSeed).
+TEST(Inputs, ASeedBeyondTwoToTheSixtyThreeIsRefused) {
+  const fs::path d = Dir("inputs_seed");
+  const std::string grasps = (d / "g.json").string();
+  EXPECT_TRUE(RefusedNaming(RunCli("propose --object can --count 1 --seed 9223372036854775808 --out " + grasps), "--seed",
+                            "9223372036854775808"));
+  EXPECT_EQ(RunCli("propose --object can --count 1 --seed 9223372036854775807 --out " + grasps).code, 0);
+  fs::remove_all(d);
+}
+
 }  // namespace
 }  // namespace graspscore
