@@ -41,6 +41,9 @@ inline constexpr Range kGripperPositionM{-1, 1, false, "m"};   // origins, centr
 inline constexpr Range kMeshScale{0, 1000, true, ""};          // a mesh's scale factors (0.001: mm to m)
 inline constexpr Range kDirection{-1000, 1000, false, ""};     // components of an axis (then normalised)
 inline constexpr Range kFingerPalmGapM{0, 0.2, false, "m"};    // between a finger's and the palm's geometry
+inline constexpr Range kSlideDirections{1, 3600, false, ""};  // K of the slide directions 2πk/K (whole)
+inline constexpr Range kProposalCount{1, 1e6, false, ""};     // grasps the proposer is asked for (whole)
+inline constexpr Range kProposerFriction{0.001, 100, false, ""};  // μ of the proposer's friction cone
 }  // namespace ranges
 
 // "(0, 1000] kg".

@@ -8,6 +8,7 @@
 #include <sstream>
 #include <thread>
 
+#include "analyzer/command_files.h"
 #include "analyzer/error.h"
 #include "analyzer/json_util.h"
 #include "analyzer/object_io.h"
@@ -43,9 +44,6 @@ struct ProbeArgs {
 };
 
 int RunProbe(const ProbeArgs& args) {
-  std::vector<std::string> inputs = args.objects;
-  inputs.insert(inputs.end(), {args.gripper, args.scene, args.params, args.validator_params});
-  CheckOutNotAnInput(args.out, inputs);
   GripperSpec gripper = LoadGripperArg(args.gripper, "", args.strict_inertia);
   if (args.grip_force_N) {
     if (!(*args.grip_force_N > 0))
@@ -94,6 +92,7 @@ int RunProbe(const ProbeArgs& args) {
     std::vector<Grasp> grasps = ProposalGrasps(ProposeGrasps(object, gripper, pp));
     targets.push_back({std::move(scene), std::move(grasps)});
   }
+  ClaimOutput(args.out, "--out");  // every input is read: refuse one of them before the long probe
 
   const bool terminal = StderrIsTerminal();
   std::vector<GraspProbe> probes;
