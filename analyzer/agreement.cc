@@ -72,11 +72,13 @@ CriticalRecord CriticalFromJson(const nlohmann::json& j, const std::string& wher
   return r;
 }
 
-RolloutRecord RecordFromJson(const nlohmann::json& j, const std::string& where) {
+// A test record; `acronym`: a record of the acronym protocol (its test is not read).
+RolloutRecord RecordFromJson(const nlohmann::json& j, const std::string& where, bool acronym) {
   RolloutRecord r;
   r.grasp_id = GraspIdField(j, where);
   r.object = String(j, "object", where, "");
-  r.test = EnumField(j, "test", where, ParseTestKind, "\"lift\", \"hold\", \"slide\" or \"critical\"");
+  r.test = acronym ? TestKind::kHold
+                   : EnumField(j, "test", where, ParseTestKind, "\"lift\", \"hold\", \"slide\", \"critical\" or \"acronym\"");
   r.outcome = OutcomeField(j, where);
   if (r.test == TestKind::kSlide) r.direction_deg = RequiredNumber(j, "direction_deg", where);
   r.rotation_rad = OptionalNumber(j, "rotation_rad", where);
@@ -190,13 +192,19 @@ RolloutFile ReadRolloutFile(const std::string& path) {
       if (!j.contains("grasp_id")) return;  // header line
     }
     std::string key;
-    if (String(j, "test", where, "") == "critical") {
+    const std::string test = String(j, "test", where, "");
+    if (test == "acronym") {
+      RolloutRecord r = RecordFromJson(j, where, true);
+      r.line = line;
+      key = r.grasp_id + "|acronym|";
+      file.acronym.push_back(std::move(r));
+    } else if (test == "critical") {
       CriticalRecord r = CriticalFromJson(j, where);
       r.line = line;
       key = KeyOf(r);
       file.critical.push_back(std::move(r));
     } else {
-      RolloutRecord r = RecordFromJson(j, where);
+      RolloutRecord r = RecordFromJson(j, where, false);
       r.line = line;
       key = KeyOf(r);
       file.records.push_back(std::move(r));

@@ -25,10 +25,11 @@ namespace graspscore {
 
 struct Limits;  // calibration.h
 
-// A rollouts file: the test records and the critical-load records.
+// A rollouts file: the test records, the critical-load records and the acronym protocol's.
 struct RolloutFile {
   std::vector<RolloutRecord> records;
   std::vector<CriticalRecord> critical;
+  std::vector<RolloutRecord> acronym = {};  // the acronym protocol's (not paired with torques; `test` unused)
 };
 
 // Reads a graspscore.rollout/1 JSON-lines file. Blank lines are skipped; a line may carry

@@ -1,6 +1,7 @@
 // graspscore validate: MuJoCo rollouts (lift, hold, slide, critical loads) of a grasp set on the Fetch gripper.
 #include <array>
 #include <iostream>
+#include <numeric>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <thread>
@@ -67,6 +68,8 @@ int RunValidate(const ValidateArgs& args) {
   std::array<std::array<int, kNumOutcomes>, kNumTestKinds> counts{};
   // The grasps' external labels against our lift and hold outcomes.
   LabelConfusions vs_label{};
+  std::array<int, kNumOutcomes> acronym{};  // the acronym protocol's outcomes
+  LabelConfusion acronym_vs_label;
   int critical = 0;
   const BatchSummary summary =
       RunBatchToFileOnRanks(scene, params, grasps, options, args.out, args.resume, [&](const nlohmann::json& r) {
@@ -75,8 +78,13 @@ int RunValidate(const ValidateArgs& args) {
           ++critical;
           return;
         }
-        const std::optional<TestKind> kind = ParseTestKind(test);
         const std::optional<Outcome> outcome = ParseOutcome(r.at("outcome").get<std::string>());
+        if (test == "acronym") {
+          if (outcome) ++acronym[static_cast<size_t>(*outcome)];
+          if (outcome && r.contains("label")) acronym_vs_label.Add(r["label"].get<bool>(), *outcome);
+          return;
+        }
+        const std::optional<TestKind> kind = ParseTestKind(test);
         if (kind && outcome) ++counts[static_cast<size_t>(*kind)][static_cast<size_t>(*outcome)];
         if (kind && outcome && r.contains("label")) AddLabelled(vs_label, *kind, r["label"].get<bool>(), *outcome);
       });
@@ -99,12 +107,21 @@ int RunValidate(const ValidateArgs& args) {
     std::cout << '\n';
   }
   if (critical > 0) std::cout << "  critical: " << critical << " load ramps\n";
+  if (std::accumulate(acronym.begin(), acronym.end(), 0) > 0) {
+    std::cout << "  acronym:";
+    for (int o = 0; o < kNumOutcomes; ++o)
+      if (acronym[static_cast<size_t>(o)] > 0) std::cout << ' ' << OutcomeName(static_cast<Outcome>(o)) << ' ' << acronym[static_cast<size_t>(o)];
+    std::cout << '\n';
+  }
   for (TestKind t : {TestKind::kLift, TestKind::kHold}) {
     const LabelConfusion& c = vs_label[static_cast<size_t>(t)];
     if (c.Total() == 0) continue;
     std::cout << "  " << TestKindName(t) << " against the grasps' labels (label success/failure × ours stable/not): "
               << LabelConfusionText(c) << '\n';
   }
+  if (acronym_vs_label.Total() > 0)
+    std::cout << "  acronym against the grasps' labels (label success/failure × ours in the gripper/not): "
+              << LabelConfusionText(acronym_vs_label) << '\n';
   return 0;
 }
 
@@ -120,7 +137,7 @@ void AddValidate(CLI::App& app, Runner& run) {
   AddObjectFileOptions(cmd, args->object_file);
   AddGraspFileOptions(cmd, args->grasps);
   cmd->add_option("--gripper", args->gripper, GripperHelp());
-  cmd->add_option("--tests", args->tests, "comma-separated tests: lift, hold, slide, critical (the critical loads), diagonals (critical with the 12 diagonal couples); default lift,hold,slide");
+  cmd->add_option("--tests", args->tests, "comma-separated tests: lift, hold, slide, critical (the critical loads), diagonals (critical with the 12 diagonal couples), acronym (ACRONYM's protocol: the object floating, close, shake; validator/README.md); default lift,hold,slide");
   cmd->add_option("--slide-directions", args->slide_directions,
                   "number K of slide directions θ_k = 2πk/K in the world frame (default 8)")
       ->check(CLI::Range(1, 3600));

@@ -33,5 +33,6 @@ find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(ZLIB REQUIRED)
 target_link_libraries(analyzer_tests PRIVATE HDF5::HDF5 ZLIB::ZLIB)
 target_link_libraries(cli_tests PRIVATE HDF5::HDF5 ZLIB::ZLIB)
+target_link_libraries(validator_tests PRIVATE HDF5::HDF5)  # the ACRONYM conventions' test files
 # The CoM experiments' tests (generated objects, com-train) live with the other experiments'.
 target_link_libraries(experiments_tests PRIVATE graspscore::com_experiment)

@@ -43,6 +43,7 @@ std::string CriticalKey(const std::string& grasp_id, CriticalLoadKind load, cons
 }
 
 std::string TestKey(const std::string& grasp_id, const TestSpec& t) {
+  if (t.acronym) return grasp_id + '\x1f' + "acronym" + '\x1f';
   if (!t.critical) return RecordKey(grasp_id, t.kind, DirectionDeg(t));
   const CriticalSpec& c = *t.critical;
   return CriticalKey(grasp_id, c.load, c.couple, c.load == CriticalLoadKind::kFriction ? DirectionDeg(t) : std::nullopt);
@@ -90,7 +91,7 @@ nlohmann::json RolloutToJson(const RolloutResult& r, const RecordContext& contex
   nlohmann::json j;
   j["schema"] = "graspscore.rollout/1";
   j["grasp_id"] = r.grasp_id;
-  j["test"] = TestKindName(r.test.kind);
+  j["test"] = r.test.acronym ? "acronym" : TestKindName(r.test.kind);
   const std::optional<double> deg = DirectionDeg(r.test);
   j["direction_deg"] = deg ? nlohmann::json(*deg) : nlohmann::json(nullptr);
   j["direction_index"] = deg ? nlohmann::json(r.test.direction_index) : nlohmann::json(nullptr);
@@ -129,6 +130,7 @@ std::optional<std::string> KeyOfLine(const nlohmann::json& j, const std::string&
   const nlohmann::json& id = j["grasp_id"];
   const std::string grasp = id.is_string() ? id.get<std::string>() : id.dump();
   const std::string test = RequiredString(j, "test", where);
+  if (test == "acronym") return TestKey(grasp, TestSpec{TestKind::kHold, -1, 0, 0, std::nullopt, true});
   if (test == "critical") {
     const auto load = ParseCriticalLoad(String(j, "load", where, ""));
     if (!load) ThrowInput(where, "load", "expected \"weight\", \"couple\" or \"friction\"");
@@ -212,8 +214,10 @@ BatchSummary RunBatch(const Scene& scene, const ValidatorParams& params,
         std::unique_ptr<RolloutRunner>& runner = runners[static_cast<size_t>(worker)];
         if (!runner) runner = std::make_unique<RolloutRunner>(scene, params);
         if (todo[i].empty()) return;
-        const PreparedGrasp prepared = runner->Prepare(grasps[i], options.seed);
-        for (const TestSpec& t : todo[i]) results[i].push_back(runner->Run(prepared, t));
+        const bool prepare = std::any_of(todo[i].begin(), todo[i].end(), [](const TestSpec& t) { return !t.acronym; });
+        const PreparedGrasp prepared = prepare ? runner->Prepare(grasps[i], options.seed) : PreparedGrasp{};
+        for (const TestSpec& t : todo[i])
+          results[i].push_back(t.acronym ? runner->RunAcronym(grasps[i], options.seed) : runner->Run(prepared, t));
       },
       [&](size_t i) {  // hands the results to the sink in order as they complete
         const std::vector<RolloutResult> batch = std::move(results[i]);

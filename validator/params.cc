@@ -58,6 +58,12 @@ const FieldList<ValidatorParams>& DoubleFields() {
       {"critical_couple_max_Nm", &ValidatorParams::critical_couple_max_Nm, kTorqueNm},
       {"critical_friction_start", &ValidatorParams::critical_friction_start, kFriction},
       {"critical_friction_max", &ValidatorParams::critical_friction_max, kFriction},
+      {"acronym_float_height_m", &ValidatorParams::acronym_float_height_m, kDistanceM},
+      {"acronym_shake_amplitude_m", &ValidatorParams::acronym_shake_amplitude_m, kDistanceM},
+      {"acronym_shake_angle_rad", &ValidatorParams::acronym_shake_angle_rad, kAngleRad},
+      {"acronym_shake_frequency_hz", &ValidatorParams::acronym_shake_frequency_hz, kRatePerS},
+      {"acronym_shake_time_s", &ValidatorParams::acronym_shake_time_s, kTimeS},
+      {"acronym_hold_s", &ValidatorParams::acronym_hold_s, kTimeS},
       {"pose_noise_m", &ValidatorParams::pose_noise_m, kDistanceM},
       {"pose_noise_rad", &ValidatorParams::pose_noise_rad, kAngleRad},
   };

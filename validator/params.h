@@ -87,6 +87,17 @@ struct ValidatorParams {
   double critical_friction_start = 0.05;  // table friction under a slide at slide_speed_mps: from [-]
   double critical_friction_max = 2.0;     // ... up to [-]
 
+  // acronym (validator/README.md, "The ACRONYM protocol"): the object floats in its file's frame
+  // (no table, its weight cancelled), the open hand is placed at the grasp and closes, the
+  // weight comes on over hold_load_ramp_s, then the hand shakes: it moves up and down along
+  // the vertical and rocks about its closing axis together, sinusoidally, then holds still.
+  double acronym_float_height_m = 1.0;      // the object's CoM floats this high above the table top [m]
+  double acronym_shake_amplitude_m = 0.03;  // vertical amplitude of the shake [m]
+  double acronym_shake_angle_rad = 15 * kDegree;  // rocking amplitude about the closing axis [rad]
+  double acronym_shake_frequency_hz = 2.0;  // [1/s]
+  double acronym_shake_time_s = 1.5;        // shaking lasts this long (3 cycles at 2 Hz) [s]
+  double acronym_hold_s = 0.5;              // still after the shake [s]
+
   // Stability score 1/ΔR (thesis); ΔR below this counts as this, so the score stays finite [rad].
   double min_score_rotation_rad = 1e-3;
 

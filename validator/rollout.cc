@@ -155,15 +155,16 @@ std::vector<TestSpec> MakeTests(const TestSelection& sel) {
       tests.push_back({TestKind::kSlide, k, K, theta[static_cast<size_t>(k)],
                        CriticalSpec{CriticalLoadKind::kFriction, -1, 1, ""}});
   }
+  if (sel.acronym) tests.push_back({TestKind::kHold, -1, 0, 0, std::nullopt, true});
   return tests;
 }
 
 std::vector<TestSpec> MakeTests(bool lift, bool hold, bool slide, int slide_directions) {
-  return MakeTests(TestSelection{lift, hold, slide, false, false, slide_directions});
+  return MakeTests(TestSelection{lift, hold, slide, false, false, slide_directions, false});
 }
 
 TestSelection ParseTests(const std::string& list, int slide_directions, const std::string& where) {
-  TestSelection sel{false, false, false, false, false, slide_directions};
+  TestSelection sel{false, false, false, false, false, slide_directions, false};
   size_t start = 0;
   while (start <= list.size()) {
     const size_t comma = std::min(list.find(',', start), list.size());
@@ -173,7 +174,8 @@ TestSelection ParseTests(const std::string& list, int slide_directions, const st
     else if (name == "slide") sel.slide = true;
     else if (name == "critical") sel.critical = true;
     else if (name == "diagonals") sel.critical = sel.diagonals = true;
-    else ThrowInput(where, "", "unknown test \"" + name + "\" (expected lift, hold, slide, critical or diagonals)");
+    else if (name == "acronym") sel.acronym = true;
+    else ThrowInput(where, "", "unknown test \"" + name + "\" (expected lift, hold, slide, critical, diagonals or acronym)");
     start = comma + 1;
   }
   return sel;

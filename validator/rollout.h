@@ -36,6 +36,7 @@ struct TestSpec {
   int directions = 0;         // K (slides only)
   double direction_rad = 0;   // θ_k = 2πk/K [rad] (slides only)
   std::optional<CriticalSpec> critical;  // set: a ramp of the critical test, not `kind`
+  bool acronym = false;       // ACRONYM's protocol (validator/acronym_protocol.cc), not `kind`
 };
 
 // The tests a run asks for.
@@ -44,14 +45,15 @@ struct TestSelection {
   bool critical = false;      // the critical loads: weight, six couples, K friction ramps
   bool diagonals = false;     // ... and the 12 couples between two axes (±x±y, ±x±z, ±y±z)
   int slide_directions = 8;   // K
+  bool acronym = false;       // ACRONYM's protocol: floating object, close, shake
 };
 
-// "lift,hold,slide[,critical[,diagonals]]" → selection; throws InputError naming `where`
+// "lift,hold,slide[,critical[,diagonals]][,acronym]" → selection; throws InputError naming `where`
 // otherwise.
 TestSelection ParseTests(const std::string& list, int slide_directions, const std::string& where);
 
 // The tests of a run in their canonical order: lift, hold, slides k = 0..K−1, then the
-// critical ramps (weight; couples +x, −x, +y, −y, +z, −z; friction k = 0..K−1).
+// critical ramps (weight; couples +x, −x, +y, −y, +z, −z; friction k = 0..K−1), then acronym.
 std::vector<TestSpec> MakeTests(const TestSelection& selection);
 std::vector<TestSpec> MakeTests(bool lift, bool hold, bool slide, int slide_directions);
 
@@ -124,6 +126,11 @@ class RolloutRunner {
   // Runs one test from the state of the last Prepare (which must be `prepared`).
   RolloutResult Run(const PreparedGrasp& prepared, const TestSpec& test);
 
+  // ACRONYM's protocol on a grasp, from a fresh scene (validator/README.md, "The ACRONYM
+  // protocol"; defined in validator/acronym_protocol.cc). Leaves the state of the last
+  // Prepare, which Run restores, untouched.
+  RolloutResult RunAcronym(const Grasp& grasp, std::uint64_t seed);
+
   // Steps of a pick trial (validator/README.md "Pick trials"). Each goes on from the current
   // state instead of the settled scene, so that a trial can slide the object, let go of it and
   // grasp it again where it came to rest.
@@ -155,6 +162,7 @@ class RolloutRunner {
   struct TestWatch;
   struct Phases;
   struct CriticalRamp;
+  struct AcronymTrial;
   void Step();
   bool PadContacts(bool* plus, bool* minus, bool* palm, bool* table) const;
   Eigen::Vector3d PivotOf() const;
