@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <iostream>
 
+#include "analyzer/acronym.h"
 #include "analyzer/error.h"
 #include "analyzer/json_util.h"
 #include "analyzer/numpy_io.h"
@@ -18,6 +19,10 @@ ObjectModel LoadObjectArg(const std::string& spec, std::optional<double> mass_kg
   if (mass_kg) CheckRange(*mass_kg, ranges::kMassKg, "--mass", "");
   ObjectModel object = LoadAnyObject(spec, mass_kg, file.mesh_root);
   if (file.mass_properties == "geometry") UseGeometryMassProperties(object);
+  if (!file.decompose && IsAcronymFile(spec))
+    std::cerr << "graspscore: warning: " << spec
+              << ": an ACRONYM object is a ShapeNet mesh, rarely convex; without --decompose it is simulated and "
+                 "checked as its convex hull (a table's legs become one solid block, and most grasps 'do not fit')\n";
   if (file.decompose) {
     const size_t before = object.parts.size();
     const std::vector<std::string> cached = DecomposeObject(object, file.decomposition, cache_dir);
