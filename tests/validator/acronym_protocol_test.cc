@@ -4,9 +4,11 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <set>
 #include <nlohmann/json.hpp>
 
 #include "analyzer/acronym.h"
+#include "analyzer/agreement.h"
 #include "analyzer/gripper.h"
 #include "analyzer/object_io.h"
 #include "mjcf/gripper_urdf.h"
@@ -170,6 +172,16 @@ TEST(AcronymProtocolRecords, TheTestIsSelectedByNameAndRecordedAsAcronym) {
   const nlohmann::json j = RolloutToJson(r, RecordContext{"box", "dome", 0});
   EXPECT_EQ(j.at("test"), "acronym");
   EXPECT_EQ(j.at("label"), true);
+  // Read back: a done key for --resume, and a record apart from the torque-paired tests.
+  const fs::path file = testing::TempDir("acronym_records") / "r.jsonl";
+  testing::WriteText(file, "{\"schema\":\"graspscore.rollout/1\",\"object\":\"box\"}\n" + j.dump() + "\n");
+  const std::set<std::string> done = ReadDoneKeys(file.string());
+  EXPECT_EQ(done, std::set<std::string>{TestKey("g1", tests[1])});
+  const RolloutFile read = ReadRolloutFile(file.string());
+  EXPECT_TRUE(read.records.empty());
+  ASSERT_EQ(read.acronym.size(), 1u);
+  EXPECT_EQ(read.acronym[0].outcome, Outcome::kDropped);
+  EXPECT_EQ(read.acronym[0].label, std::optional<bool>(true));
 }
 
 }  // namespace
