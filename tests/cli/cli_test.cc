@@ -384,6 +384,33 @@ namespace {
 // An ACRONYM file round-trips: its object (mesh under --mesh-root) and grasps through analyze
 // and validate, every record carrying the grasp's FleX label, and validate comparing its lift and
 // hold outcomes with them.
+// `validate --tests lift,acronym` reports each protocol's agreement with the labels, warns that
+// an ACRONYM mesh is its convex hull without --decompose, and the report reads the file.
+TEST(Cli, ValidateRunsTheAcronymProtocolBesideTheLiftAndReportsBothAgreements) {
+  const std::filesystem::path dir = testing::TempDir("cli_acronym_protocol");
+  const std::string h5 = testing::WriteAcronymFile(dir / "data");
+  const std::string common = " --object " + h5 + " --mesh-root " + (dir / "data").string() + " --grasps " + h5;
+  const std::string out = (dir / "rollouts.jsonl").string();
+  const Result v = RunCli("validate" + common + " --gripper panda --tests lift,acronym --threads 1 --out " + out);
+  ASSERT_EQ(v.code, 0) << v.output;
+  EXPECT_NE(v.output.find("without --decompose"), std::string::npos) << v.output;
+  EXPECT_NE(v.output.find("lift against the grasps' labels"), std::string::npos) << v.output;
+  EXPECT_NE(v.output.find("acronym against the grasps' labels"), std::string::npos) << v.output;
+  std::ifstream in(out);
+  int acronym = 0;
+  for (std::string line; std::getline(in, line);) {
+    const nlohmann::json j = nlohmann::json::parse(line);
+    if (!j.contains("grasp_id") || j["test"] != "acronym") continue;
+    EXPECT_EQ(j["label"].get<bool>(), j["grasp_id"] == "a00001");
+    ++acronym;
+  }
+  EXPECT_EQ(acronym, 2);
+  ASSERT_EQ(RunCli("analyze" + common + " --gripper panda --out " + (dir / "analysis.json").string()).code, 0);
+  const Result r = RunCli("report --analysis " + (dir / "analysis.json").string() + " --rollouts " + out +
+                          " --no-images --out " + (dir / "report").string());
+  EXPECT_EQ(r.code, 0) << r.output;
+}
+
 TEST(Cli, AnAcronymFileRoundTripsThroughAnalyzeAndValidateWithItsLabels) {
   const std::filesystem::path dir = testing::TempDir("cli_acronym");
   const std::string h5 = testing::WriteAcronymFile(dir / "data");
