@@ -108,22 +108,28 @@ std::vector<Eigen::Vector2d> ConvexHull2d(std::vector<Eigen::Vector2d> p) {
   return h;
 }
 
-LineClip ClipLine(const std::vector<Eigen::Vector2d>& hull_in, const Eigen::Vector2d& o,
-                  const Eigen::Vector2d& d, double slack_m) {
-  LineClip clip{-std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
-  if (hull_in.empty()) return {1.0, 0.0};
+ClipPolygon::ClipPolygon(const std::vector<Eigen::Vector2d>& hull_in, double slack_m) {
+  empty_ = hull_in.empty();
   std::vector<Eigen::Vector2d> thickened;
-  if (hull_in.size() < 3) thickened = Thicken(hull_in, std::max(slack_m, 1e-12));
+  if (!empty_ && hull_in.size() < 3) thickened = Thicken(hull_in, std::max(slack_m, 1e-12));
   const std::vector<Eigen::Vector2d>& hull = hull_in.size() < 3 ? thickened : hull_in;
-  const double tolerance = 1e-12;  // edges of a polygon are exact; degenerate hulls were thickened
+  edges_.reserve(hull.size());
   for (size_t i = 0; i < hull.size(); ++i) {
     const Eigen::Vector2d a = hull[i], b = hull[(i + 1) % hull.size()];
     const Eigen::Vector2d e = b - a;
     const double len = e.norm();
     if (len == 0) continue;
-    const Eigen::Vector2d n(e.y() / len, -e.x() / len);  // outward for counter-clockwise
+    edges_.push_back({a, Eigen::Vector2d(e.y() / len, -e.x() / len)});  // outward for counter-clockwise
+  }
+}
+
+LineClip ClipPolygon::Clip(const Eigen::Vector2d& o, const Eigen::Vector2d& d) const {
+  LineClip clip{-std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
+  if (empty_) return {1.0, 0.0};
+  const double tolerance = 1e-12;  // edges of a polygon are exact; degenerate hulls were thickened
+  for (const Edge& edge : edges_) {
     // Inside: n·(o + λd − a) ≤ slack.
-    const double num = tolerance - n.dot(o - a), den = n.dot(d);
+    const double num = tolerance - edge.n.dot(o - edge.a), den = edge.n.dot(d);
     if (den == 0) {
       if (num < 0) return {1.0, 0.0};
     } else if (den > 0) {
@@ -133,6 +139,11 @@ LineClip ClipLine(const std::vector<Eigen::Vector2d>& hull_in, const Eigen::Vect
     }
   }
   return clip;
+}
+
+LineClip ClipLine(const std::vector<Eigen::Vector2d>& hull, const Eigen::Vector2d& o,
+                  const Eigen::Vector2d& d, double slack_m) {
+  return ClipPolygon(hull, slack_m).Clip(o, d);
 }
 
 bool InConvexPolygon(const std::vector<Eigen::Vector2d>& hull, const Eigen::Vector2d& p, double slack_m) {

@@ -72,4 +72,21 @@ struct LineClip {
 LineClip ClipLine(const std::vector<Eigen::Vector2d>& hull, const Eigen::Vector2d& o,
                   const Eigen::Vector2d& d, double slack_m = 1e-9);
 
+// A convex polygon prepared for clipping many lines: its edges' outward normals computed
+// once. Clip gives exactly ClipLine's result.
+class ClipPolygon {
+ public:
+  // The polygon `hull` (counter-clockwise; a point or a segment is thickened by slack_m).
+  ClipPolygon(const std::vector<Eigen::Vector2d>& hull, double slack_m = 1e-9);
+  // ClipLine(hull, o, d, slack_m).
+  LineClip Clip(const Eigen::Vector2d& o, const Eigen::Vector2d& d) const;
+
+ private:
+  struct Edge {
+    Eigen::Vector2d a, n;  // a vertex and the outward unit normal
+  };
+  std::vector<Edge> edges_;
+  bool empty_ = false;
+};
+
 }  // namespace graspscore

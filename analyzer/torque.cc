@@ -22,13 +22,55 @@ const std::vector<std::pair<double, double>>& DirectionTable(int K) {
   return table;
 }
 
-// The parameter λ > 0 of the centre of pressure o + λ·d that stays in the support, nearest
-// λ = 1 (1 when d = 0); nullopt when none does.
-std::optional<double> CentreOfPressure(const SupportRegion& s, const Eigen::Vector2d& o, const Eigen::Vector2d& d) {
-  const LineClip c = ClipLine(s.hull_W, o, d, kSupportSlack_m);
+// The parameter λ > 0 of the centre of pressure o + λ·d that stays in the support (`clip`:
+// its hull), nearest λ = 1 (1 when d = 0); nullopt when none does.
+std::optional<double> CentreOfPressure(const ClipPolygon& clip, const Eigen::Vector2d& o, const Eigen::Vector2d& d) {
+  const LineClip c = clip.Clip(o, d);
   if (c.empty() || c.hi <= 0) return std::nullopt;
   if (d.norm() <= 1e-12) return 1.0;
   return std::clamp(1.0, std::max(c.lo, 1e-9), c.hi);
+}
+
+// The thesis' slide torque along u3 = (cos θ, sin θ, 0) (SlideTorque_G) [N·m].
+Eigen::Vector3d SlideTorqueAlong_G(const Eigen::Matrix3d& R_WG, const Eigen::Vector3d& p_WP,
+                                   const Eigen::Vector3d& p_WC, double mass_kg, double table_friction,
+                                   const Eigen::Vector3d& u) {
+  const Eigen::Vector3d F_W = -table_friction * mass_kg * kGravity * u;
+  const Eigen::Vector3d p_W(p_WC.x(), p_WC.y(), 0.0);
+  return R_WG.transpose() * (p_W - p_WP).cross(F_W);
+}
+
+// TableSlideLoad along u = (cos θ, sin θ), with the support's hull prepared for clipping.
+TableSlide TableSlideAlong(const Eigen::Matrix3d& R_WG, const Eigen::Vector3d& p_WP,
+                           const Eigen::Vector3d& p_WC, double mass_kg, double mu, const Eigen::Vector2d& u,
+                           const SupportRegion& support, const ClipPolygon& clip,
+                           const Eigen::Vector3d& limits_G, const ModelParams& params);
+
+// What the slide directions of one grasp share: its pose, pivot, CoM and limits.
+struct PlacedGrasp {
+  Eigen::Matrix3d R_WG;
+  Eigen::Vector3d p_WP, p_WC, limits;
+};
+
+PlacedGrasp Place(const TorqueScene& scene, const Pose& X_OG, const GraspLoadPoint& g) {
+  const Pose X_WG = scene.X_WO * X_OG;
+  return {X_WG.linear(), X_WG * g.pivot_G, scene.X_WO * scene.p_OC, GraspLimits(scene.model, scene.params, g.features)};
+}
+
+// A table-aware slide direction u = (cos θ, sin θ) of a placed grasp.
+SlideDirection TableSlideDirection(const TorqueScene& scene, const PlacedGrasp& at, const ClipPolygon& clip,
+                                   const Eigen::Vector2d& u) {
+  const TableSlide t = TableSlideAlong(at.R_WG, at.p_WP, at.p_WC, scene.mass_kg, scene.table_friction, u,
+                                       scene.support, clip, at.limits, scene.params);
+  SlideDirection d;
+  d.tau_G = t.tau_G;
+  d.normal_force_N = t.normal_force_N;
+  d.critical_friction = t.critical_friction;
+  d.wedge_friction = t.wedge_friction;
+  d.jam_weight_Nm = t.jam_weight_Nm;
+  d.pitch_axis_G = t.pitch_axis_G;
+  d.margin = std::max(TorqueMargin(d.tau_G, at.limits), JamIndex(scene.table_friction, t.critical_friction));
+  return d;
 }
 
 // How far the support reaches ahead of the pivot along u [m].
@@ -81,9 +123,7 @@ Eigen::Vector3d SlideTorque_G(const Eigen::Matrix3d& R_WG, const Eigen::Vector3d
                               const Eigen::Vector3d& p_WC, double mass_kg, double table_friction,
                               double theta_rad) {
   const Eigen::Vector3d u(std::cos(theta_rad), std::sin(theta_rad), 0.0);
-  const Eigen::Vector3d F_W = -table_friction * mass_kg * kGravity * u;
-  const Eigen::Vector3d p_W(p_WC.x(), p_WC.y(), 0.0);
-  return R_WG.transpose() * (p_W - p_WP).cross(F_W);
+  return SlideTorqueAlong_G(R_WG, p_WP, p_WC, mass_kg, table_friction, u);
 }
 
 double LimitAlong(const Eigen::Vector3d& a_G, const Eigen::Vector3d& limits_G) {
@@ -102,9 +142,19 @@ TableSlide TableSlideLoad(const Eigen::Matrix3d& R_WG, const Eigen::Vector3d& p_
                           const Eigen::Vector3d& p_WC, double mass_kg, double mu,
                           double theta_rad, const SupportRegion& support,
                           const Eigen::Vector3d& limits_G, const ModelParams& params) {
+  const Eigen::Vector2d u(std::cos(theta_rad), std::sin(theta_rad));
+  return TableSlideAlong(R_WG, p_WP, p_WC, mass_kg, mu, u, support, ClipPolygon(support.hull_W, kSupportSlack_m),
+                         limits_G, params);
+}
+
+namespace {
+
+TableSlide TableSlideAlong(const Eigen::Matrix3d& R_WG, const Eigen::Vector3d& p_WP,
+                           const Eigen::Vector3d& p_WC, double mass_kg, double mu, const Eigen::Vector2d& u,
+                           const SupportRegion& support, const ClipPolygon& clip,
+                           const Eigen::Vector3d& limits_G, const ModelParams& params) {
   TableSlide r;
   const double mg = mass_kg * kGravity;
-  const Eigen::Vector2d u(std::cos(theta_rad), std::sin(theta_rad));
   const Eigen::Vector3d u3(u.x(), u.y(), 0.0), v3 = Eigen::Vector3d::UnitZ().cross(u3);
   const Eigen::Vector2d P = p_WP.head<2>(), D = p_WC.head<2>() - P;
   const double h = p_WP.z() - support.z_W;
@@ -114,7 +164,7 @@ TableSlide TableSlideLoad(const Eigen::Matrix3d& R_WG, const Eigen::Vector3d& p_
   r.wedge_friction = reach > 0 && h > 0 ? reach / h : std::numeric_limits<double>::infinity();
   r.critical_friction = CriticalFriction(r.wedge_friction, r.pitch_axis_G, r.jam_weight_Nm, limits_G, params);
   r.normal_force_N = mg;
-  const Eigen::Vector3d thesis_G = SlideTorque_G(R_WG, p_WP, p_WC, mass_kg, mu, theta_rad);
+  const Eigen::Vector3d thesis_G = SlideTorqueAlong_G(R_WG, p_WP, p_WC, mass_kg, mu, u3);
   if (mu >= r.critical_friction) {
     r.jammed = true;
     r.tau_G = thesis_G;
@@ -122,9 +172,11 @@ TableSlide TableSlideLoad(const Eigen::Matrix3d& R_WG, const Eigen::Vector3d& p_
   }
   // The table takes the moment about the pitch axis; the yaw stays on the grasp.
   r.tau_G = thesis_G - r.pitch_axis_G * (mu * mg * h);
-  if (const auto lambda = CentreOfPressure(support, P + mu * h * u, D)) r.normal_force_N = mg / *lambda;
+  if (const auto lambda = CentreOfPressure(clip, P + mu * h * u, D)) r.normal_force_N = mg / *lambda;
   return r;
 }
+
+}  // namespace
 
 double TorqueMargin(const Eigen::Vector3d& tau_G, const Eigen::Vector3d& tau_max_Nm) {
   return tau_G.cwiseAbs().cwiseQuotient(tau_max_Nm).maxCoeff();
@@ -152,26 +204,16 @@ LiftResult AnalyzeLift(const TorqueScene& scene, const Pose& X_OG, const GraspLo
 
 SlideDirection AnalyzeSlideDirection(const TorqueScene& scene, const Pose& X_OG,
                                      const GraspLoadPoint& g, double theta_rad) {
-  const Pose X_WG = scene.X_WO * X_OG;
-  const Eigen::Vector3d p_WP = X_WG * g.pivot_G, p_WC = scene.X_WO * scene.p_OC;
-  const Eigen::Vector3d limits = GraspLimits(scene.model, scene.params, g.features);
-  SlideDirection d;
+  const PlacedGrasp at = Place(scene, X_OG, g);
   if (!KnowsTheTable(scene.model)) {
-    d.tau_G = SlideTorque_G(X_WG.linear(), p_WP, p_WC, scene.mass_kg, scene.table_friction, theta_rad);
+    SlideDirection d;
+    d.tau_G = SlideTorque_G(at.R_WG, at.p_WP, at.p_WC, scene.mass_kg, scene.table_friction, theta_rad);
     d.normal_force_N = scene.mass_kg * kGravity;
-    d.margin = TorqueMargin(d.tau_G, limits);
+    d.margin = TorqueMargin(d.tau_G, at.limits);
     return d;
   }
-  const TableSlide t = TableSlideLoad(X_WG.linear(), p_WP, p_WC, scene.mass_kg, scene.table_friction,
-                                      theta_rad, scene.support, limits, scene.params);
-  d.tau_G = t.tau_G;
-  d.normal_force_N = t.normal_force_N;
-  d.critical_friction = t.critical_friction;
-  d.wedge_friction = t.wedge_friction;
-  d.jam_weight_Nm = t.jam_weight_Nm;
-  d.pitch_axis_G = t.pitch_axis_G;
-  d.margin = std::max(TorqueMargin(d.tau_G, limits), JamIndex(scene.table_friction, t.critical_friction));
-  return d;
+  return TableSlideDirection(scene, at, ClipPolygon(scene.support.hull_W, kSupportSlack_m),
+                             Eigen::Vector2d(std::cos(theta_rad), std::sin(theta_rad)));
 }
 
 SlideResult AnalyzeSlide(const TorqueScene& scene, const Pose& X_OG, const GraspLoadPoint& g,
@@ -206,9 +248,13 @@ SlideResult AnalyzeSlide(const TorqueScene& scene, const Pose& X_OG, const Grasp
       }
     }
   } else {
-    const std::vector<double> theta = SlideDirections(K);
+    // Once per grasp: its placement and the support's edges; per direction the rest.
+    const PlacedGrasp at = Place(scene, X_OG, g);
+    const ClipPolygon clip(scene.support.hull_W, kSupportSlack_m);
+    const auto& directions = DirectionTable(K);
     for (int k = 0; k < K; ++k) {
-      const SlideDirection d = AnalyzeSlideDirection(scene, X_OG, g, theta[static_cast<size_t>(k)]);
+      const auto [c, s] = directions[static_cast<size_t>(k)];
+      const SlideDirection d = TableSlideDirection(scene, at, clip, Eigen::Vector2d(c, s));
       if (per_direction != nullptr) (*per_direction)[static_cast<size_t>(k)] = d;
       r.jammed |= JamIndex(scene.table_friction, d.critical_friction) >= 1.0;
       if (d.margin > r.margin) {

@@ -139,6 +139,40 @@ TEST(AnalyzeSlide, WorstDirectionMatchesDirectEvaluation) {
   }
 }
 
+// The table-aware models share a grasp's placement and the support's edges across its slide
+// directions: every direction is bit for bit what the one-direction analysis gives, and that
+// is TableSlideLoad's with the grasp's limits.
+TEST(AnalyzeSlide, TableAwareDirectionsAreTheOneDirectionAnalysisExactly) {
+  std::mt19937_64 rng(9);
+  for (TorqueModel model : {TorqueModel::kTable, TorqueModel::kContact}) {
+    TorqueScene scene = SomeScene(MakePose(Eigen::Vector3d::UnitZ(), 0.4, {0.1, 0.2, 0.0}));
+    scene.model = model;
+    scene.support.hull_W = {{0.05, 0.15}, {0.2, 0.17}, {0.19, 0.26}, {0.04, 0.23}};
+    const GraspLoadPoint at{Eigen::Vector3d(0.004, 0, 0), {100.0, 0.8, 0.04}};
+    const std::vector<double> theta = SlideDirections(16);
+    for (int i = 0; i < 50; ++i) {
+      const Pose X_OG = RandomPose(rng, 0.1);
+      std::vector<SlideDirection> per;
+      const SlideResult r = AnalyzeSlide(scene, X_OG, at, &per);
+      const Pose X_WG = scene.X_WO * X_OG;
+      const Eigen::Vector3d limits = GraspLimits(model, scene.params, at.features);
+      double worst = -1;
+      for (size_t k = 0; k < 16; ++k) {
+        const SlideDirection one = AnalyzeSlideDirection(scene, X_OG, at, theta[k]);
+        const TableSlide t = TableSlideLoad(X_WG.linear(), X_WG * at.pivot_G, scene.X_WO * scene.p_OC, scene.mass_kg,
+                                            scene.table_friction, theta[k], scene.support, limits, scene.params);
+        EXPECT_EQ(per[k].tau_G, one.tau_G) << k;
+        EXPECT_EQ(per[k].tau_G, t.tau_G) << k;
+        EXPECT_EQ(per[k].normal_force_N, t.normal_force_N) << k;
+        EXPECT_EQ(per[k].critical_friction, t.critical_friction) << k;
+        EXPECT_EQ(per[k].margin, one.margin) << k;
+        worst = std::max(worst, per[k].margin);
+      }
+      EXPECT_EQ(r.margin, worst);
+    }
+  }
+}
+
 TEST(AnalyzeProperties, InvariantUnderRotatingTheSceneAboutWorldZ) {
   // Rotating object and grasps together about z_W keeps lift torques in G; for rotations
   // by a multiple of 2π/K the sampled slide directions map onto each other too.
