@@ -1,9 +1,13 @@
-// Speed of the MuJoCo validator on the built-in hammer: rollouts per second per core for each
-// test, steps per test, the validator's step rate against a bare mj_step loop on the same
+// Speed of the MuJoCo validator: on the built-in hammer, rollouts per second per core for
+// each test, steps per test, the validator's step rate against a bare mj_step loop on the same
 // model, the 2-thread speed-up of the batch runner and the CPU time to validate one grasp fully
-// (lift + hold + 8 slides). Prints a Markdown table (validator/README.md, "Benchmarks").
+// (lift + hold + 8 slides); on a subset of every built-in object's proposed grasps, today's
+// protocol against issue 10's (RampProtocol) in the same process: CPU per grasp, steps/s, the
+// share of identical outcomes and the ratio of the critical onsets; optionally the solver's
+// settings, each against the shipped ones. Prints Markdown (validator/README.md, "Benchmarks").
 //
-// Usage: bench_validator [grasps (default 16)] [repeats (default 2)]
+// Usage: bench_validator [grasps (default 16)] [repeats (default 2)] [--per-object N (default 2)]
+//                        [--solver] [--no-hammer] [--json FILE]
 #include <benchmark/benchmark.h>
 #include <time.h>
 
@@ -12,10 +16,15 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <functional>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <thread>
 
+#include "analyzer/json_util.h"
 #include "analyzer/object_io.h"
 #include "analyzer/proposer.h"
 #include "mjcf/scene.h"
@@ -56,6 +65,11 @@ struct CpuTally {
     total_s += s;
     worst_s = std::max(worst_s, s);
     ++count;
+  }
+  void Merge(const CpuTally& o) {
+    total_s += o.total_s;
+    worst_s = std::max(worst_s, o.worst_s);
+    count += o.count;
   }
 };
 
@@ -248,32 +262,244 @@ void PrintBatch(size_t n_grasps, const std::array<double, 2>& wall, int repeats)
               n_grasps, wall[0] / repeats, wall[1] / repeats, wall[0] / wall[1]);
 }
 
+
+// 6. One protocol on some grasps: CPU per grasp for the full validation (approach + lift +
+//    hold + 8 slides) and for the critical loads (approach + weight + 6 couples + 8 friction
+//    ramps), the full validations' steps, and every result in order.
+struct ProtocolRun {
+  CpuTally full, critical;
+  double full_steps = 0, full_cpu_s = 0;
+  std::vector<RolloutResult> results;
+
+  // Adds another run's CPU times and steps (not its results).
+  void Merge(const ProtocolRun& o) {
+    full.Merge(o.full);
+    critical.Merge(o.critical);
+    full_steps += o.full_steps;
+    full_cpu_s += o.full_cpu_s;
+  }
+};
+
+void RunProtocol(const Scene& scene, const ValidatorParams& params, const std::vector<Grasp>& grasps,
+                 ProtocolRun& run, bool with_critical = true) {
+  const std::vector<TestSpec> full = MakeTests(true, true, true, 8);
+  const std::vector<TestSpec> critical = MakeTests(TestSelection{false, false, false, true, false, 8});
+  RolloutRunner runner(scene, params);
+  for (const Grasp& g : grasps) {
+    double c0 = ThreadCpu();
+    PreparedGrasp p = runner.Prepare(g, 0);
+    double steps = p.pre_steps;
+    for (const TestSpec& t : full) {
+      run.results.push_back(runner.Run(p, t));
+      steps += run.results.back().steps;
+    }
+    const double cpu = ThreadCpu() - c0;
+    run.full.Add(cpu);
+    run.full_steps += steps;
+    run.full_cpu_s += cpu;
+    if (!with_critical) continue;
+    c0 = ThreadCpu();
+    p = runner.Prepare(g, 0);
+    for (const TestSpec& t : critical) run.results.push_back(runner.Run(p, t));
+    run.critical.Add(ThreadCpu() - c0);
+  }
+}
+
+// How two protocols' results on the same rollouts compare.
+struct Comparison {
+  std::array<int, 4> same{}, total{};  // lift, hold, slide, critical (censoring and outcome)
+  std::vector<double> onset_ratios;    // new / old, critical ramps with an onset in both
+};
+
+int Category(const RolloutResult& r) {
+  return r.test.critical ? 3 : r.test.kind == TestKind::kLift ? 0 : r.test.kind == TestKind::kHold ? 1 : 2;
+}
+
+void Compare(const std::vector<RolloutResult>& now, const std::vector<RolloutResult>& before, Comparison& c) {
+  for (size_t i = 0; i < now.size() && i < before.size(); ++i) {
+    const RolloutResult &a = now[i], &b = before[i];
+    const int k = Category(a);
+    bool same = a.outcome == b.outcome;
+    if (a.critical && b.critical) {
+      same = same && a.critical->censoring == b.critical->censoring;
+      if (a.critical->censoring == Censoring::kNone && b.critical->censoring == Censoring::kNone &&
+          b.critical->value > 0)
+        c.onset_ratios.push_back(a.critical->value / b.critical->value);
+    }
+    c.same[static_cast<size_t>(k)] += same;
+    c.total[static_cast<size_t>(k)] += 1;
+  }
+}
+
+double Quantile(std::vector<double> v, double q) {
+  if (v.empty()) return std::nan("");
+  std::sort(v.begin(), v.end());
+  const double x = q * static_cast<double>(v.size() - 1);
+  const size_t i = static_cast<size_t>(x);
+  const double f = x - static_cast<double>(i);
+  return i + 1 < v.size() ? v[i] * (1 - f) + v[i + 1] * f : v[i];
+}
+
+// Every built-in object's first `per_object` proposed, feasible grasps, under both protocols.
+struct Equivalence {
+  ProtocolRun now, before;
+  Comparison comparison;
+  int grasps = 0;
+};
+
+Equivalence MeasureEquivalence(int per_object) {
+  Equivalence e;
+  const ValidatorParams now;
+  const ValidatorParams before = RampProtocol();
+  for (const std::string& name : BuiltinObjectNames()) {
+    const ObjectModel object = LoadObject(name, std::nullopt);
+    const Scene scene = BuildScene(object, DefaultGripperSpec(), SceneOptions{});
+    RolloutRunner probe(scene, now);
+    const std::vector<Grasp> grasps = Feasible(probe, ProposeOnHammer(object, scene, now, per_object));
+    ProtocolRun a, b;
+    RunProtocol(scene, now, grasps, a);
+    RunProtocol(scene, before, grasps, b);
+    Compare(a.results, b.results, e.comparison);
+    e.now.Merge(a);
+    e.before.Merge(b);
+    e.grasps += static_cast<int>(grasps.size());
+    std::fprintf(stderr, "%s: %zu grasps\n", name.c_str(), grasps.size());
+  }
+  return e;
+}
+
+nlohmann::json CostJson(const ProtocolRun& r) {
+  return {{"full_validation_cpu_s", {{"mean", r.full.total_s / r.full.count}, {"max", r.full.worst_s}}},
+          {"critical_cpu_s", {{"mean", r.critical.total_s / r.critical.count}, {"max", r.critical.worst_s}}},
+          {"steps_per_s", r.full_steps / r.full_cpu_s}};
+}
+
+nlohmann::json EquivalenceJson(const Equivalence& e, int per_object) {
+  const Comparison& c = e.comparison;
+  const std::array<const char*, 4> names = {"lift", "hold", "slide", "critical"};
+  nlohmann::json by_test = nlohmann::json::object();
+  int same = 0, total = 0;
+  for (size_t k = 0; k < 4; ++k) {
+    by_test[names[k]] = {{"identical", c.same[k]}, {"rollouts", c.total[k]}};
+    if (k < 3) same += c.same[k], total += c.total[k];
+  }
+  nlohmann::json j = CostJson(e.now);
+  j["identical_outcomes_share"] = total > 0 ? static_cast<double>(same) / total : std::nan("");
+  j["critical_onset_ratio_median"] = Quantile(c.onset_ratios, 0.5);
+  j["critical_onset_ratio_90"] = {Quantile(c.onset_ratios, 0.05), Quantile(c.onset_ratios, 0.95)};
+  j["critical_onsets_compared"] = c.onset_ratios.size();
+  j["identical_by_test"] = by_test;
+  j["ramp_protocol"] = CostJson(e.before);
+  j["grasps"] = e.grasps;
+  j["per_object"] = per_object;
+  j["objects"] = BuiltinObjectNames().size();
+  return j;
+}
+
+void PrintEquivalence(const nlohmann::json& j) {
+  std::printf("\nbuilt-ins, %d feasible grasps (first %d proposed per object), this protocol vs "
+              "issue 10's (RampProtocol), same process:\n",
+              j["grasps"].get<int>(), j["per_object"].get<int>());
+  std::printf("| figure | this protocol | issue 10's |\n|---|---|---|\n");
+  for (const char* k : {"full_validation_cpu_s", "critical_cpu_s"})
+    std::printf("| %s mean / max | %.3f / %.3f | %.3f / %.3f |\n", k, j[k]["mean"].get<double>(),
+                j[k]["max"].get<double>(), j["ramp_protocol"][k]["mean"].get<double>(),
+                j["ramp_protocol"][k]["max"].get<double>());
+  std::printf("| steps/s (full validation) | %.0f | %.0f |\n", j["steps_per_s"].get<double>(),
+              j["ramp_protocol"]["steps_per_s"].get<double>());
+  std::printf("identical outcomes %.4f of lift/hold/slide rollouts; by test %s; critical onsets "
+              "new/old median %.4f, 90 %% interval [%.4f, %.4f] over %zu ramps\n",
+              j["identical_outcomes_share"].get<double>(), j["identical_by_test"].dump().c_str(),
+              j["critical_onset_ratio_median"].get<double>(), j["critical_onset_ratio_90"][0].get<double>(),
+              j["critical_onset_ratio_90"][1].get<double>(), j["critical_onsets_compared"].get<size_t>());
+}
+
+// 7. The solver's settings: each variant against the shipped model on the hammer's grasps
+//    (lift + hold + 8 slides): CPU per grasp and outcomes that change.
+struct SolverVariant {
+  const char* name;
+  std::function<void(mjModel*)> apply;
+  double timestep_s = 0.001;
+};
+
+void MeasureSolver(const ObjectModel& hammer, const ValidatorParams& params, int n_grasps) {
+  const std::vector<SolverVariant> variants = {
+      {"shipped (Newton, tol 1e-10, 100 it, noslip 3, dense)", [](mjModel*) {}},
+      {"tolerance 1e-8", [](mjModel* m) { m->opt.tolerance = 1e-8; }},
+      {"tolerance 1e-6", [](mjModel* m) { m->opt.tolerance = 1e-6; }},
+      {"iterations 10", [](mjModel* m) { m->opt.iterations = 10; }},
+      {"noslip 2", [](mjModel* m) { m->opt.noslip_iterations = 2; }},
+      {"noslip 1", [](mjModel* m) { m->opt.noslip_iterations = 1; }},
+      {"noslip 0", [](mjModel* m) { m->opt.noslip_iterations = 0; }},
+      {"sparse Jacobian", [](mjModel* m) { m->opt.jacobian = mjJAC_SPARSE; }},
+      {"time step 2 ms", [](mjModel*) {}, 0.002},
+  };
+  std::printf("\nsolver settings on %d proposed hammer grasps (lift + hold + 8 slides):\n", n_grasps);
+  std::printf("| setting | CPU s per grasp | steps/s | outcomes changed |\n|---|---|---|---|\n");
+  std::vector<RolloutResult> reference;
+  for (const SolverVariant& v : variants) {
+    SceneOptions options;
+    options.timestep_s = v.timestep_s;
+    Scene scene = BuildScene(hammer, DefaultGripperSpec(), options);
+    v.apply(scene.model.get());
+    RolloutRunner runner(scene, params);
+    ProtocolRun run;
+    RunProtocol(scene, params, Feasible(runner, ProposeOnHammer(hammer, scene, params, n_grasps)), run, false);
+    if (reference.empty()) reference = run.results;
+    int changed = 0;
+    for (size_t i = 0; i < run.results.size() && i < reference.size(); ++i)
+      changed += run.results[i].outcome != reference[i].outcome || run.results[i].grasp_id != reference[i].grasp_id;
+    std::printf("| %s | %.3f | %.0f | %d of %zu |\n", v.name, run.full.total_s / run.full.count,
+                run.full_steps / run.full_cpu_s, changed, reference.size());
+    std::fflush(stdout);
+  }
+}
+
 }  // namespace
 }  // namespace graspscore
 
 int main(int argc, char** argv) {
   using namespace graspscore;
-  const int n_grasps = argc > 1 ? std::atoi(argv[1]) : 16;
-  const int repeats = argc > 2 ? std::atoi(argv[2]) : 2;
+  std::vector<std::string> positional;
+  int per_object = 2;
+  bool solver = false, hammer_sections = true;
+  std::string json_path;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--per-object" && i + 1 < argc) per_object = std::atoi(argv[++i]);
+    else if (a == "--json" && i + 1 < argc) json_path = argv[++i];
+    else if (a == "--solver") solver = true;
+    else if (a == "--no-hammer") hammer_sections = false;
+    else positional.push_back(a);
+  }
+  const int n_grasps = positional.size() > 0 ? std::atoi(positional[0].c_str()) : 16;
+  const int repeats = positional.size() > 1 ? std::atoi(positional[1].c_str()) : 2;
   InstallMujocoHandlers();
 
   const ObjectModel hammer = LoadObject("hammer", std::nullopt);
-  const Scene scene = BuildScene(hammer, DefaultGripperSpec(), SceneOptions{});
   const ValidatorParams params;
-  const std::vector<Grasp> grasps = ProposeOnHammer(hammer, scene, params, n_grasps);
-  std::printf("hammer (%.2f kg), %zu proposed grasps, pad model %s, time step %.4f s, "
-              "%u hardware threads\n\n",
-              hammer.props_O.mass_kg, grasps.size(), PadModelName(scene.options.pad.model),
-              scene.model->opt.timestep, std::thread::hardware_concurrency());
-
-  RolloutRunner runner(scene, params);  // infeasible grasps are left out of sections 1, 3 and 4
-  const std::vector<Grasp> feasible = Feasible(runner, grasps);
-  PrintRollouts(MeasureRollouts(runner, feasible, repeats));
-  if (const std::optional<StepRate> rate = MeasureStepRate(scene, params, feasible, repeats))
-    PrintStepRate(*rate);
-  const std::vector<TestSpec> all = MakeTests(true, true, true, 8);
-  PrintFullValidation(MeasureFullValidation(runner, feasible, all, repeats));
-  PrintCritical(MeasureCritical(runner, feasible, repeats));
-  PrintBatch(grasps.size(), MeasureBatch(scene, params, grasps, all, repeats), repeats);
+  if (hammer_sections) {
+    const Scene scene = BuildScene(hammer, DefaultGripperSpec(), SceneOptions{});
+    const std::vector<Grasp> grasps = ProposeOnHammer(hammer, scene, params, n_grasps);
+    std::printf("hammer (%.2f kg), %zu proposed grasps, pad model %s, time step %.4f s, "
+                "%u hardware threads\n\n",
+                hammer.props_O.mass_kg, grasps.size(), PadModelName(scene.options.pad.model),
+                scene.model->opt.timestep, std::thread::hardware_concurrency());
+    RolloutRunner runner(scene, params);  // infeasible grasps are left out of sections 1, 3 and 4
+    const std::vector<Grasp> feasible = Feasible(runner, grasps);
+    PrintRollouts(MeasureRollouts(runner, feasible, repeats));
+    if (const std::optional<StepRate> rate = MeasureStepRate(scene, params, feasible, repeats))
+      PrintStepRate(*rate);
+    const std::vector<TestSpec> all = MakeTests(true, true, true, 8);
+    PrintFullValidation(MeasureFullValidation(runner, feasible, all, repeats));
+    PrintCritical(MeasureCritical(runner, feasible, repeats));
+    PrintBatch(grasps.size(), MeasureBatch(scene, params, grasps, all, repeats), repeats);
+  }
+  if (solver) MeasureSolver(hammer, params, n_grasps);
+  if (per_object > 0) {
+    const nlohmann::json j = EquivalenceJson(MeasureEquivalence(per_object), per_object);
+    PrintEquivalence(j);
+    if (!json_path.empty()) WriteJsonFile(json_path, j);
+  }
   return 0;
 }

@@ -58,6 +58,9 @@ const FieldList<ValidatorParams>& DoubleFields() {
       {"critical_couple_max_Nm", &ValidatorParams::critical_couple_max_Nm, kTorqueNm},
       {"critical_friction_start", &ValidatorParams::critical_friction_start, kFriction},
       {"critical_friction_max", &ValidatorParams::critical_friction_max, kFriction},
+      {"critical_hold_s", &ValidatorParams::critical_hold_s, kTimeS},
+      {"critical_load_on_s", &ValidatorParams::critical_load_on_s, kTimeS},
+      {"critical_tolerance", &ValidatorParams::critical_tolerance, kUnit},
       {"pose_noise_m", &ValidatorParams::pose_noise_m, kDistanceM},
       {"pose_noise_rad", &ValidatorParams::pose_noise_rad, kAngleRad},
   };
@@ -86,6 +89,8 @@ void CheckValidatorParams(const ValidatorParams& p, const std::string& where) {
   Positive(p.critical_time_constant_s, where, "critical_time_constant_s");
   Positive(p.critical_search_time_constant_s, where, "critical_search_time_constant_s");
   Positive(p.critical_search_rad, where, "critical_search_rad");
+  Positive(p.critical_hold_s, where, "critical_hold_s");
+  Positive(p.critical_tolerance, where, "critical_tolerance");
   if (!(p.critical_restart_share > 0 && p.critical_restart_share <= 1))
     ThrowInput(where, "critical_restart_share", "must be in (0, 1], got " + FormatNumber(p.critical_restart_share));
   for (const auto& [lo, hi, name] :
@@ -106,7 +111,8 @@ ValidatorParams ValidatorParamsFromJson(const nlohmann::json& j, const std::stri
   if (!j.is_object()) ThrowInput(where, "", "expected a JSON object, got " + j.dump());
   ValidatorParams p;
   for (const auto& [key, value] : j.items()) {
-    bool known = key == "approach_checks" || key == "stop_when_decided" || key == "schema";
+    bool known = key == "approach_checks" || key == "stop_when_decided" || key == "schema" ||
+                 key == "critical_constant_loads";
     known = known || IsField(DoubleFields(), key);
     if (!known) ThrowInput(where, key, "unknown validator parameter");
   }
@@ -116,10 +122,11 @@ ValidatorParams ValidatorParamsFromJson(const nlohmann::json& j, const std::stri
       ThrowInput(where, "approach_checks", "expected an integer, got " + j["approach_checks"].dump());
     p.approach_checks = j["approach_checks"].get<int>();
   }
-  if (j.contains("stop_when_decided")) {
-    if (!j["stop_when_decided"].is_boolean())
-      ThrowInput(where, "stop_when_decided", "expected true or false");
-    p.stop_when_decided = j["stop_when_decided"].get<bool>();
+  for (auto [name, field] : {std::pair{"stop_when_decided", &ValidatorParams::stop_when_decided},
+                             std::pair{"critical_constant_loads", &ValidatorParams::critical_constant_loads}}) {
+    if (!j.contains(name)) continue;
+    if (!j[name].is_boolean()) ThrowInput(where, name, "expected true or false");
+    p.*field = j[name].get<bool>();
   }
   CheckValidatorParams(p, where);
   return p;
@@ -130,7 +137,14 @@ nlohmann::json ValidatorParamsToJson(const ValidatorParams& p) {
   WriteFields(p, DoubleFields(), j);
   j["approach_checks"] = p.approach_checks;
   j["stop_when_decided"] = p.stop_when_decided;
+  j["critical_constant_loads"] = p.critical_constant_loads;
   return j;
+}
+
+ValidatorParams RampProtocol(ValidatorParams p) {
+  p.critical_constant_loads = false;
+  p.rest_window_s = 0.5;
+  return p;
 }
 
 }  // namespace graspscore

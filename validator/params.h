@@ -60,10 +60,11 @@ struct ValidatorParams {
   double dropped_no_contact_s = 0.05;   // dropped when neither finger touches the object this long [s]
   double drop_confirm_s = 0.25;         // after a rotation or slip, watch this long for a drop [s]
   bool stop_when_decided = true;        // end a rollout as soon as its outcome is decided
-  // Once the hand has stopped, a rollout is decided stable when, over a window, the object
-  // turned and slipped in G slower than these rates and, continued at the measured rates to
-  // the end of the test, would stay below the rotated/slipped thresholds.
-  double rest_window_s = 0.5;           // [s]
+  // Once the hand has stopped and the load is fully on, a rollout is decided stable when,
+  // over a window, the object turned and slipped in G slower than these rates and, continued
+  // at the measured rates to the end of the test, would stay below the rotated/slipped
+  // thresholds (issue 10's protocol: 0.5 s windows).
+  double rest_window_s = 0.2;           // [s]
   double rest_rotation_rate_radps = 1e-3;  // [rad/s]
   double rest_slip_rate_mps = 1e-4;     // [m/s]
 
@@ -86,6 +87,15 @@ struct ValidatorParams {
   double critical_couple_max_Nm = 12.0;   // ... up to [N·m]
   double critical_friction_start = 0.05;  // table friction under a slide at slide_speed_mps: from [-]
   double critical_friction_max = 2.0;     // ... up to [-]
+  // How the onset is found after the quick search (validator/README.md, "Critical loads"):
+  // true: a bracketing search over constant loads, each brought on over critical_load_on_s
+  // from the grasped state (couples: from the grasp holding its weight, shared by the
+  // couples) and held for critical_hold_s, to a relative tolerance; false: the slow measuring
+  // ramp (T = critical_time_constant_s from critical_restart_share of the search's onset).
+  bool critical_constant_loads = true;
+  double critical_hold_s = 1.0;           // a constant load counts as held when held this long [s]
+  double critical_load_on_s = 0.25;       // a constant load comes on with a half cosine over this [s]
+  double critical_tolerance = 0.03;       // the search ends when onset / held load ≤ 1 + this [-]
 
   // Stability score 1/ΔR (thesis); ΔR below this counts as this, so the score stays finite [rad].
   double min_score_rotation_rad = 1e-3;
@@ -99,6 +109,10 @@ struct ValidatorParams {
     return {approach_distance_m, approach_clearance_m, approach_checks, infeasible_penetration_m};
   }
 };
+
+// The protocol of issue 10's validator, for comparisons: critical onsets by the slow
+// measuring ramp, and the at-rest early stop over 0.5 s windows.
+ValidatorParams RampProtocol(ValidatorParams p = {});
 
 // Reads ValidatorParams from JSON: fields as named in the struct, all optional; unknown
 // fields and out-of-range values are InputErrors naming `where`.

@@ -133,10 +133,13 @@ void ProbeGrasps(const Scene& scene, const ValidatorParams& validator, const Pro
     t.critical = spec;
     bo.tests.push_back(t);
   }
+  // The probe measures with the ramps (its limits in the gripper specs were measured so).
+  ValidatorParams ramps = validator;
+  ramps.critical_constant_loads = false;
   // The batch hands the ramps over grasp by grasp, in order.
   GraspProbe current;
   size_t seen = 0;
-  RunBatch(scene, validator, todo, bo, [&](const RolloutResult& r) {
+  RunBatch(scene, ramps, todo, bo, [&](const RolloutResult& r) {
     if (seen == 0) {
       current = GraspProbe{};
       current.object = scene.object.name;

@@ -72,7 +72,8 @@ struct GraspProbe {
 // The RampResult of a critical couple ramp's result.
 RampResult RampOf(const RolloutResult& r);
 
-// Probes one grasp with `runner`: Prepare, then every ramp from the prepared state.
+// Probes one grasp with `runner`: Prepare, then every ramp from the prepared state (the
+// runner's parameters decide how: ProbeGrasps sets critical_constant_loads = false).
 // Deterministic for a seed (the seed drives the validator's optional pose noise).
 GraspProbe ProbeGrasp(RolloutRunner& runner, const Scene& scene, const Grasp& grasp,
                       const ProbeParams& params, std::uint64_t seed = 0);

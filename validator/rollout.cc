@@ -89,6 +89,23 @@ Pose WithPoseNoise(Pose X_WG, const std::string& grasp_id, std::uint64_t seed,
   return X_WG;
 }
 
+// Whether an object that moved in G from X_GO_then to X_GO_now over window_s is at rest:
+// turning and slipping (the object point p_O) slower than the rest rates and, continued at
+// those rates for the left_s still to go, staying below the rotated and slipped thresholds
+// from the largest rotation and slip seen so far.
+bool AtRest(const ValidatorParams& p, const Pose& X_GO_then, const Pose& X_GO_now,
+            const Eigen::Vector3d& p_O, double window_s, double left_s, double max_rotation_rad,
+            double max_slip_m) {
+  const double turn_rate = RotationAngle(X_GO_then.linear(), X_GO_now.linear()) / window_s;
+  const double slip_rate = (X_GO_now * p_O - X_GO_then * p_O).norm() / window_s;
+  return turn_rate < p.rest_rotation_rate_radps && slip_rate < p.rest_slip_rate_mps &&
+         max_rotation_rad + turn_rate * left_s < p.rotated_rad &&
+         max_slip_m + slip_rate * left_s < p.slipped_m;
+}
+
+// The share of a load brought on with a half cosine over n steps, at step i.
+double Rising(int i, int n) { return i >= n ? 1.0 : 0.5 * (1 - std::cos(kPi * i / n)); }
+
 // Marks a prepared grasp failed with `outcome` for `reason`; returns false.
 bool Fail(PreparedGrasp& out, Outcome outcome, const std::string& reason) {
   out.feasible = false;
@@ -303,6 +320,7 @@ PreparedGrasp RolloutRunner::PrepareAt(const Grasp& grasp, const Pose& X_WO, std
   out.grasp_id = grasp.id;
   out.label = grasp.label;
   snapshot_grasp_.clear();
+  loaded_ready_ = false;
   out.X_WG = WithPoseNoise(X_WO * grasp.X_OG, grasp.id, seed, p_);
   try {
     out.feasible = TakeGrasp(grasp, X_WO, reset, out);
@@ -531,8 +549,9 @@ struct RolloutRunner::TestWatch {
   bool Check(int i, RolloutResult& r);
   // The rotation, slip and contacts of the object at X_GO into `r`.
   void Measure(const Pose& X_GO, RolloutResult& r);
-  // At the end of each window after the hand stopped: whether the object is at rest, turning
-  // and slipping too slowly to pass a threshold before the test ends. True when that ends it.
+  // At the end of each window after the hand stopped and the load came fully on: whether the
+  // object is at rest, turning and slipping too slowly to pass a threshold before the test
+  // ends. True when that ends it.
   bool EndsAtRest(int i, const Pose& X_GO, const RolloutResult& r);
   // The outcome, when it was decided and the stability, from what the steps showed.
   void Decide(RolloutResult& r);
@@ -542,6 +561,7 @@ struct RolloutRunner::TestWatch {
   const double dt;
   const int n;          // steps of the test
   const int n_motion;   // steps of the hand's motion
+  const int n_steady;   // steps until the hand has stopped and the load is fully on
   const int n_drop;     // steps without a finger on the object that make a drop
   const int n_confirm;  // after a rotation or slip, keep going this long to see whether it drops
   const int n_window;   // at rest once the hand stopped: checked at the end of each window
@@ -560,6 +580,7 @@ RolloutRunner::TestWatch::TestWatch(RolloutRunner& owner, const PreparedGrasp& p
       dt(owner.scene_.model->opt.timestep),
       n(Steps(tm.motion.duration() + tm.hold_s, dt)),
       n_motion(Steps(tm.motion.duration(), dt)),
+      n_steady(std::max(n_motion, tm.n_load)),
       n_drop(std::max(1, Steps(p.dropped_no_contact_s, dt))),
       n_confirm(Steps(p.drop_confirm_s, dt)),
       n_window(std::max(1, Steps(p.rest_window_s, dt))),
@@ -612,14 +633,10 @@ void RolloutRunner::TestWatch::Measure(const Pose& X_GO, RolloutResult& r) {
 }
 
 bool RolloutRunner::TestWatch::EndsAtRest(int i, const Pose& X_GO, const RolloutResult& r) {
-  if (i < n_motion || (i - n_motion) % n_window != 0) return false;
-  if (i > n_motion && i < n && event_step < 0 && !dropped) {
-    const double window_s = n_window * dt, left_s = (n - i) * dt;
-    const double turn_rate = RotationAngle(X_GO_window.linear(), X_GO.linear()) / window_s;
-    const double slip_rate = (X_GO * p_O_grasp - X_GO_window * p_O_grasp).norm() / window_s;
-    at_rest = turn_rate < p.rest_rotation_rate_radps && slip_rate < p.rest_slip_rate_mps &&
-              r.max_rotation_rad + turn_rate * left_s < p.rotated_rad &&
-              r.max_slip_m + slip_rate * left_s < p.slipped_m;
+  if (i < n_steady || (i - n_steady) % n_window != 0) return false;
+  if (i > n_steady && i < n && event_step < 0 && !dropped) {
+    at_rest = AtRest(p, X_GO_window, X_GO, p_O_grasp, n_window * dt, (n - i) * dt,
+                     r.max_rotation_rad, r.max_slip_m);
     if (at_rest && p.stop_when_decided) {
       decided_step = i;
       return true;
@@ -694,17 +711,26 @@ struct RolloutRunner::Monitor {
   int n_drop = 1;
   int no_contact = 0;
   std::string error;
+  Pose X_GO = Pose::Identity();             // the object in G at the last check
+  double max_rotation_rad = 0, max_slip_m = 0;  // since the last Reset
+
+  // Forgets what the steps before showed (a new start).
+  void Reset() {
+    no_contact = 0;
+    max_rotation_rad = max_slip_m = 0;
+  }
 
   Outcome Check(double onset_rad) {
-    Pose X_GO;
     if (!runner.ObjectInG(&X_GO, &error)) return Outcome::kSimError;
     const ValidatorParams& p = runner.p_;
     const double slip = (X_GO * prepared.X_GO_ref.inverse().translation()).norm();
+    const double rotation = RotationAngle(prepared.X_GO_ref.linear(), X_GO.linear());
+    max_rotation_rad = std::max(max_rotation_rad, rotation);
+    max_slip_m = std::max(max_slip_m, slip);
     bool plus, minus, palm, table;
     no_contact = runner.PadContacts(&plus, &minus, &palm, &table) ? 0 : no_contact + 1;
     if (no_contact >= n_drop || slip > p.dropped_slip_m) return Outcome::kDropped;
-    if (RotationAngle(prepared.X_GO_ref.linear(), X_GO.linear()) > onset_rad)
-      return Outcome::kRotated;
+    if (rotation > onset_rad) return Outcome::kRotated;
     if (slip > p.slipped_m) return Outcome::kSlipped;
     return Outcome::kStable;
   }
@@ -735,6 +761,19 @@ struct RolloutRunner::CriticalRamp {
   Onset Raise(double v0, double T, double onset_rad);
   // The result of the ramp: outcome o, censored as given, at `value` (`prev` one step before).
   RolloutResult Finish(Outcome o, Censoring censoring, double value, double prev) const;
+  // Constant loads: restores the grasp holding its weight with the table away (couples start
+  // there), making it from the grasped state the first time for a grasp; kStable when it holds.
+  Outcome Loaded();
+  // Constant loads: where the quick search starts, with the load at v0.
+  Outcome SearchStart(double v0);
+  // Constant loads: v brought on over critical_load_on_s from the load's start and held for
+  // critical_hold_s (ended early once at rest); kStable when held, else how it failed.
+  Outcome Holds(double v);
+  // Constant loads: the onset bracketed from `guess` (×/÷ 1.25) and bisected (geometric
+  // midpoints) until it is within critical_tolerance of the largest load held.
+  RolloutResult Bisect(double guess);
+  // One step under the load as set; the onset check beyond onset_rad.
+  Outcome StepOnce(double onset_rad);
 
   RolloutRunner& runner;
   const CriticalSpec& spec;
@@ -821,21 +860,132 @@ Eigen::Vector3d RolloutRunner::CriticalRamp::Load(double v) const {
   return Eigen::Vector3d::Zero();
 }
 
+Outcome RolloutRunner::CriticalRamp::StepOnce(double onset_rad) {
+  mj_step(model, d);
+  ++runner.total_steps_;
+  ++steps;
+  return monitor.Check(onset_rad);
+}
+
 template <typename Pre>
 Outcome RolloutRunner::CriticalRamp::Run(int n, double onset_rad, const Pre& pre) {
   for (int i = 1; i <= n; ++i) {
     pre(i);
-    mj_step(model, d);
-    ++runner.total_steps_;
-    ++steps;
-    if (const Outcome o = monitor.Check(onset_rad); o != Outcome::kStable) return o;
+    if (const Outcome o = StepOnce(onset_rad); o != Outcome::kStable) return o;
   }
   return Outcome::kStable;
 }
 
+Outcome RolloutRunner::CriticalRamp::Loaded() {
+  if (!runner.loaded_ready_) {
+    // Not counted in `steps`: shared by the grasp's couples, as the approach is by its tests.
+    const int counted = steps;
+    runner.Restore(runner.snapshot_);
+    monitor.Reset();
+    runner.TableAway();
+    const int n_load = Steps(p.hold_load_ramp_s, dt);
+    runner.loaded_outcome_ = Run(n_load + 1, p.rotated_rad,
+                                 [&](int i) { runner.SetObjectForce(FadingWeight(weight_N, i, n_load)); });
+    runner.loaded_error_ = monitor.error;
+    if (runner.loaded_outcome_ == Outcome::kStable) runner.Save(runner.loaded_);
+    runner.loaded_ready_ = true;
+    steps = counted;
+  }
+  monitor.error = runner.loaded_error_;
+  if (runner.loaded_outcome_ != Outcome::kStable) return runner.loaded_outcome_;
+  runner.Restore(runner.loaded_);
+  monitor.Reset();
+  mj_kinematics(runner.scene_.model.get(), d);
+  return Outcome::kStable;
+}
+
+Outcome RolloutRunner::CriticalRamp::SearchStart(double v0) {
+  const int n_on = std::max(1, Steps(p.critical_load_on_s, dt));
+  switch (spec.load) {
+    case CriticalLoadKind::kWeight:
+      runner.Restore(runner.snapshot_);
+      monitor.Reset();
+      runner.TableAway();
+      return Run(n_on, p.rotated_rad, [&](int i) { runner.SetObjectForce((1 - v0 * Rising(i, n_on)) * weight_N); });
+    case CriticalLoadKind::kCouple:
+      return Loaded();
+    case CriticalLoadKind::kFriction:
+      return Setup(v0);
+  }
+  return Outcome::kSimError;
+}
+
+Outcome RolloutRunner::CriticalRamp::Holds(double v) {
+  const int n_on = std::max(1, Steps(p.critical_load_on_s, dt));
+  Outcome o = Outcome::kStable;
+  switch (spec.load) {
+    case CriticalLoadKind::kWeight:
+      o = SearchStart(v);
+      break;
+    case CriticalLoadKind::kCouple:
+      o = Loaded();
+      if (o == Outcome::kStable) o = Run(n_on, p.rotated_rad, [&](int i) { Apply(v * Rising(i, n_on)); });
+      break;
+    case CriticalLoadKind::kFriction:
+      o = Setup(v);  // the hand gets up to speed at μ = v
+      break;
+  }
+  if (o != Outcome::kStable) return o;
+  const int n_hold = Steps(p.critical_hold_s, dt), n_window = std::max(1, Steps(p.rest_window_s, dt));
+  const Eigen::Vector3d p_O = monitor.prepared.X_GO_ref.inverse().translation();
+  Pose X_GO_window = monitor.X_GO;
+  for (int i = 1; i <= n_hold; ++i) {
+    Apply(v);
+    if (const Outcome step = StepOnce(p.rotated_rad); step != Outcome::kStable) return step;
+    if (!p.stop_when_decided || i % n_window != 0) continue;
+    if (AtRest(p, X_GO_window, monitor.X_GO, p_O, n_window * dt, (n_hold - i) * dt, monitor.max_rotation_rad,
+               monitor.max_slip_m))
+      break;
+    X_GO_window = monitor.X_GO;
+  }
+  return Outcome::kStable;
+}
+
+RolloutResult RolloutRunner::CriticalRamp::Bisect(double guess) {
+  constexpr double kStep = 1.25;
+  double lo = 0, hi = 0, v = std::clamp(guess, v_start, v_max);
+  Outcome failed = Holds(v);
+  if (failed == Outcome::kSimError) return Finish(failed, Censoring::kNone, v, 0.0);
+  if (failed == Outcome::kStable) {  // up from a held load to a failing one
+    for (lo = v; failed == Outcome::kStable; lo = std::max(lo, v)) {
+      if (lo >= v_max) return Finish(Outcome::kStable, Censoring::kHeld, v_max, v_max);
+      v = std::min(v_max, lo * kStep);
+      failed = Holds(v);
+    }
+    hi = v;
+  } else {  // down from a failing load to a held one
+    for (hi = v;; hi = v) {
+      if (hi <= v_start) return Finish(failed, Censoring::kBelow, v_start, 0.0);
+      v = std::max(v_start, hi / kStep);
+      const Outcome o = Holds(v);
+      if (o == Outcome::kStable) break;
+      failed = o;
+    }
+    lo = v;
+  }
+  if (failed == Outcome::kSimError) return Finish(failed, Censoring::kNone, hi, lo);
+  while (hi > lo * (1 + p.critical_tolerance)) {
+    v = std::sqrt(lo * hi);
+    const Outcome o = Holds(v);
+    if (o == Outcome::kSimError) return Finish(o, Censoring::kNone, v, lo);
+    if (o == Outcome::kStable) {
+      lo = v;
+    } else {
+      hi = v;
+      failed = o;
+    }
+  }
+  return Finish(failed, Censoring::kNone, hi, lo);
+}
+
 Outcome RolloutRunner::CriticalRamp::Setup(double v0) {
   runner.Restore(runner.snapshot_);
-  monitor.no_contact = 0;
+  monitor.Reset();
   mj_kinematics(runner.scene_.model.get(), d);
   hand0 = Eigen::Vector3d(d->mocap_pos + 3 * ids.hand_mocap);
   hand_step = 0;
@@ -902,9 +1052,10 @@ RolloutResult RolloutRunner::CriticalRamp::Finish(Outcome o, Censoring censoring
 RolloutResult RolloutRunner::RunCritical(const PreparedGrasp& prepared, const TestSpec& test) {
   CriticalRamp ramp(*this, prepared, test);
   const double v_start = ramp.v_start, v_max = ramp.v_max;
+  const bool constant = p_.critical_constant_loads;
   try {
     // Search.
-    if (const Outcome o = ramp.Setup(v_start); o != Outcome::kStable)
+    if (const Outcome o = constant ? ramp.SearchStart(v_start) : ramp.Setup(v_start); o != Outcome::kStable)
       return ramp.Finish(o, o == Outcome::kSimError ? Censoring::kNone : Censoring::kBelow,
                          v_start, 0.0);
     const CriticalRamp::Onset search =
@@ -913,6 +1064,7 @@ RolloutResult RolloutRunner::RunCritical(const PreparedGrasp& prepared, const Te
       return ramp.Finish(Outcome::kSimError, Censoring::kNone, search.value, search.prev);
     if (search.outcome == Outcome::kStable)
       return ramp.Finish(Outcome::kStable, Censoring::kHeld, v_max, v_max);
+    if (constant) return ramp.Bisect(search.prev);
     // Measure, slowly, from below where the search saw the grasp give.
     const double v0 = std::max(v_start, p_.critical_restart_share * search.prev);
     if (const Outcome o = ramp.Setup(v0); o != Outcome::kStable) {

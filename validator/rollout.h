@@ -193,6 +193,12 @@ class RolloutRunner {
   ObjectModel object_at_rest_;  // the scene's object at its settled pose (feasibility)
   State snapshot_;
   std::string snapshot_grasp_;
+  // The grasp holding its weight with the table away (where the constant couples start),
+  // made from snapshot_ once per grasp, and how that went.
+  State loaded_;
+  bool loaded_ready_ = false;
+  Outcome loaded_outcome_ = Outcome::kStable;
+  std::string loaded_error_;
   std::vector<unsigned char> role_;  // per geom: what it is in contact scans
   std::int64_t total_steps_ = 0;
 };

@@ -29,8 +29,20 @@ TEST(ValidatorParamsTest, JsonRoundTrip) {
   p.hold_time_s = 2.5;
   p.stop_when_decided = false;
   p.approach_checks = 3;
+  p.critical_constant_loads = false;
+  p.critical_tolerance = 0.01;
   const ValidatorParams back = ValidatorParamsFromJson(ValidatorParamsToJson(p), "test");
   EXPECT_EQ(ValidatorParamsToJson(back), ValidatorParamsToJson(p));
+}
+
+// Issue 10's protocol, kept for comparisons: the slow ramps and 0.5 s rest windows.
+TEST(ValidatorParamsTest, RampProtocolIsIssue10s) {
+  const ValidatorParams p = RampProtocol();
+  EXPECT_FALSE(p.critical_constant_loads);
+  EXPECT_EQ(p.rest_window_s, 0.5);
+  EXPECT_TRUE(ValidatorParams{}.critical_constant_loads);
+  EXPECT_EQ(ValidatorParamsFromJson(nlohmann::json{{"critical_constant_loads", false}}, "p").critical_constant_loads,
+            false);
 }
 
 TEST(ValidatorParamsTest, BadValuesNameTheField) {
@@ -42,6 +54,9 @@ TEST(ValidatorParamsTest, BadValuesNameTheField) {
   }
   EXPECT_THROW(ValidatorParamsFromJson(nlohmann::json{{"hold_time", 5}}, "p"), InputError);
   EXPECT_THROW(ValidatorParamsFromJson(nlohmann::json{{"stop_when_decided", 1}}, "p"), InputError);
+  EXPECT_THROW(ValidatorParamsFromJson(nlohmann::json{{"critical_constant_loads", "yes"}}, "p"), InputError);
+  EXPECT_THROW(ValidatorParamsFromJson(nlohmann::json{{"critical_tolerance", 0}}, "p"), InputError);
+  EXPECT_THROW(ValidatorParamsFromJson(nlohmann::json{{"critical_hold_s", -1}}, "p"), InputError);
   EXPECT_THROW(ValidatorParamsFromJson(nlohmann::json::array(), "p"), InputError);
 }
 

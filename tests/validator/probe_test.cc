@@ -18,6 +18,7 @@ using ProbeTest = testing::MujocoTest;
 ValidatorParams ShortRamps() {
   ValidatorParams v;
   v.critical_time_constant_s = 0.5;
+  v.critical_constant_loads = false;  // as ProbeGrasps measures
   return v;
 }
 

@@ -279,6 +279,63 @@ TEST_F(RolloutTest, StoppingEarlyKeepsTheOutcome) {
   EXPECT_DOUBLE_EQ(early.decided_at_s, full.decided_at_s);
 }
 
+// A grasp through the CoM holds still: its lift and hold are decided "at rest" one window
+// after the hand stopped (lift) or the weight came fully on (hold), with the outcome of the
+// full-length rollout.
+TEST_F(RolloutTest, AStillGraspIsDecidedAtRestOnceTheHandStoppedAndTheLoadIsOn) {
+  const Scene s = BuildScene(SmallBox(), DefaultGripperSpec(), SceneOptions{});
+  const Grasp g = MakeGrasp("com", kBoxCentreGrasp, 0.04);
+  const ValidatorParams p;
+  const auto full = ValidateGrasp(s, FullLength(), g, {kLift, kHold});
+  const auto early = ValidateGrasp(s, p, g, {kLift, kHold});
+  const double lift_motion_s = p.lift_height_m / p.lift_speed_mps + p.test_ramp_time_s;
+  const double steady_s[2] = {lift_motion_s, p.hold_load_ramp_s};
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_EQ(early[i].outcome, full[i].outcome) << i;
+    EXPECT_EQ(early[i].outcome, Outcome::kStable) << i;
+    EXPECT_EQ(early[i].reason, "at rest") << i;
+    EXPECT_GE(early[i].decided_at_s, steady_s[i] + p.rest_window_s - 1e-9) << i;
+    EXPECT_LT(early[i].steps, full[i].steps) << i;
+  }
+}
+
+const TestSpec kCoupleY{TestKind::kHold, -1, 0, 0, CriticalSpec{CriticalLoadKind::kCouple, 1, 1, "+y"}};
+
+// The constant-load search ends with its onset within the stated tolerance above the largest
+// load held. About the closing axis of a box held at its CoM that onset is the pads' torsional
+// limit 2·F·(2/3)·μ·a = 0.107 N·m (mjcf/README.md), and within 5 % of the slow ramp's.
+TEST_F(RolloutTest, ConstantLoadsFindThePadsTorsionalLimitAsTheSlowRampDoes) {
+  const Scene s = BuildScene(SmallBox(), DefaultGripperSpec(), SceneOptions{});
+  const Grasp g = MakeGrasp("com", kBoxCentreGrasp, 0.04);
+  const ValidatorParams p;
+  const RolloutResult now = ValidateGrasp(s, p, g, {kCoupleY})[0];
+  const RolloutResult ramp = ValidateGrasp(s, RampProtocol(), g, {kCoupleY})[0];
+  ASSERT_TRUE(now.critical && ramp.critical);
+  ASSERT_EQ(now.critical->censoring, Censoring::kNone) << now.reason;
+  ASSERT_EQ(ramp.critical->censoring, Censoring::kNone) << ramp.reason;
+  EXPECT_EQ(now.outcome, Outcome::kRotated) << now.reason;
+  EXPECT_LT(now.critical->value_prev, now.critical->value);
+  EXPECT_LE(now.critical->value, now.critical->value_prev * (1 + p.critical_tolerance) * (1 + 1e-12));
+  EXPECT_NEAR(now.critical->value, 0.107, 0.2 * 0.107);
+  EXPECT_NEAR(now.critical->value / ramp.critical->value, 1.0, 0.05);
+}
+
+// The couples start from one loaded state per grasp (made by whichever runs first): a couple's
+// record is the same alone as after others, so records depend neither on --resume nor on the
+// thread count.
+TEST_F(RolloutTest, CouplesFromTheSharedLoadedStateDoNotDependOnTheirOrder) {
+  const Scene s = BuildScene(LoadObject("hammer", std::nullopt), DefaultGripperSpec(), SceneOptions{});
+  const Grasp g = MakeGrasp("mid", TopDownGrasp({0.12, 0, 0.034}), 0.032);
+  const TestSpec minus_z{TestKind::kHold, -1, 0, 0, CriticalSpec{CriticalLoadKind::kCouple, 2, -1, "-z"}};
+  const auto after = ValidateGrasp(s, ValidatorParams{}, g, {kCoupleY, minus_z});
+  const auto alone = ValidateGrasp(s, ValidatorParams{}, g, {minus_z});
+  ASSERT_TRUE(after[1].critical && alone[0].critical);
+  EXPECT_EQ(after[1].outcome, alone[0].outcome);
+  EXPECT_EQ(after[1].critical->value, alone[0].critical->value);
+  EXPECT_EQ(after[1].critical->value_prev, alone[0].critical->value_prev);
+  EXPECT_EQ(after[1].steps, alone[0].steps);
+}
+
 TEST_F(RolloutTest, EveryTestStartsFromTheSameGraspedState) {
   const Scene s = BuildScene(SmallBox(), DefaultGripperSpec(), SceneOptions{});
   const Grasp g = MakeGrasp("g", kBoxCentreGrasp, 0.04);
