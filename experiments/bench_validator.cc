@@ -19,6 +19,7 @@
 #include <cstring>
 #include <fstream>
 #include <functional>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -29,6 +30,7 @@
 #include "analyzer/proposer.h"
 #include "mjcf/scene.h"
 #include "validator/batch.h"
+#include "validator/probe.h"  // Quantile
 
 namespace graspscore {
 namespace {
@@ -88,14 +90,14 @@ struct CriticalCost {
 // A lift or hold test.
 TestSpec Single(TestKind kind) { return {kind, -1, 0, 0, std::nullopt}; }
 
-// The hammer's proposed grasps, where it came to rest (as the pipeline does).
-std::vector<Grasp> ProposeOnHammer(ObjectModel hammer, const Scene& scene,
-                                   const ValidatorParams& params, int n_grasps) {
-  hammer.X_WO = scene.X_WO_settled;
+// An object's proposed grasps, where it came to rest (as the pipeline does).
+std::vector<Grasp> ProposeOn(ObjectModel object, const Scene& scene, const ValidatorParams& params,
+                             int n_grasps) {
+  object.X_WO = scene.X_WO_settled;
   ProposerParams pp;
   pp.count = n_grasps;
   pp.approach = params.Approach();
-  return ProposalGrasps(ProposeGrasps(hammer, scene.gripper, pp));
+  return ProposalGrasps(ProposeGrasps(object, scene.gripper, pp));
 }
 
 // The grasps that the runner finds feasible.
@@ -331,15 +333,6 @@ void Compare(const std::vector<RolloutResult>& now, const std::vector<RolloutRes
   }
 }
 
-double Quantile(std::vector<double> v, double q) {
-  if (v.empty()) return std::nan("");
-  std::sort(v.begin(), v.end());
-  const double x = q * static_cast<double>(v.size() - 1);
-  const size_t i = static_cast<size_t>(x);
-  const double f = x - static_cast<double>(i);
-  return i + 1 < v.size() ? v[i] * (1 - f) + v[i + 1] * f : v[i];
-}
-
 // Every built-in object's first `per_object` proposed, feasible grasps, under both protocols.
 struct Equivalence {
   ProtocolRun now, before;
@@ -354,8 +347,8 @@ Equivalence MeasureEquivalence(int per_object) {
   for (const std::string& name : BuiltinObjectNames()) {
     const ObjectModel object = LoadObject(name, std::nullopt);
     const Scene scene = BuildScene(object, DefaultGripperSpec(), SceneOptions{});
-    RolloutRunner probe(scene, now);
-    const std::vector<Grasp> grasps = Feasible(probe, ProposeOnHammer(object, scene, now, per_object));
+    RolloutRunner runner(scene, now);
+    const std::vector<Grasp> grasps = Feasible(runner, ProposeOn(object, scene, now, per_object));
     ProtocolRun a, b;
     RunProtocol(scene, now, grasps, a);
     RunProtocol(scene, before, grasps, b);
@@ -436,7 +429,7 @@ void MeasureSolver(const ObjectModel& hammer, const ValidatorParams& params, int
   };
   std::printf("\nsolver settings on %d proposed hammer grasps (lift + hold + 8 slides):\n", n_grasps);
   std::printf("| setting | CPU s per grasp | steps/s | outcomes changed |\n|---|---|---|---|\n");
-  std::vector<RolloutResult> reference;
+  std::map<std::string, Outcome> reference;  // by record key
   for (const SolverVariant& v : variants) {
     SceneOptions options;
     options.timestep_s = v.timestep_s;
@@ -444,11 +437,13 @@ void MeasureSolver(const ObjectModel& hammer, const ValidatorParams& params, int
     v.apply(scene.model.get());
     RolloutRunner runner(scene, params);
     ProtocolRun run;
-    RunProtocol(scene, params, Feasible(runner, ProposeOnHammer(hammer, scene, params, n_grasps)), run, false);
-    if (reference.empty()) reference = run.results;
-    int changed = 0;
-    for (size_t i = 0; i < run.results.size() && i < reference.size(); ++i)
-      changed += run.results[i].outcome != reference[i].outcome || run.results[i].grasp_id != reference[i].grasp_id;
+    RunProtocol(scene, params, Feasible(runner, ProposeOn(hammer, scene, params, n_grasps)), run, false);
+    std::map<std::string, Outcome> outcomes;
+    for (const RolloutResult& r : run.results) outcomes[RecordKey(r)] = r.outcome;
+    if (reference.empty()) reference = outcomes;
+    int changed = 0;  // a rollout missing on either side (a grasp feasible on one only) counts
+    for (const auto& [key, outcome] : reference) changed += !outcomes.count(key) || outcomes.at(key) != outcome;
+    for (const auto& [key, outcome] : outcomes) changed += !reference.count(key);
     std::printf("| %s | %.3f | %.0f | %d of %zu |\n", v.name, run.full.total_s / run.full.count,
                 run.full_steps / run.full_cpu_s, changed, reference.size());
     std::fflush(stdout);
@@ -480,7 +475,7 @@ int main(int argc, char** argv) {
   const ValidatorParams params;
   if (hammer_sections) {
     const Scene scene = BuildScene(hammer, DefaultGripperSpec(), SceneOptions{});
-    const std::vector<Grasp> grasps = ProposeOnHammer(hammer, scene, params, n_grasps);
+    const std::vector<Grasp> grasps = ProposeOn(hammer, scene, params, n_grasps);
     std::printf("hammer (%.2f kg), %zu proposed grasps, pad model %s, time step %.4f s, "
                 "%u hardware threads\n\n",
                 hammer.props_O.mass_kg, grasps.size(), PadModelName(scene.options.pad.model),
