@@ -952,19 +952,25 @@ RolloutResult RolloutRunner::CriticalRamp::Bisect(double guess) {
   Outcome failed = Holds(v);
   if (failed == Outcome::kSimError) return Finish(failed, Censoring::kNone, v, 0.0);
   if (failed == Outcome::kStable) {  // up from a held load to a failing one
-    for (lo = v; failed == Outcome::kStable; lo = std::max(lo, v)) {
+    lo = v;
+    while (true) {
       if (lo >= v_max) return Finish(Outcome::kStable, Censoring::kHeld, v_max, v_max);
       v = std::min(v_max, lo * kStep);
       failed = Holds(v);
+      if (failed != Outcome::kStable) break;
+      lo = v;
     }
     hi = v;
   } else {  // down from a failing load to a held one
-    for (hi = v;; hi = v) {
+    hi = v;
+    while (true) {
       if (hi <= v_start) return Finish(failed, Censoring::kBelow, v_start, 0.0);
       v = std::max(v_start, hi / kStep);
       const Outcome o = Holds(v);
       if (o == Outcome::kStable) break;
+      if (o == Outcome::kSimError) return Finish(o, Censoring::kNone, v, 0.0);
       failed = o;
+      hi = v;
     }
     lo = v;
   }

@@ -318,6 +318,16 @@ TEST_F(RolloutTest, ConstantLoadsFindThePadsTorsionalLimitAsTheSlowRampDoes) {
   EXPECT_LE(now.critical->value, now.critical->value_prev * (1 + p.critical_tolerance) * (1 + 1e-12));
   EXPECT_NEAR(now.critical->value, 0.107, 0.2 * 0.107);
   EXPECT_NEAR(now.critical->value / ramp.critical->value, 1.0, 0.05);
+  // A quick search stopped far below the onset (at 0.1° of turn) makes the search bracket
+  // upwards from a held load: the same onset within the tolerance.
+  ValidatorParams early = p;
+  early.critical_search_rad = 0.1 * kDeg;
+  const RolloutResult up = ValidateGrasp(s, early, g, {kCoupleY})[0];
+  ASSERT_TRUE(up.critical);
+  ASSERT_EQ(up.critical->censoring, Censoring::kNone) << up.reason;
+  EXPECT_LT(up.critical->value_prev, up.critical->value);
+  EXPECT_LE(up.critical->value, up.critical->value_prev * (1 + p.critical_tolerance) * (1 + 1e-12));
+  EXPECT_NEAR(up.critical->value / now.critical->value, 1.0, 2 * p.critical_tolerance);
 }
 
 // The couples start from one loaded state per grasp (made by whichever runs first): a couple's
