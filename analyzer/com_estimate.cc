@@ -85,4 +85,14 @@ Eigen::Vector3d GeometricCom(const std::vector<Eigen::Vector3d>& cloud_W, const 
   return moment / volume;
 }
 
+ObservationFile ReadObservationFile(const std::string& path) {
+  const nlohmann::json j = ReadJsonFile(path);
+  CheckSchema(j, "graspscore.observation/1", path);
+  ObservationFile o;
+  o.object = String(j, "object", path, "");
+  o.X_WO = PoseFromJson(Require(j, "X_WO", path, ""), path, "X_WO");
+  if (j.contains("true_com_W")) o.true_com_W = Vec3FromJson(j["true_com_W"], path, "true_com_W");
+  return o;
+}
+
 }  // namespace graspscore

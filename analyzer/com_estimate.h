@@ -3,8 +3,11 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <optional>
 #include <string>
 #include <vector>
+
+#include "analyzer/pose.h"
 
 namespace graspscore {
 
@@ -28,5 +31,17 @@ struct GeometricComParams {
 // non-finite point, or no point above the table.
 Eigen::Vector3d GeometricCom(const std::vector<Eigen::Vector3d>& cloud_W, const GeometricComParams& params,
                              const std::string& where);
+
+// A graspscore.observation/1 file (graspscore observe's views.json): the object seen, the pose
+// X_WO it lay at and, when stated, its true CoM in W.
+struct ObservationFile {
+  std::string object;
+  Pose X_WO = Pose::Identity();
+  std::optional<Eigen::Vector3d> true_com_W;
+};
+
+// Reads an observation file; InputError naming the file and the field (schema, X_WO,
+// true_com_W, object) otherwise.
+ObservationFile ReadObservationFile(const std::string& path);
 
 }  // namespace graspscore

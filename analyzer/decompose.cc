@@ -100,7 +100,11 @@ std::vector<TriangleMesh> DecomposeMesh(const TriangleMesh& mesh, const Decompos
   hacd.SetAddExtraDistPoints(true);
   hacd.SetAddNeighboursDistPoints(false);
   hacd.SetAddFacesPoints(true);
-  if (!hacd.Compute()) ThrowInput(where, "mesh", "HACD could not decompose it");
+  // The parameters as the object file's fields and the command's flags, for the errors below.
+  const std::string asked = " (decompose.min_parts / --decompose-min-parts " + std::to_string(params.min_parts) +
+                            ", decompose.concavity / --decompose-concavity " + FormatNumber(params.concavity) + "; the mesh has " +
+                            std::to_string(mesh.faces.size()) + " triangles)";
+  if (!hacd.Compute()) ThrowInput(where, "mesh", "HACD could not decompose it" + asked);
   std::vector<TriangleMesh> parts;
   for (size_t c = 0; c < hacd.GetNClusters(); ++c) {
     std::vector<HACD::Vec3<HACD::Real>> p(hacd.GetNPointsCH(c));
@@ -111,7 +115,9 @@ std::vector<TriangleMesh> DecomposeMesh(const TriangleMesh& mesh, const Decompos
     for (const auto& f : t) part.faces.emplace_back(static_cast<int>(f.X()), static_cast<int>(f.Y()), static_cast<int>(f.Z()));
     if (HasVolume(part)) parts.push_back(std::move(part));
   }
-  if (parts.empty()) ThrowInput(where, "mesh", "HACD found no part with a volume");
+  if (parts.empty())
+    ThrowInput(where, "mesh", "HACD found no part with a volume" + asked +
+                                  (params.min_parts > 1 ? ": ask for fewer parts" : ""));
   return parts;
 }
 

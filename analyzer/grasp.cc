@@ -73,6 +73,11 @@ std::vector<Grasp> ReadGrasps(const std::string& path, const GripperSpec* grippe
   return grasps;
 }
 
+bool LabelFromNumber(double v, const std::string& where, const std::string& field) {
+  if (v == 0.0 || v == 1.0) return v == 1.0;
+  ThrowInput(where, field, "a label must be 0 or 1 (false or true), got " + FormatNumber(v));
+}
+
 void WriteGrasps(const std::string& path, const std::vector<Grasp>& grasps,
                  const std::string& object_name) {
   nlohmann::json arr = nlohmann::json::array();

@@ -31,6 +31,10 @@ std::vector<Grasp> ReadGrasps(const std::string& path, const GripperSpec* grippe
 void CheckGrasp(const Grasp& g, const GripperSpec* gripper, const std::string& where,
                 const std::string& field_prefix);
 
+// A success label read as a number: 0 is false, 1 true (bool arrays read as 0 and 1); anything
+// else (NaN, 0.5, 5, −1) is an InputError naming `where` and `field`.
+bool LabelFromNumber(double v, const std::string& where, const std::string& field);
+
 // Writes a graspscore.grasps/1 file (frame "object").
 void WriteGrasps(const std::string& path, const std::vector<Grasp>& grasps,
                  const std::string& object_name);

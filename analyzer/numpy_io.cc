@@ -3,6 +3,7 @@
 #include <zlib.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
@@ -15,8 +16,10 @@
 namespace graspscore {
 namespace {
 
-constexpr uint64_t kMaxArrayBytes = uint64_t{1} << 31;  // 2 GiB: beyond that a grasp file is not one
-constexpr uint64_t kMaxDeflateRatio = 1032;              // deflate's largest expansion
+// 2 GiB: beyond that a grasp file or a cloud is not one. It bounds an array's values as doubles
+// and, in an .npz, the members' inflated bytes together.
+constexpr uint64_t kMaxArrayBytes = uint64_t{1} << 31;
+constexpr uint64_t kMaxDeflateRatio = 1032;  // deflate's largest expansion
 
 uint64_t LittleEndian(const std::string& b, size_t at, int bytes) {
   uint64_t v = 0;
@@ -114,12 +117,17 @@ NumpyArray ParseNpy(const std::string& b, const std::string& where) {
   a.shape = ParseShape(HeaderValue(header, "shape", where), where);
   uint64_t count = 1;
   for (size_t n : a.shape) {
-    count *= n;
-    if (count * static_cast<uint64_t>(size) > kMaxArrayBytes) ThrowInput(where, "header.shape", "larger than 2 GiB");
+    count *= n;  // at most 2^28 · 2^31 before the check: no overflow
+    if (count > kMaxArrayBytes / sizeof(double)) ThrowInput(where, "header.shape", "more than 2 GiB of values as doubles");
   }
-  if (data_at + count * static_cast<uint64_t>(size) > b.size())
-    ThrowInput(where, "", "truncated: the shape needs " + std::to_string(count * static_cast<uint64_t>(size)) +
-                              " bytes of data, the file has " + std::to_string(b.size() - data_at));
+  // The shape is checked against the bytes that back it before anything is allocated for it.
+  const uint64_t needed = count * static_cast<uint64_t>(size);
+  if (data_at + needed > b.size())
+    ThrowInput(where, "", "truncated: the shape needs " + std::to_string(needed) + " bytes of data, the file has " +
+                              std::to_string(b.size() - data_at));
+  if (data_at + needed < b.size())
+    ThrowInput(where, "", std::to_string(b.size() - data_at - needed) + " bytes beyond the " + std::to_string(needed) +
+                              " its shape needs (numpy writes none)");
   a.values.resize(count);
   for (uint64_t i = 0; i < count; ++i) a.values[i] = Element(b.data() + data_at + i * static_cast<uint64_t>(size), kind, size);
   return a;
@@ -143,47 +151,76 @@ std::string Inflate(const std::string& in, uint64_t out_size, const std::string&
   return out;
 }
 
-// The members of a zip archive (stored or deflated), name → bytes.
-std::map<std::string, std::string> ZipMembers(const std::string& b, const std::string& path) {
-  size_t eocd = std::string::npos;
+// One member as the zip's central directory declares it.
+struct ZipEntry {
+  std::string name;
+  uint64_t method = 0, packed = 0, size = 0;
+  uint64_t local = 0, data = 0;  // where its local header and its data begin
+};
+
+// The offset of the end-of-central-directory record.
+size_t EndOfDirectory(const std::string& b, const std::string& path) {
   if (b.size() >= 22) {
     const size_t lowest = b.size() > 22 + 65535 ? b.size() - 22 - 65535 : 0;  // a comment is at most 64 KiB
     for (size_t i = b.size() - 21; i-- > lowest;)
-      if (LittleEndian(b, i, 4) == 0x06054b50) {
-        eocd = i;
-        break;
-      }
+      if (LittleEndian(b, i, 4) == 0x06054b50) return i;
   }
-  if (eocd == std::string::npos) ThrowInput(path, "", "not a .npz (zip) archive: no end of central directory");
-  const uint64_t entries = LittleEndian(b, eocd + 10, 2), cd_at = LittleEndian(b, eocd + 16, 4);
+  ThrowInput(path, "", "not a .npz (zip) archive: no end of central directory");
+}
+
+// The central directory's entries, each checked against the archive's bytes: its local header
+// and data inside the file, no two sharing bytes or a name, a stored member's size its data's,
+// a deflated one's at most 1032 times its data, all together at most kMaxArrayBytes inflated.
+std::vector<ZipEntry> ZipDirectory(const std::string& b, const std::string& path) {
+  const size_t eocd = EndOfDirectory(b, path);
+  const uint64_t count = LittleEndian(b, eocd + 10, 2), cd_at = LittleEndian(b, eocd + 16, 4);
   if (cd_at == 0xffffffff) ThrowInput(path, "", "ZIP64 archives are not read");
-  std::map<std::string, std::string> members;
-  size_t at = cd_at;
-  for (uint64_t e = 0; e < entries; ++e) {
+  std::vector<ZipEntry> entries;
+  uint64_t total = 0, at = cd_at;
+  for (uint64_t e = 0; e < count; ++e) {
     if (at + 46 > b.size() || LittleEndian(b, at, 4) != 0x02014b50) ThrowInput(path, "", "corrupt zip central directory");
-    const uint64_t method = LittleEndian(b, at + 10, 2), packed = LittleEndian(b, at + 20, 4),
-                   size = LittleEndian(b, at + 24, 4), name_len = LittleEndian(b, at + 28, 2),
-                   extra_len = LittleEndian(b, at + 30, 2), comment_len = LittleEndian(b, at + 32, 2),
-                   local = LittleEndian(b, at + 42, 4);
+    ZipEntry z;
+    z.method = LittleEndian(b, at + 10, 2), z.packed = LittleEndian(b, at + 20, 4), z.size = LittleEndian(b, at + 24, 4);
+    const uint64_t name_len = LittleEndian(b, at + 28, 2), extra_len = LittleEndian(b, at + 30, 2),
+                   comment_len = LittleEndian(b, at + 32, 2);
+    z.local = LittleEndian(b, at + 42, 4);
     if (at + 46 + name_len > b.size()) ThrowInput(path, "", "corrupt zip central directory");
-    const std::string name = b.substr(at + 46, name_len);
+    z.name = b.substr(at + 46, name_len);
     at += 46 + name_len + extra_len + comment_len;
-    const std::string where = path + ": " + name;
-    if (packed == 0xffffffff || size == 0xffffffff || local == 0xffffffff) ThrowInput(where, "", "ZIP64 members are not read");
-    if (size > kMaxArrayBytes) ThrowInput(where, "", "larger than 2 GiB");
-    if (local + 30 > b.size() || LittleEndian(b, local, 4) != 0x04034b50) ThrowInput(where, "", "corrupt zip local header");
-    const uint64_t data = local + 30 + LittleEndian(b, local + 26, 2) + LittleEndian(b, local + 28, 2);
-    if (data + packed > b.size()) ThrowInput(where, "", "truncated zip member");
-    const std::string raw = b.substr(data, packed);
-    // The sizes a member declares are checked against its data before anything is allocated
-    // for it: stored, they are equal; deflated, deflate expands by 1032 at most.
-    if (method == 0 && size != packed)
-      ThrowInput(where, "", "a stored member of " + std::to_string(packed) + " bytes declares " + std::to_string(size));
-    if (method == 8 && size > kMaxDeflateRatio * packed + 64)
-      ThrowInput(where, "", std::to_string(packed) + " deflated bytes cannot hold the " + std::to_string(size) + " it declares");
-    if (method == 0) members[name] = raw;
-    else if (method == 8) members[name] = Inflate(raw, size, where);
-    else ThrowInput(where, "", "compression method " + std::to_string(method) + " is not read (stored or deflated are)");
+    const std::string where = path + ": " + z.name;
+    if (z.packed == 0xffffffff || z.size == 0xffffffff || z.local == 0xffffffff) ThrowInput(where, "", "ZIP64 members are not read");
+    if (z.local + 30 > b.size() || LittleEndian(b, z.local, 4) != 0x04034b50) ThrowInput(where, "", "corrupt zip local header");
+    z.data = z.local + 30 + LittleEndian(b, z.local + 26, 2) + LittleEndian(b, z.local + 28, 2);
+    if (z.data + z.packed > b.size()) ThrowInput(where, "", "truncated zip member");
+    if (z.method != 0 && z.method != 8)
+      ThrowInput(where, "", "compression method " + std::to_string(z.method) + " is not read (stored or deflated are)");
+    if (z.method == 0 && z.size != z.packed)
+      ThrowInput(where, "", "a stored member of " + std::to_string(z.packed) + " bytes declares " + std::to_string(z.size));
+    if (z.method == 8 && z.size > kMaxDeflateRatio * z.packed + 64)
+      ThrowInput(where, "", std::to_string(z.packed) + " deflated bytes cannot hold the " + std::to_string(z.size) + " it declares");
+    total += z.size;
+    if (total > kMaxArrayBytes)
+      ThrowInput(where, "", "the members declare more than 2 GiB inflated together (" + std::to_string(total) + " bytes so far)");
+    entries.push_back(std::move(z));
+  }
+  std::vector<const ZipEntry*> by_offset;
+  for (const ZipEntry& z : entries) by_offset.push_back(&z);
+  std::sort(by_offset.begin(), by_offset.end(), [](const ZipEntry* x, const ZipEntry* y) { return x->local < y->local; });
+  for (size_t k = 1; k < by_offset.size(); ++k)
+    if (by_offset[k]->local < by_offset[k - 1]->data + by_offset[k - 1]->packed)
+      ThrowInput(path + ": " + by_offset[k]->name, "",
+                 "shares its bytes with the member " + by_offset[k - 1]->name + " (overlapping zip members)");
+  return entries;
+}
+
+// The members of a zip archive (stored or deflated), name → bytes; a name given twice is refused.
+std::map<std::string, std::string> ZipMembers(const std::string& b, const std::string& path) {
+  std::map<std::string, std::string> members;
+  for (const ZipEntry& z : ZipDirectory(b, path)) {
+    const std::string where = path + ": " + z.name;
+    const std::string raw = b.substr(z.data, z.packed);
+    if (!members.emplace(z.name, z.method == 0 ? raw : Inflate(raw, z.size, where)).second)
+      ThrowInput(where, "", "a member name given twice");
   }
   return members;
 }
@@ -218,6 +255,7 @@ std::map<std::string, NumpyArray> ReadNumpyFile(const std::string& path) {
   }
   for (const auto& [name, member] : ZipMembers(bytes, path)) {
     const std::string stem = name.size() > 4 && name.compare(name.size() - 4, 4, ".npy") == 0 ? name.substr(0, name.size() - 4) : name;
+    if (arrays.count(stem)) ThrowInput(path + ": " + name, "", "a second member named " + stem);
     arrays[stem] = ParseNpy(member, path + ": " + name);
   }
   return arrays;
@@ -290,8 +328,11 @@ std::vector<Grasp> ReadNumpyGrasps(const std::string& path, const std::string& f
     grasps[i].id = "n" + std::string(id.size() < 5 ? 5 - id.size() : 0, '0') + id;
     grasps[i].X_OG = CheckedPose(M, path, member + "[" + std::to_string(i) + "]") * X_PG;
     if (!widths.empty()) grasps[i].width_m = widths[i];
+    const std::string index = "[" + std::to_string(i) + "]";
+    if (!scores.empty() && !std::isfinite(scores[i]))
+      ThrowInput(path, "scores" + index, "a score must be finite, got " + FormatNumber(scores[i]));
     if (!scores.empty()) grasps[i].score = scores[i];
-    if (!labels.empty()) grasps[i].label = labels[i] != 0;
+    if (!labels.empty()) grasps[i].label = LabelFromNumber(labels[i], path, "labels" + index);
   }
   return grasps;
 }

@@ -1,6 +1,8 @@
 #include "analyzer/point_cloud.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -102,10 +104,20 @@ std::vector<Eigen::Vector3d> ReadPly(const std::string& path) {
   const PlyHeader h = ReadPlyHeader(in, path);
   std::vector<Eigen::Vector3d> points;
   if (h.vertices > 100'000'000) ThrowInput(path, "element vertex", std::to_string(h.vertices) + " points (at most 1e8)");
+  std::size_t stride = 0;
+  std::vector<std::size_t> offset;
+  for (const PlyProperty& p : h.properties) offset.push_back(stride), stride += static_cast<std::size_t>(p.bytes);
+  // The count is checked against the bytes after the header before anything is read or
+  // allocated: a binary vertex takes `stride` bytes, an ASCII one at least a digit and a
+  // separator per property.
+  const auto body_at = static_cast<std::uintmax_t>(in.tellg());
+  const std::uintmax_t body = std::filesystem::file_size(path) - std::min(body_at, std::filesystem::file_size(path));
+  const std::uintmax_t per_vertex = h.binary ? stride : 2 * h.properties.size();
+  if (h.vertices > body / per_vertex)
+    ThrowInput(path, "element vertex", std::to_string(h.vertices) + " points declared; the " + std::to_string(body) +
+                                           " bytes after the header hold at most " + std::to_string(body / per_vertex));
+  points.reserve(h.vertices);
   if (h.binary) {
-    std::size_t stride = 0;
-    std::vector<std::size_t> offset;
-    for (const PlyProperty& p : h.properties) offset.push_back(stride), stride += static_cast<std::size_t>(p.bytes);
     std::string row(stride, '\0');
     for (std::size_t i = 0; i < h.vertices; ++i) {
       if (!in.read(row.data(), static_cast<std::streamsize>(stride)))

@@ -1,5 +1,7 @@
 #include "cli/common.h"
 
+#include <charconv>
+#include <cstdint>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
@@ -98,9 +100,11 @@ CLI::Validator RangeCheck(const Range& r) {
 CLI::Validator SeedCheck() {
   return CLI::Validator(
       [](std::string& text) -> std::string {
-        const bool digits = !text.empty() && text.size() <= 19 &&
-                            text.find_first_not_of("0123456789") == std::string::npos;
-        if (!digits) return "expected a whole number in [0, 9223372036854775807], got \"" + text + "\"";
+        uint64_t v = 0;
+        const char* end = text.data() + text.size();
+        const auto [at, ec] = std::from_chars(text.data(), end, v);
+        if (text.empty() || ec != std::errc() || at != end || v > uint64_t{INT64_MAX})
+          return "expected a whole number in [0, 9223372036854775807], got \"" + text + "\"";
         return "";
       },
       "seed ≥ 0");

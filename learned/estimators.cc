@@ -73,14 +73,11 @@ ComEstimateReport EstimateFromCloud(const CloudComArgs& args, const Pose& X_WO_a
   const fs::path beside = fs::path(args.cloud).parent_path() / "views.json";
   const std::string views = !args.views.empty() ? args.views : fs::is_regular_file(beside) ? beside.string() : "";
   if (views.empty()) return e;
-  const nlohmann::json v = ReadJsonFile(views);
-  if (v.value("schema", "") != "graspscore.observation/1")
-    ThrowInput(views, "schema", "expected graspscore.observation/1, got " + v.value("schema", std::string("none")));
-  const Pose X_WO_seen = PoseFromJson(v.at("X_WO"), views, "X_WO");
-  const Pose moved = X_WO_analysis * X_WO_seen.inverse();
+  const ObservationFile seen = ReadObservationFile(views);
+  const Pose moved = X_WO_analysis * seen.X_WO.inverse();
   e.com_W = moved * e.com_W;
   e.X_W_cloud = moved;
-  if (v.contains("true_com_W")) e.true_com_W = moved * Vec3FromJson(v["true_com_W"], views, "true_com_W");
+  if (seen.true_com_W) e.true_com_W = moved * *seen.true_com_W;
   return e;
 }
 

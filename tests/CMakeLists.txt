@@ -33,5 +33,8 @@ find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(ZLIB REQUIRED)
 target_link_libraries(analyzer_tests PRIVATE HDF5::HDF5 ZLIB::ZLIB)
 target_link_libraries(cli_tests PRIVATE HDF5::HDF5 ZLIB::ZLIB)
+# ... and with h5py and numpy as their producers do (tests/analyzer/python_test_util.h).
+target_compile_definitions(analyzer_tests PRIVATE GRASPSCORE_TEST_PYTHON="${GRASPSCORE_PYTHON}")
+target_compile_definitions(cli_tests PRIVATE GRASPSCORE_TEST_PYTHON="${GRASPSCORE_PYTHON}")
 # The CoM experiments' tests (generated objects, com-train) live with the other experiments'.
 target_link_libraries(experiments_tests PRIVATE graspscore::com_experiment)

@@ -2,13 +2,21 @@
 
 #include <gtest/gtest.h>
 
+#include <zlib.h>
+
 #include <Eigen/Geometry>
 #include <filesystem>
+#include <random>
 #include <string>
 #include <vector>
 
 #include "analyzer/error.h"
+#include "analyzer/analysis.h"
+#include "analyzer/gripper.h"
+#include "analyzer/json_util.h"
+#include "analyzer/object_io.h"
 #include "tests/analyzer/numpy_test_util.h"
+#include "tests/analyzer/python_test_util.h"
 #include "tests/analyzer/test_util.h"
 
 namespace graspscore {
@@ -138,6 +146,137 @@ TEST(NumpyGrasps, BadArraysAreRefusedNamingTheFileAndWhat) {
   // A JSON grasp file states its frame: --frame is refused there.
   ExpectError(file("g.json", R"({"schema": "graspscore.grasps/1", "grasps": []})"), "g", {"g.json", "--frame"});
   std::filesystem::remove_all(dir);
+}
+
+// Two grasps in G's convention, as a user's numpy script writes them: T (2 × 4 × 4, float64),
+// widths, scores and labels.
+constexpr const char* kNumpyGrasps = R"(
+import numpy as np
+T = np.tile(np.eye(4), (2, 1, 1))
+T[:, 2, 3] = 0.02
+T[1, 0, 3] = 0.05
+widths = np.array([0.04, 0.05])
+scores = np.array([0.9, 0.1])
+)";
+
+TEST(NumpyGrasps, FilesAsNumpyWritesThemAreRead) {
+  GRASPSCORE_REQUIRE_PYTHON("numpy");
+  const testing::ScratchDir dir("numpy_written");
+  ASSERT_TRUE(testing::RunPython(dir.path(), std::string(kNumpyGrasps) + R"(
+np.save("poses.npy", T)
+np.save("poses32.npy", T.astype(np.float32))
+np.savez("g.npz", grasps=T, widths=widths, scores=scores, labels=np.array([True, False]))
+np.savez_compressed("gc.npz", transforms=T.astype(np.float32), widths=widths, scores=scores.astype(np.float32),
+                    labels=np.array([0, 1], dtype=np.int64))
+)")) << testing::PythonLog(dir.path());
+  for (const char* file : {"poses.npy", "poses32.npy"}) {
+    const std::vector<Grasp> g = ReadGrasps(dir / file, nullptr, "g");
+    ASSERT_EQ(g.size(), 2u) << file;
+    EXPECT_NEAR(g[1].X_OG.translation().x(), 0.05, 1e-7) << file;
+    EXPECT_FALSE(g[0].label.has_value());
+  }
+  const std::vector<Grasp> g = ReadGrasps(dir / "g.npz", nullptr, "g");
+  ASSERT_EQ(g.size(), 2u);
+  EXPECT_DOUBLE_EQ(g[1].width_m, 0.05);
+  EXPECT_DOUBLE_EQ(g[0].score, 0.9);
+  EXPECT_EQ(g[0].label, std::optional<bool>(true));
+  EXPECT_EQ(g[1].label, std::optional<bool>(false));
+  const std::vector<Grasp> c = ReadGrasps(dir / "gc.npz", nullptr, "g");
+  ASSERT_EQ(c.size(), 2u);
+  EXPECT_NEAR(c[1].score, 0.1, 1e-7);
+  EXPECT_EQ(c[1].label, std::optional<bool>(true));
+}
+
+TEST(NumpyGrasps, NonFiniteScoresAndLabelsOtherThanZeroOrOneAreRefusedNamingTheIndex) {
+  GRASPSCORE_REQUIRE_PYTHON("numpy");
+  const testing::ScratchDir dir("numpy_labels");
+  // Before: a NaN score was written to the analysis as null, which ReadAnalysis refused; a NaN
+  // label became true, and 1e300 or -5 counted as success.
+  ASSERT_TRUE(testing::RunPython(dir.path(), std::string(kNumpyGrasps) + R"(
+np.savez("nan_score.npz", grasps=T, scores=np.array([0.5, np.nan]))
+np.savez("inf_score.npz", grasps=T, scores=np.array([np.inf, 0.5]))
+np.savez("nan_label.npz", grasps=T, labels=np.array([1.0, np.nan]))
+np.savez("huge_label.npz", grasps=T, labels=np.array([1.0, 1e300]))
+np.savez("negative_label.npz", grasps=T, labels=np.array([-5, 1]))
+np.savez("five_label.npz", grasps=T, labels=np.array([1, 5], dtype=np.uint8))
+np.savez("good.npz", grasps=T, widths=widths, scores=scores, labels=np.array([1, 0]))
+)")) << testing::PythonLog(dir.path());
+  for (const auto& [file, what] : std::vector<std::pair<std::string, std::string>>{
+           {"nan_score", "scores[1]: a score must be finite, got nan"},
+           {"inf_score", "scores[0]: a score must be finite, got inf"},
+           {"nan_label", "labels[1]: a label must be 0 or 1 (false or true), got nan"},
+           {"huge_label", "labels[1]: a label must be 0 or 1 (false or true), got 1e+300"},
+           {"negative_label", "labels[0]: a label must be 0 or 1 (false or true), got -5"},
+           {"five_label", "labels[1]: a label must be 0 or 1 (false or true), got 5"}}) {
+    const std::string path = dir / (file + ".npz");
+    const std::string e = testing::ErrorOf([&] { ReadGrasps(path, nullptr, "g"); });
+    EXPECT_NE(e.find(path + ": " + what), std::string::npos) << e;
+  }
+  // What is read, the analysis writes and ReadAnalysis reads back: scores and labels agree.
+  const std::vector<Grasp> grasps = ReadGrasps(dir / "good.npz", nullptr, "g");
+  const std::string analysis = dir / "analysis.json";
+  WriteJsonFile(analysis, AnalysisToJson(AnalyzeGrasps(LoadObject("hammer", std::nullopt), DefaultGripperSpec(), grasps, AnalysisOptions{})));
+  const Analysis back = ReadAnalysis(analysis);
+  ASSERT_EQ(back.grasps.size(), 2u);
+  EXPECT_DOUBLE_EQ(back.grasps[0].grasp.score, 0.9);
+  EXPECT_EQ(back.grasps[1].grasp.label, std::optional<bool>(false));
+}
+
+// A zip directory of `entries` names whose entries all point at the one member `data` (a
+// stored member at offset 0): the shape of a zip bomb that inflates one member many times.
+std::string OverlappingZip(const std::string& data, int entries) {
+  std::string out, directory;
+  const uint64_t crc = crc32(0, reinterpret_cast<const Bytef*>(data.data()), static_cast<uInt>(data.size()));
+  const std::string first = "m00.npy";
+  testing::Put(out, 0x04034b50, 4), testing::Put(out, 20, 2), testing::Put(out, 0, 2), testing::Put(out, 0, 2);
+  testing::Put(out, 0, 4), testing::Put(out, crc, 4), testing::Put(out, data.size(), 4), testing::Put(out, data.size(), 4);
+  testing::Put(out, first.size(), 2), testing::Put(out, 0, 2);
+  out += first + data;
+  for (int e = 0; e < entries; ++e) {
+    const std::string name = "m" + std::string(e < 10 ? "0" : "") + std::to_string(e) + ".npy";
+    testing::Put(directory, 0x02014b50, 4), testing::Put(directory, 20, 2), testing::Put(directory, 20, 2);
+    testing::Put(directory, 0, 2), testing::Put(directory, 0, 2), testing::Put(directory, 0, 4), testing::Put(directory, crc, 4);
+    testing::Put(directory, data.size(), 4), testing::Put(directory, data.size(), 4), testing::Put(directory, name.size(), 2);
+    testing::Put(directory, 0, 2), testing::Put(directory, 0, 2), testing::Put(directory, 0, 2), testing::Put(directory, 0, 2);
+    testing::Put(directory, 0, 4), testing::Put(directory, 0, 4);
+    directory += name;
+  }
+  const uint64_t cd_at = out.size();
+  out += directory;
+  testing::Put(out, 0x06054b50, 4), testing::Put(out, 0, 2), testing::Put(out, 0, 2), testing::Put(out, entries, 2);
+  testing::Put(out, entries, 2), testing::Put(out, directory.size(), 4), testing::Put(out, cd_at, 4), testing::Put(out, 0, 2);
+  return out;
+}
+
+TEST(NumpyIo, ZipBombsAreRefusedBeforeAnythingIsInflated) {
+  const testing::ScratchDir dir("numpy_bomb");
+  const std::vector<double> one = testing::PoseValues(std::vector<Pose>{Pose::Identity()});
+  const std::string npy = testing::NpyBytes({1, 4, 4}, one);
+  const auto error_of = [&](const std::string& name, const std::string& bytes) {
+    testing::WriteBytes(dir / name, bytes);
+    return testing::ErrorOf([&] { ReadNumpyFile(dir / name); });
+  };
+  // Before: 40 entries pointing at one 400 MB deflated member reached 3.1 GB resident.
+  EXPECT_NE(error_of("overlap.npz", OverlappingZip(npy, 40)).find("overlapping zip members"), std::string::npos);
+  EXPECT_NE(error_of("twice.npz", testing::ZipBytes({{"a.npy", npy}, {"a.npy", npy}}, false)).find("a.npy: a member name given twice"),
+            std::string::npos);
+  EXPECT_NE(error_of("stem.npz", testing::ZipBytes({{"a.npy", npy}, {"a", npy}}, false)).find("a second member named a"),
+            std::string::npos);
+  // Three deflated members of 1.1 MB each declaring 1 GiB (within deflate's 1032:1): more than
+  // 2 GiB together, refused from the directory alone.
+  std::string noise(1100000, '\0');
+  std::mt19937 rng(24);
+  for (char& c : noise) c = static_cast<char>(rng() & 0xff);  // incompressible
+  std::string zip = testing::ZipBytes({{"a.npy", noise}, {"b.npy", noise}, {"c.npy", noise}}, true);
+  for (size_t cd = zip.find(std::string("PK\x01\x02", 4)); cd != std::string::npos; cd = zip.find(std::string("PK\x01\x02", 4), cd + 4))
+    for (int k = 0; k < 4; ++k) zip[cd + 24 + static_cast<size_t>(k)] = k == 3 ? '\x40' : '\0';  // 1 GiB
+  const std::string e = error_of("total.npz", zip);
+  EXPECT_NE(e.find("c.npy: the members declare more than 2 GiB inflated together"), std::string::npos) << e;
+  // An array's values as doubles are bounded too: 2^31 bools would be 16 GiB.
+  const std::string bools = testing::NpyBytes({size_t{1} << 31}, {}, false, "|b1");
+  EXPECT_NE(error_of("bools.npy", bools).find("more than 2 GiB of values as doubles"), std::string::npos);
+  // A member holds its array and nothing more.
+  EXPECT_NE(error_of("tail.npy", npy + "extra").find("5 bytes beyond the 128 its shape needs"), std::string::npos);
 }
 
 }  // namespace

@@ -12,23 +12,12 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "tests/cli/cli_test_util.h"
+
 namespace {
 
-struct Result {
-  int code;
-  std::string output;  // stdout and stderr together
-};
-
-// Runs the graspscore command with `args` (after the shell commands `before`, e.g. a ulimit).
-Result RunCli(const std::string& args, const std::string& before = "") {
-  const std::string cmd = before + std::string(GRASPSCORE_EXE) + " " + args + " 2>&1";
-  FILE* pipe = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf{};
-  while (pipe != nullptr && fgets(buf.data(), buf.size(), pipe) != nullptr) out += buf.data();
-  const int status = pipe != nullptr ? pclose(pipe) : -1;
-  return {WEXITSTATUS(status), out};
-}
+using graspscore::testing::Result;
+using graspscore::testing::RunCli;
 
 std::filesystem::path Dir(const std::string& name) {
   auto d = std::filesystem::temp_directory_path() / ("graspscore_cli_" + name);
