@@ -148,29 +148,67 @@ OutputFile ResolveOutputFile(const std::string& path, const std::string& flag) {
   return {target.string(), false};
 }
 
-void WriteFileAtomically(const std::string& path, std::string_view content, const std::string& flag) {
-  const OutputFile out = ResolveOutputFile(path, flag);
-  if (out.in_place) {
-    std::FILE* f = std::fopen(out.path.c_str(), "wb");
-    if (f == nullptr) ThrowInput(path, "", "cannot open for writing: " + SystemError());
-    if (!WriteAndClose(f, content)) ThrowInput(path, "", "write failed: " + SystemError());
-    return;
-  }
+namespace {
+
+// Writes `content` to a temporary file beside `out` and returns its name; on failure removes it
+// and throws an InputError naming `path` and the reason.
+std::string WriteTemporary(const OutputFile& out, const std::string& path, std::string_view content) {
   const std::string tmp = out.path + ".tmp." + std::to_string(::getpid());
   std::FILE* f = std::fopen(tmp.c_str(), "wb");
   if (f == nullptr) ThrowInput(path, "", "cannot write in its folder: " + SystemError());
-  const bool ok = WriteAndClose(f, content);
-  const std::string why = SystemError();
-  std::error_code ec;
-  if (ok) fs::rename(tmp, out.path, ec);
-  if (!ok || ec) {
+  if (!WriteAndClose(f, content)) {
+    const std::string why = SystemError();
+    std::error_code ec;
     fs::remove(tmp, ec);
-    ThrowInput(path, "", "write failed: " + (ok ? std::string("cannot rename into place") : why));
+    ThrowInput(path, "", "write failed: " + why);
+  }
+  return tmp;
+}
+
+}  // namespace
+
+void WriteFileAtomically(const std::string& path, std::string_view content, const std::string& flag) {
+  WriteFilesAtomically({{path, content}}, flag);
+}
+
+void WriteFilesAtomically(const std::vector<std::pair<std::string, std::string_view>>& files, const std::string& flag) {
+  std::vector<OutputFile> outs;
+  for (const auto& [path, content] : files) outs.push_back(ResolveOutputFile(path, flag));
+  std::vector<std::string> tmps(files.size());
+  const auto remove_temporaries = [&] {
+    std::error_code ec;
+    for (const std::string& t : tmps)
+      if (!t.empty()) fs::remove(t, ec);
+  };
+  try {
+    for (size_t i = 0; i < files.size(); ++i)
+      if (!outs[i].in_place) tmps[i] = WriteTemporary(outs[i], files[i].first, files[i].second);
+    for (size_t i = 0; i < files.size(); ++i) {
+      if (!outs[i].in_place) continue;
+      std::FILE* f = std::fopen(outs[i].path.c_str(), "wb");
+      if (f == nullptr) ThrowInput(files[i].first, "", "cannot open for writing: " + SystemError());
+      if (!WriteAndClose(f, files[i].second)) ThrowInput(files[i].first, "", "write failed: " + SystemError());
+    }
+  } catch (const InputError&) {
+    remove_temporaries();
+    throw;
+  }
+  for (size_t i = 0; i < files.size(); ++i) {
+    if (tmps[i].empty()) continue;
+    std::error_code ec;
+    fs::rename(tmps[i], outs[i].path, ec);
+    if (ec) {
+      remove_temporaries();
+      ThrowInput(files[i].first, "", "write failed: cannot rename into place");
+    }
+    tmps[i].clear();
   }
 }
 
+std::string JsonFileText(const json& j) { return Dumped(j, 1) + '\n'; }
+
 void WriteJsonFile(const std::string& path, const json& j) {
-  WriteFileAtomically(path, Dumped(j, 1) + '\n');
+  WriteFileAtomically(path, JsonFileText(j));
 }
 
 void CreateOutputDir(const std::string& path, const std::string& flag) {

@@ -7,6 +7,8 @@
 #include <nlohmann/json.hpp>
 #include <string>
 #include <string_view>
+#include <utility>
+#include <vector>
 
 namespace graspscore {
 
@@ -46,6 +48,15 @@ OutputFile ResolveOutputFile(const std::string& path, const std::string& flag = 
 // InputError names the path and the reason.
 void WriteFileAtomically(const std::string& path, std::string_view content,
                          const std::string& flag = "--out");
+
+// Writes several files (path, content) together: each to a temporary file first, renamed into
+// place only when every one was written, so that a failure (a full disk, a file-size limit)
+// leaves none of them behind.
+void WriteFilesAtomically(const std::vector<std::pair<std::string, std::string_view>>& files,
+                          const std::string& flag = "--out");
+
+// The text WriteJsonFile writes for `j` (pretty, indent 1, a final newline).
+std::string JsonFileText(const nlohmann::json& j);
 
 // Writes JSON to a file (pretty, indent 1) with WriteFileAtomically.
 void WriteJsonFile(const std::string& path, const nlohmann::json& j);

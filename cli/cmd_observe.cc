@@ -4,6 +4,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 
+#include "analyzer/error.h"
 #include "analyzer/json_util.h"
 #include "analyzer/numpy_io.h"
 #include "analyzer/point_cloud.h"
@@ -41,6 +42,11 @@ int RunObserve(ObserveArgs args) {
   CreateOutputDir(args.out);
   const Scene scene = BuildScene(object, DefaultGripperSpec(), SceneOptions{});
   const Observation o = Observe(scene, args.observe);
+  if (o.points_W.empty())  // nothing to write: the cameras are too far (or the object too small) to see it
+    ThrowInput("--distance-range " + FormatNumber(args.distances[0]) + " " + FormatNumber(args.distances[1]) +
+                   ", --height-range " + FormatNumber(args.heights[0]) + " " + FormatNumber(args.heights[1]),
+               "", "no camera saw " + object.name + " (" + std::to_string(args.observe.width_px) + " × " +
+                       std::to_string(args.observe.height_px) + " px): bring the cameras closer");
   const std::string dir = args.out + "/";
   WritePly(dir + "cloud.ply", o.points_W, "graspscore observe: object points in W [m]");
   WriteNpy(dir + "cloud.npy", o.points_W);

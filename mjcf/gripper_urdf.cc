@@ -454,10 +454,14 @@ GripperSpec LoadGripper(const std::string& arg) {
 std::string WriteGripperFiles(const GripperSpec& spec, const std::string& dir) {
   CreateOutputDir(dir);
   nlohmann::json j = GripperSpecToJson(spec);
-  for (const auto& [name, text] : spec.mjcf_files) WriteFileAtomically((std::filesystem::path(dir) / name).string(), text);
   j["mjcf"] = std::filesystem::path(spec.mjcf).filename().string();
   const std::string path = (std::filesystem::path(dir) / (SafeName(spec.name) + "_gripper.json")).string();
-  WriteJsonFile(path, j);
+  // All or none: a failure (a full disk, a file-size limit) leaves no MJCF file without its spec.
+  const std::string spec_text = JsonFileText(j);
+  std::vector<std::pair<std::string, std::string_view>> files;
+  for (const auto& [name, text] : spec.mjcf_files) files.emplace_back((std::filesystem::path(dir) / name).string(), text);
+  files.emplace_back(path, spec_text);
+  WriteFilesAtomically(files);
   return path;
 }
 
