@@ -1,6 +1,7 @@
-# A tiny project that uses an installed graspscore (tests/install/run.sh builds it).
+# A tiny project that uses an installed graspscore (tests/install/run.sh builds it): C++ only,
+# as most users' projects are (find_package(graspscore) must not need the C language).
 cmake_minimum_required(VERSION 3.22)
-project(graspscore_downstream LANGUAGES C CXX)
+project(graspscore_downstream LANGUAGES CXX)
 set(CMAKE_CXX_STANDARD 20)
 find_package(graspscore 0.1 REQUIRED)
 add_executable(downstream main.cc)
