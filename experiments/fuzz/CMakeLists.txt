@@ -42,3 +42,7 @@ graspscore_fuzzer(fuzz_npz SOURCE fuzz_numpy.cc DEPS graspscore::analyzer
                   DEFINES GRASPSCORE_FUZZ_NUMPY_EXT=".npz")
 graspscore_fuzzer(fuzz_ply SOURCE fuzz_ply.cc DEPS graspscore::analyzer)
 graspscore_fuzzer(fuzz_urdf SOURCE fuzz_urdf.cc DEPS graspscore::mjcf console_bridge::console_bridge)
+graspscore_fuzzer(fuzz_gripper_urdf SOURCE fuzz_gripper_urdf.cc DEPS graspscore::mjcf console_bridge::console_bridge)
+graspscore_fuzzer(fuzz_views SOURCE fuzz_views.cc DEPS graspscore::analyzer)
+find_package(HDF5 REQUIRED COMPONENTS C)  # fuzz_acronym writes the HDF5 files it reads
+graspscore_fuzzer(fuzz_acronym SOURCE fuzz_acronym.cc DEPS graspscore::analyzer HDF5::HDF5)

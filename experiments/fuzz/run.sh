@@ -10,7 +10,7 @@ set -euo pipefail
 
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/../.." && pwd)
-all=(grasps object_json gripper rollouts mesh_obj mesh_stl npy npz ply urdf)
+all=(grasps object_json gripper rollouts mesh_obj mesh_stl npy npz ply urdf gripper_urdf views acronym)
 
 seconds=${1:-}
 if ! [[ $seconds =~ ^[0-9]+$ ]] || ((seconds == 0)); then

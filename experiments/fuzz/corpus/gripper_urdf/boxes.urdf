@@ -1,0 +1,5 @@
+<robot name="small">
+<link name="palm"><inertial><mass value="0.5"/><inertia ixx="1e-4" iyy="1e-4" izz="1e-4" ixy="0" ixz="0" iyz="0"/></inertial><collision><origin xyz="0 0 0.01"/><geometry><box size="0.04 0.1 0.02"/></geometry></collision></link>
+<link name="left"><inertial><mass value="0.02"/><inertia ixx="1e-6" iyy="1e-6" izz="1e-6" ixy="0" ixz="0" iyz="0"/></inertial><collision><origin xyz="0.005 0 0.015"/><geometry><box size="0.01 0.02 0.03"/></geometry></collision></link><joint name="left_joint" type="prismatic"><parent link="palm"/><child link="left"/><origin xyz="0 0 0.05"/><axis xyz="1 0 0"/><limit lower="0" upper="0.03" effort="40" velocity="0.1"/></joint>
+<link name="right"><inertial><mass value="0.02"/><inertia ixx="1e-6" iyy="1e-6" izz="1e-6" ixy="0" ixz="0" iyz="0"/></inertial><collision><origin xyz="-0.005 0 0.015"/><geometry><box size="0.01 0.02 0.03"/></geometry></collision></link><joint name="right_joint" type="prismatic"><parent link="palm"/><child link="right"/><origin xyz="0 0 0.05"/><axis xyz="-1 0 0"/><limit lower="0" upper="0.03" effort="40" velocity="0.1"/></joint>
+</robot>
