@@ -6,7 +6,8 @@ packages=(
   libmujoco-dev libeigen3-dev libassimp-dev liburdfdom-dev libosmesa6-dev
   nlohmann-json3-dev libcli11-dev libspdlog-dev libpng-dev libhdf5-dev zlib1g-dev libtbb-dev
   libbullet-extras-dev libgtest-dev libbenchmark-dev
-  python3-dev python3-numpy python3-h5py python3-pybind11 pybind11-dev python3-pytest python3-setuptools
+  python3-dev python3-numpy python3-pybind11 pybind11-dev python3-pytest python3-setuptools
+  python3-h5py
   libopenmpi-dev openmpi-bin
   libtorch-dev libopenblas0-pthread
   clang libclang-rt-14-dev
