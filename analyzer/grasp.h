@@ -42,6 +42,9 @@ void CheckGraspTranslation(const Pose& X_OG, const std::string& where, const std
 
 // Index of the first grasp whose id an earlier one has; nullopt when the ids all differ.
 std::optional<size_t> FirstRepeatedId(const std::vector<Grasp>& grasps);
+// A success label read as a number: 0 is false, 1 true (bool arrays read as 0 and 1); anything
+// else (NaN, 0.5, 5, −1) is an InputError naming `where` and `field`.
+bool LabelFromNumber(double v, const std::string& where, const std::string& field);
 
 // Writes a graspscore.grasps/1 file (frame "object").
 void WriteGrasps(const std::string& path, const std::vector<Grasp>& grasps,

@@ -66,12 +66,11 @@ std::optional<SeenObject> ReadViews(const CloudComArgs& args, const ObjectModel&
   const fs::path beside = fs::path(args.cloud).parent_path() / "views.json";
   const std::string views = !args.views.empty() ? args.views : fs::is_regular_file(beside) ? beside.string() : "";
   if (views.empty()) return std::nullopt;
-  const nlohmann::json v = ReadJsonFile(views);
-  CheckSchema(v, "graspscore.observation/1", views);
+  const ObservationFile file = ReadObservationFile(views);  // errors name the file and the field
   SeenObject seen;
-  seen.X_WO = PoseFromJson(Require(v, "X_WO", views), views, "X_WO");
-  CheckObservationOfObject(RequiredString(v, "object", views), seen.X_WO, object, views);
-  if (v.contains("true_com_W")) seen.true_com_W = Vec3FromJson(v["true_com_W"], views, "true_com_W");
+  seen.X_WO = file.X_WO;
+  CheckObservationOfObject(file.object, seen.X_WO, object, views);
+  seen.true_com_W = file.true_com_W;
   return seen;
 }
 

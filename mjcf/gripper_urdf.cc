@@ -723,13 +723,17 @@ GripperSpec LoadGripper(const std::string& arg, const GripperUrdfOptions& import
 std::string WriteGripperFiles(const GripperSpec& spec, const std::string& dir) {
   CreateOutputDir(dir);
   nlohmann::json j = GripperSpecToJson(spec);
+  j["mjcf"] = std::filesystem::path(spec.mjcf).filename().string();
   const auto in_dir = [&](const std::string& name) { return (std::filesystem::path(dir) / name).string(); };
   const std::string path = in_dir(SafeName(spec.name) + "_gripper.json");
   ClaimOutput(path, "--out");  // all of them before any is written: an input is refused, nothing left half-written
   for (const auto& [name, text] : spec.mjcf_files) ClaimOutput(in_dir(name), "--out");
-  for (const auto& [name, text] : spec.mjcf_files) WriteFileAtomically(in_dir(name), text);
-  j["mjcf"] = std::filesystem::path(spec.mjcf).filename().string();
-  WriteJsonFile(path, j);
+  // All or none: a failure (a full disk, a file-size limit) leaves no MJCF file without its spec.
+  const std::string spec_text = JsonFileText(j);
+  std::vector<std::pair<std::string, std::string_view>> files;
+  for (const auto& [name, text] : spec.mjcf_files) files.emplace_back(in_dir(name), text);
+  files.emplace_back(path, spec_text);
+  WriteFilesAtomically(files);
   return path;
 }
 
