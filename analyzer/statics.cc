@@ -41,8 +41,9 @@ class Lp {
   }
   void SetObjective(int col, double c) { glp_set_obj_coef(lp_, col, c); }
 
-  // Solves from the last basis; true when an optimum was found (false: infeasible).
-  bool Solve() {
+  // Solves from the last basis within `iterations` simplex iterations; true when an optimum
+  // was found (false: infeasible, or the iterations ran out).
+  bool Solve(int iterations) {
     if (first_) {
       glp_scale_prob(lp_, GLP_SF_AUTO);
       glp_adv_basis(lp_, 0);
@@ -52,17 +53,23 @@ class Lp {
     glp_init_smcp(&parm);
     parm.msg_lev = GLP_MSG_OFF;
     parm.meth = GLP_DUALP;
+    parm.it_lim = iterations;
     if (glp_simplex(lp_, &parm) != 0) {  // a bad basis after the cuts: start again
       glp_adv_basis(lp_, 0);
       if (glp_simplex(lp_, &parm) != 0) return false;
     }
-    return glp_get_status(lp_) == GLP_OPT;
+    if (glp_get_status(lp_) != GLP_OPT) return false;
+    values_.resize(static_cast<size_t>(glp_get_num_cols(lp_)) + 1);
+    for (size_t j = 1; j < values_.size(); ++j) values_[j] = glp_get_col_prim(lp_, static_cast<int>(j));
+    return true;
   }
-  double Value(int col) const { return glp_get_col_prim(lp_, col); }
+  // A column's value at the last optimum found.
+  double Value(int col) const { return values_.at(static_cast<size_t>(col)); }
 
  private:
   glp_prob* lp_;
   bool first_ = true;
+  std::vector<double> values_;
 };
 
 // Silences GLPK's terminal output once per thread (it is per thread in GLPK's environment).
@@ -116,7 +123,10 @@ class StaticsLp {
     lp_.AddRow(grip_, GLP_FX, 2 * p_.grip_force_N, 2 * p_.grip_force_N);
     StaticsSolution s;
     for (s.rounds = 1; s.rounds <= p_.max_cut_rounds; ++s.rounds) {
-      if (!lp_.Solve()) return s;
+      if (!lp_.Solve(p_.simplex_iterations)) {
+        s.converged = s.feasible;  // a later round that fails keeps the last optimum's λ (an upper bound)
+        return s;
+      }
       s.feasible = true;
       if (AddViolatedCuts() == 0) return s;
     }

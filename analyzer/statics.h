@@ -42,7 +42,8 @@ struct StaticsParams {
   double friction = 0.8;           // pad–object μ [-]
   PadContact pad;                  // condim, patch radius a
   double cone_tolerance = 1e-3;    // a force may lie this share of f_n outside the cone [-]
-  int max_cut_rounds = 80;         // planes added per solve at most [-]
+  int max_cut_rounds = 40;         // rounds of planes per solve at most [-]
+  int simplex_iterations = 5000;   // simplex iterations per round at most [-]
 };
 
 // The table under the object during a slide: where it supports the object (in G, about the

@@ -81,7 +81,7 @@ Eigen::Vector3d StaticsLimits(const TorqueScene& scene, const GraspLoadPoint& g)
     for (double sign : {1.0, -1.0}) {
       Wrench couple;
       couple.moment_Nm[i] = sign;
-      L[i] = std::min(L[i], CriticalLoadFactor(g.contact_set, g.pivot_G, p, {}, couple, 1e3).lambda);
+      L[i] = std::min(L[i], CriticalLoadFactor(g.contact_set, g.pivot_G, p, {}, couple, kMaxCoupleNm).lambda);
     }
   }
   return L;

@@ -35,7 +35,8 @@ LiftResult StaticsLift(const TorqueScene& scene, const Pose& X_OG, const GraspLo
 SlideDirection StaticsSlideDirection(const TorqueScene& scene, const Pose& X_OG, const GraspLoadPoint& g,
                                      double theta_rad);
 
-// The derived per-axis limits: the largest pure couple about each axis of G (both signs) [N·m].
+// The derived per-axis limits: the largest pure couple about each axis of G (both signs), at
+// most the couple ramps' kMaxCoupleNm [N·m].
 Eigen::Vector3d StaticsLimits(const TorqueScene& scene, const GraspLoadPoint& g);
 
 // Predicted onset of the critical weight ramp: λ* as a multiple of m·g.
