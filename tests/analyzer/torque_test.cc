@@ -148,7 +148,7 @@ TEST(AnalyzeSlide, TableAwareDirectionsAreTheOneDirectionAnalysisExactly) {
     TorqueScene scene = SomeScene(MakePose(Eigen::Vector3d::UnitZ(), 0.4, {0.1, 0.2, 0.0}));
     scene.model = model;
     scene.support.hull_W = {{0.05, 0.15}, {0.2, 0.17}, {0.19, 0.26}, {0.04, 0.23}};
-    const GraspLoadPoint at{Eigen::Vector3d(0.004, 0, 0), {100.0, 0.8, 0.04}};
+    const GraspLoadPoint at{Eigen::Vector3d(0.004, 0, 0), {100.0, 0.8, 0.04}, {}};
     const std::vector<double> theta = SlideDirections(16);
     for (int i = 0; i < 50; ++i) {
       const Pose X_OG = RandomPose(rng, 0.1);
