@@ -121,8 +121,9 @@ CLI::Validator SeedCheck() {
 
 std::string ModelHelp() {
   return "torque model: thesis (constant limits, friction at the CoM's projection), table (the "
-         "thesis' limits, slides on the support with jamming) or contact (limits from the contacts, "
-         "slides as table); default: the gripper spec's (" +
+         "thesis' limits, slides on the support with jamming), contact (limits from the contacts, "
+         "slides as table) or statics (whether the contact set's forces in the friction cones balance "
+         "each load; analyzer/README.md, 'The statics model'); default: the gripper spec's (" +
          std::string(TorqueModelName(DefaultGripperSpec().model)) + ")";
 }
 

@@ -1,6 +1,7 @@
 #include "mjcf/gripper_urdf.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
@@ -20,8 +21,10 @@ namespace {
 
 using GripperUrdfTest = testing::MujocoTest;
 
+// A fresh folder of this test process (tests run in parallel processes under CTest).
 std::string Dir(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / ("graspscore_gripper_urdf_" + name);
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("graspscore_gripper_urdf_" + name + "_" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir.string();
