@@ -220,23 +220,6 @@ class StaticsLp {
   std::vector<ContactCols> cols_;
 };
 
-// The support points within 1 mm of the farthest reach ahead of the pivot along u, and that
-// reach r and the pivot's height h above them.
-struct LeadingEdge {
-  std::vector<Eigen::Vector3d> points_G;
-  double reach_m = 0, height_m = 0;
-};
-LeadingEdge LeadingEdgeOf(const Eigen::Vector3d& pivot_G, const TableContact& t) {
-  LeadingEdge e;
-  e.reach_m = -std::numeric_limits<double>::infinity();
-  for (const Eigen::Vector3d& s : t.points_G) e.reach_m = std::max(e.reach_m, (s - pivot_G).dot(t.slide_G));
-  for (const Eigen::Vector3d& s : t.points_G)
-    if ((s - pivot_G).dot(t.slide_G) >= e.reach_m - 1e-3) {
-      e.points_G.push_back(s);
-      e.height_m = std::max(e.height_m, (pivot_G - s).dot(t.up_G));
-    }
-  return e;
-}
 
 // The most normal force the leading edge can take: with the contacts' moments balanced, or
 // with their forces only (0 when nothing balances).
@@ -255,6 +238,18 @@ double MostEdgeForce(const ContactSet& set, const Eigen::Vector3d& pivot_G, cons
 }
 
 }  // namespace
+
+LeadingEdge LeadingEdgeOf(const Eigen::Vector3d& pivot_G, const TableContact& t) {
+  LeadingEdge e;
+  e.reach_m = -std::numeric_limits<double>::infinity();
+  for (const Eigen::Vector3d& s : t.points_G) e.reach_m = std::max(e.reach_m, (s - pivot_G).dot(t.slide_G));
+  for (const Eigen::Vector3d& s : t.points_G)
+    if ((s - pivot_G).dot(t.slide_G) >= e.reach_m - 1e-3) {
+      e.points_G.push_back(s);
+      e.height_m = std::max(e.height_m, (pivot_G - s).dot(t.up_G));
+    }
+  return e;
+}
 
 StaticsSolution CriticalLoadFactor(const ContactSet& contacts, const Eigen::Vector3d& pivot_G,
                                    const StaticsParams& params, const Wrench& w0, const Wrench& w1,

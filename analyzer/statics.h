@@ -85,6 +85,14 @@ struct SlideStatics {
 SlideStatics SlideStaticsAt(const ContactSet& contacts, const Eigen::Vector3d& pivot_G,
                             const StaticsParams& params, const Wrench& weight, const TableContact& table);
 
+// The support points within 1 mm of the farthest reach ahead of the pivot along the slide, that
+// reach r and the pivot's height h above them (the jam geometry μ_t·h > r).
+struct LeadingEdge {
+  std::vector<Eigen::Vector3d> points_G;
+  double reach_m = 0, height_m = 0;
+};
+LeadingEdge LeadingEdgeOf(const Eigen::Vector3d& pivot_G, const TableContact& table);
+
 // The table friction μ* ∈ [0, mu_max] at which a slide stops being stable (bisection to
 // `tolerance`, mu_max when it holds throughout, 0 when it fails at once).
 double CriticalTableFriction(const ContactSet& contacts, const Eigen::Vector3d& pivot_G,

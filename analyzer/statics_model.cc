@@ -58,11 +58,9 @@ SlideDirection StaticsSlideDirection(const TorqueScene& scene, const Pose& X_OG,
   d.normal_force_N = scene.mass_kg * kGravity;
   d.pitch_axis_G = X_WG.linear().transpose() * Eigen::Vector3d(-std::sin(theta_rad), std::cos(theta_rad), 0);
   const TableContact table = TableOf(scene, X_OG, theta_rad);
-  double reach = -kInf;
-  for (const Eigen::Vector3d& s : table.points_G) reach = std::max(reach, (s - g.pivot_G).dot(table.slide_G));
-  const double height = p_WP.z() - scene.support.z_W;
-  d.wedge_friction = reach > 0 && height > 0 ? reach / height : kInf;
-  d.jam_weight_Nm = scene.mass_kg * kGravity * height;
+  const LeadingEdge edge = LeadingEdgeOf(g.pivot_G, table);
+  d.wedge_friction = edge.reach_m > 0 && edge.height_m > 0 ? edge.reach_m / edge.height_m : kInf;
+  d.jam_weight_Nm = scene.mass_kg * kGravity * edge.height_m;
   d.critical_friction = g.contact_set.found
                             ? CriticalTableFriction(g.contact_set, g.pivot_G, StaticsParamsOf(scene, g),
                                                     WeightOf(scene, X_OG, g), table, kMaxTableFriction, 0.01)
